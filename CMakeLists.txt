@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(Tessera VERSION 0.1.0 LANGUAGES CXX)
+
+# Tessera: a tiled, deterministic CPU triangle rasterizer with pluggable shaders.
+# Targets and their one-way dependencies (arrows point at dependencies):
+#   tessera (CLI) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
+#   tessera_raster uses TBB privately; only tessera_scenes sees OpenImageIO/assimp/JSON.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TESSERA_BUILD_BENCH "Build the Google Benchmark suite" ON)
+set(TESSERA_SANITIZE "" CACHE STRING "Sanitizer set: '', 'asan-ubsan' or 'tsan'")
+
+# Warnings and floating-point rules shared by every target (linked PRIVATE).
+# -ffp-contract=off: no silent FMA contraction, so scalar and SIMD paths and
+# different compilers round identically (determinism, STYLE §8). Never -ffast-math.
+add_library(tessera_warnings INTERFACE)
+target_compile_options(tessera_warnings INTERFACE -Wall -Wextra -ffp-contract=off)
+
+if(TESSERA_SANITIZE STREQUAL "asan-ubsan")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(TESSERA_SANITIZE STREQUAL "tsan")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT TESSERA_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "TESSERA_SANITIZE must be '', 'asan-ubsan' or 'tsan'")
+endif()
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(assimp REQUIRED)
+# Debian 12's OpenImageIOConfig.cmake names /usr/include/opencv4 and fails
+# without libopencv-dev; its pkg-config file works on its own.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_subdirectory(raster)
+add_subdirectory(shading)
+add_subdirectory(scenes)
+if(TESSERA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TESSERA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

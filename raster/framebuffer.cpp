@@ -1,0 +1,27 @@
+#include "raster/framebuffer.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace tessera::raster {
+
+Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
+  if (width < 1 || height < 1 || width > kMaxFramebufferDimension || height > kMaxFramebufferDimension) {
+    throw std::invalid_argument("framebuffer size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " outside 1.." + std::to_string(kMaxFramebufferDimension));
+  }
+  const std::size_t n = std::size_t(width) * std::size_t(height);
+  color_.resize(n);
+  depth_.resize(n);
+  primitiveId_.resize(n);
+  clear(glm::vec4(0.0f));
+}
+
+void Framebuffer::clear(const glm::vec4& background, float depth) {
+  std::fill(color_.begin(), color_.end(), background);
+  std::fill(depth_.begin(), depth_.end(), depth);
+  std::fill(primitiveId_.begin(), primitiveId_.end(), kNoPrimitive);
+}
+
+}  // namespace tessera::raster

@@ -1,0 +1,52 @@
+// framebuffer.h — the render target: linear float RGBA, a 32-bit float depth
+// buffer with window depth in [0, 1], and the primitive-ID buffer.
+// Row 0 is the top row of the image (y-down window coordinates), so rows are
+// stored in the order image files store them.
+// Does not: encode or write files (scenes/image_io does that).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+namespace tessera::raster {
+
+// Largest accepted width or height. Together with the guard band this bounds
+// every fixed-point coordinate the setup stage can see (see setup.h).
+inline constexpr int kMaxFramebufferDimension = 16384;
+
+// Primitive-ID value of a pixel no triangle covered.
+inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
+
+struct Framebuffer {
+  // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
+  Framebuffer(int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Colour to `background`, depth to `depth`, primitive IDs to kNoPrimitive.
+  void clear(const glm::vec4& background, float depth = 1.0f);
+
+  glm::vec4& color(int x, int y) { return color_[index(x, y)]; }
+  const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }
+  float& depth(int x, int y) { return depth_[index(x, y)]; }
+  float depth(int x, int y) const { return depth_[index(x, y)]; }
+  std::uint32_t& primitiveId(int x, int y) { return primitiveId_[index(x, y)]; }
+  std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
+
+  const std::vector<glm::vec4>& colors() const { return color_; }
+  const std::vector<float>& depths() const { return depth_; }
+  const std::vector<std::uint32_t>& primitiveIds() const { return primitiveId_; }
+
+ private:
+  std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
+
+  int width_, height_;
+  std::vector<glm::vec4> color_;
+  std::vector<float> depth_;
+  std::vector<std::uint32_t> primitiveId_;
+};
+
+}  // namespace tessera::raster

@@ -1,0 +1,81 @@
+// shader_api.h — the whole contract between the pipeline and a shader.
+//
+// A shader pair is two const, stateless-per-call functors:
+//   vertex stage:   Vertex -> ShadedVertex{posClip, Varyings<float>}
+//   fragment stage: Varyings<FloatLanes> (8 pixels, structure of arrays)
+//                   + FragmentContext -> linear RGBA per lane.
+// Varyings are a class template over the lane type, declared by the shader:
+//   template <class F> struct PhongVaryings { LaneVec3<F> normalEye, posEye; };
+// Varyings<float> must consist of floats only; Varyings<FloatLanes> is then
+// exactly its structure-of-arrays packet (float k of every lane together).
+// The pipeline interpolates exactly the floats a shader declares, so a shader
+// with fewer varyings interpolates fewer. All varyings are interpolated
+// perspective-correctly (GLSL `smooth`).
+// Does not: let the fragment stage write depth (so depth is always tested
+// before shading, "early Z"), discard, or read derivatives.
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+#include <type_traits>
+
+#include <glm/vec4.hpp>
+
+#include "raster/lane_vec.h"
+#include "raster/lanes.h"
+
+namespace tessera::raster {
+
+// Output of the vertex stage for one vertex.
+template <class VaryingsT>
+struct ShadedVertex {
+  glm::vec4 posClip;   // clip-space position (OpenGL convention, -w <= z <= w)
+  VaryingsT varyings;  // interpolated across the triangle
+};
+
+// Per-packet facts the fragment stage may use.
+struct FragmentContext {
+  std::uint32_t primitiveId;  // input triangle index, counted across the frame's draws
+  bool frontFacing;           // counter-clockwise in NDC (the lecture's right-hand rule)
+  int x0, y;                  // window pixel of lane 0 (y counts rows top-down)
+  LaneMask mask;              // lanes that will be written (covered, depth-passed)
+};
+
+// An empty set of varyings (a shader that needs none).
+template <class F>
+struct NoVaryings {};
+
+// Number of floats in one vertex's varyings.
+template <class V>
+inline constexpr int kVaryingFloats = std::is_empty_v<V> ? 0 : int(sizeof(V) / sizeof(float));
+
+template <template <class> class Varyings>
+concept VaryingsFamily =
+    std::is_trivially_copyable_v<Varyings<float>> && std::is_standard_layout_v<Varyings<float>> &&
+    alignof(Varyings<float>) == alignof(float) &&
+    (std::is_empty_v<Varyings<float>> || sizeof(Varyings<float>) % sizeof(float) == 0) &&
+    (std::is_empty_v<Varyings<float>> ||
+     sizeof(Varyings<FloatLanes>) == sizeof(Varyings<float>) * kLanes);
+
+template <class VS>
+concept VertexShader =
+    VaryingsFamily<VS::template Varyings> &&
+    requires(const VS& vs, const typename VS::Vertex& in) {
+      { vs.shadeVertex(in) } -> std::same_as<ShadedVertex<typename VS::template Varyings<float>>>;
+    };
+
+template <class FS>
+concept FragmentShader =
+    VaryingsFamily<FS::template Varyings> &&
+    requires(const FS& fs, const typename FS::template Varyings<FloatLanes>& in,
+             const FragmentContext& ctx) {
+      { fs.shadeFragments(in, ctx) } -> std::same_as<LaneVec4<FloatLanes>>;
+    };
+
+// The two stages agree on what travels between them.
+template <class VS, class FS>
+concept ShaderPair = VertexShader<VS> && FragmentShader<FS> &&
+                     std::same_as<typename VS::template Varyings<float>,
+                                  typename FS::template Varyings<float>>;
+
+}  // namespace tessera::raster

@@ -1,0 +1,18 @@
+# tessera_scenes: scene files, mesh loading, procedural shapes, image output;
+# and the `tessera` command.
+add_library(tessera_scenes
+  default_scene.cpp
+  image_io.cpp
+  mesh_loader.cpp
+  render.cpp
+  scene_file.cpp
+  shapes.cpp
+)
+target_link_libraries(tessera_scenes
+  PUBLIC tessera_shading
+  PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
+target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
+
+add_executable(tessera main.cpp)
+target_link_libraries(tessera PRIVATE tessera_scenes tessera_warnings)
+target_compile_definitions(tessera PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")

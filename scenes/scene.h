@@ -1,0 +1,55 @@
+// scene.h — a parsed scene: everything a scene file says, validated, with
+// meshes loaded. scene_file.cpp builds it from JSON; render.cpp draws it.
+// See scenes/FORMAT.md for the file format.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/raster_state.h"
+#include "shading/light.h"
+#include "shading/lit_draw.h"
+
+namespace tessera::scenes {
+
+// Every user-facing input error: which file, which field (a JSON path such
+// as "lights[2].attenuation"; empty when the error is not about one field),
+// and what is wrong. main() prints "file: field: message" and exits non-zero.
+struct InputError : std::runtime_error {
+  InputError(std::string file, std::string field, const std::string& message)
+      : std::runtime_error(file + ": " + (field.empty() ? "" : field + ": ") + message),
+        file(std::move(file)), field(std::move(field)) {}
+  std::string file;
+  std::string field;
+};
+
+struct ImageSettings {
+  int width = 800;
+  int height = 600;
+  glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
+};
+
+struct SceneObject {
+  std::string name;              // for messages and stats: the mesh path or the shape name
+  shading::Mesh mesh;            // in the model frame
+  glm::mat4 worldFromModel{1.0f};
+  shading::Surface surface;
+};
+
+struct Scene {
+  std::filesystem::path file;   // empty for the built-in default scene
+  ImageSettings image;
+  shading::Camera camera;
+  raster::RasterState raster;
+  shading::LightingEnvironment lighting;
+  std::vector<SceneObject> objects;
+};
+
+}  // namespace tessera::scenes

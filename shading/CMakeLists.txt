@@ -1,0 +1,6 @@
+# tessera_shading: the lecture's lighting model and the shader functors.
+add_library(tessera_shading
+  lit_draw.cpp
+  normals.cpp
+)
+target_link_libraries(tessera_shading PUBLIC tessera_raster PRIVATE tessera_warnings)
