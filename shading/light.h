@@ -48,6 +48,12 @@ struct Material {
 // "modified Phong"): max(n.h, 0)^alpha with h = (l + v) / |l + v|.
 enum class SpecularModel { Phong, Blinn };
 
+// Converts a shininess tuned for one specular model to the other. The
+// lecture: the half-angle psi between n and h is half the angle phi between
+// r and v, so (n.h)^a' ~ (r.v)^a needs a' ~ 4a (cos^a(2psi) ~ cos^(4a)(psi)
+// for small psi). Implemented in shading/lighting.h.
+float convertShininess(float shininess, SpecularModel from, SpecularModel to);
+
 struct LightingEnvironment {
   glm::vec4 globalAmbient{0.2f, 0.2f, 0.2f, 1.0f};  // OpenGL's GL_LIGHT_MODEL_AMBIENT default
   std::vector<Light> lights;
