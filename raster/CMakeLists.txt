@@ -4,6 +4,7 @@ add_library(tessera_raster
   clip.cpp
   framebuffer.cpp
   parallel.cpp
+  pipeline.cpp
   setup.cpp
 )
 target_include_directories(tessera_raster PUBLIC ${PROJECT_SOURCE_DIR})

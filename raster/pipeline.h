@@ -12,6 +12,7 @@
 // Does not: blend, stencil, or draw lines and points.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>

@@ -1,0 +1,117 @@
+#include "raster/clip.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace tessera::raster {
+
+ClipScratch::ClipScratch(int varyingFloats)
+    : stride_(4 + varyingFloats), storage_(std::size_t(kClipScratchSlots) * std::size_t(4 + varyingFloats)) {}
+
+const float* ClipScratch::loadInput(int k, const glm::vec4& posClip, const float* varyings) {
+  float* out = vertex(k);
+  out[0] = posClip.x;
+  out[1] = posClip.y;
+  out[2] = posClip.z;
+  out[3] = posClip.w;
+  if (stride_ > 4) std::memcpy(out + 4, varyings, sizeof(float) * std::size_t(stride_ - 4));
+  return out;
+}
+
+namespace {
+
+constexpr int kPlaneCount = 6;
+
+// Signed distance-like value of a vertex to each plane; inside when >= 0.
+struct Planes {
+  float gx, gy;  // guard-band factors: |x| <= gx w, |y| <= gy w
+  float distance(int plane, const float* v) const {
+    const float x = v[0], y = v[1], z = v[2], w = v[3];
+    switch (plane) {
+      case 0: return w + z;        // near:  z >= -w
+      case 1: return w - z;        // far:   z <=  w
+      case 2: return gx * w - x;   // right guard band
+      case 3: return gx * w + x;   // left guard band
+      case 4: return gy * w - y;   // top guard band (NDC y up)
+      default: return gy * w + y;  // bottom guard band
+    }
+  }
+  unsigned outcode(const float* v) const {
+    unsigned code = 0;
+    for (int p = 0; p < kPlaneCount; ++p) code |= (distance(p, v) < 0.0f ? 1u : 0u) << p;
+    return code;
+  }
+};
+
+bool finitePosition(const float* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
+}
+
+}  // namespace
+
+int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipScratch& scratch,
+                  const float* polygon[kMaxPolygonVertices]) {
+  for (int k = 0; k < 3; ++k) {
+    if (!finitePosition(corners[k])) return 0;
+  }
+  // x_win = (x_ndc + 1) W / 2 stays within kGuardBandPixels of W / 2 when
+  // |x_ndc| <= 2 kGuardBandPixels / W.
+  const Planes planes{2.0f * float(kGuardBandPixels) / float(viewport.width),
+                      2.0f * float(kGuardBandPixels) / float(viewport.height)};
+  const unsigned c0 = planes.outcode(corners[0]), c1 = planes.outcode(corners[1]), c2 = planes.outcode(corners[2]);
+  if ((c0 & c1 & c2) != 0) return 0;  // wholly outside one plane (behind the eye, beyond far, ...)
+  if ((c0 | c1 | c2) == 0) {          // wholly inside: the common case, no copies
+    for (int k = 0; k < 3; ++k) polygon[k] = corners[k];
+    return corners[0][3] > 0.0f && corners[1][3] > 0.0f && corners[2][3] > 0.0f ? 3 : 0;
+  }
+
+  // Sutherland-Hodgman against each plane the triangle straddles, ping-ponging
+  // between two slot ranges of the scratch.
+  const int stride = scratch.stride();
+  const float* in[kMaxPolygonVertices];
+  int n = 3;
+  for (int k = 0; k < 3; ++k) in[k] = corners[k];
+  int nextSlotBase = 3;
+  const unsigned straddled = c0 | c1 | c2;
+  for (int p = 0; p < kPlaneCount; ++p) {
+    if (!(straddled & (1u << p))) continue;
+    // Every output vertex is written into this plane's slot range (kept ones
+    // copied), so the other range, read as input, is never overwritten.
+    const float* out[kMaxPolygonVertices];
+    int m = 0;
+    auto emit = [&](const float* src) {
+      float* v = scratch.vertex(nextSlotBase + m);
+      std::memcpy(v, src, sizeof(float) * std::size_t(stride));
+      out[m++] = v;
+    };
+    for (int i = 0; i < n; ++i) {
+      const float* a = in[i];
+      const float* b = in[(i + 1) % n];
+      const float da = planes.distance(p, a), db = planes.distance(p, b);
+      if (da >= 0.0f) emit(a);
+      if ((da >= 0.0f) != (db >= 0.0f)) {
+        // Interpolate always from the inside vertex towards the outside one,
+        // so an edge shared by two triangles is cut at the bit-identical point
+        // whichever direction each triangle walks it (watertight clipping).
+        const float* inside = da >= 0.0f ? a : b;
+        const float* outside = da >= 0.0f ? b : a;
+        const float di = da >= 0.0f ? da : db, dout = da >= 0.0f ? db : da;
+        const float t = di / (di - dout);  // di >= 0 > dout, so the divisor is > 0 and t in [0, 1]
+        float* v = scratch.vertex(nextSlotBase + m);
+        for (int j = 0; j < stride; ++j) v[j] = inside[j] + t * (outside[j] - inside[j]);
+        out[m++] = v;
+      }
+    }
+    n = m;
+    if (n < 3) return 0;
+    for (int i = 0; i < n; ++i) in[i] = out[i];
+    nextSlotBase = nextSlotBase == 3 ? 3 + kMaxPolygonVertices : 3;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(in[i][3] > 0.0f)) return 0;
+    polygon[i] = in[i];
+  }
+  return n;
+}
+
+}  // namespace tessera::raster

@@ -1,0 +1,67 @@
+// clip.h — homogeneous clipping of one triangle in clip space.
+//
+// Input: three clip-space vertices laid out as floats [x, y, z, w, varyings...].
+// Output: zero or more triangles (a fan of the clipped polygon) in the same
+// layout, passed to a callback. Planes (OpenGL clip volume): near z >= -w,
+// far z <= w, and x/y guard-band planes |x|, |y| <= g w whose g keeps every
+// window coordinate within kGuardBandPixels of the viewport centre, so the
+// fixed-point setup can never overflow (bound derived in setup.h). Triangles
+// that only cross the viewport's edges inside the guard band are not clipped:
+// the rasterizer's bounding box and edge functions handle them exactly.
+// Varyings are interpolated linearly in clip space, which is correct before
+// the perspective divide. Does not: clip against user planes.
+#pragma once
+
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+namespace tessera::raster {
+
+// Half-extent of the guard band in pixels around the viewport centre.
+inline constexpr int kGuardBandPixels = 1 << 14;
+
+struct Viewport {
+  int width, height;
+};
+
+// Per-thread working memory of the clipper (no allocation per triangle).
+class ClipScratch {
+ public:
+  explicit ClipScratch(int varyingFloats);
+
+  int stride() const { return stride_; }
+  // Copies input corner k (0..2) into the scratch and returns its floats.
+  const float* loadInput(int k, const glm::vec4& posClip, const float* varyings);
+
+  // Storage for polygon vertices during clipping (used by clipToPolygon).
+  float* vertex(int slot) { return storage_.data() + std::size_t(slot) * std::size_t(stride_); }
+
+ private:
+  int stride_;
+  std::vector<float> storage_;
+};
+
+// Most vertices a triangle clipped by 6 planes can have (3 + one per plane),
+// plus the 3 input corners, times the two ping-pong buffers.
+inline constexpr int kMaxPolygonVertices = 9;
+inline constexpr int kClipScratchSlots = 3 + 2 * kMaxPolygonVertices;
+
+// Clips the triangle; on return polygon[0..n) point at the vertices of the
+// convex clipped polygon in order (n == 0: nothing left). Triangles wholly
+// inside return the input corners. A corner with a non-finite position, or a
+// clipped vertex with w <= 0 (only reachable from degenerate input), drops
+// the triangle.
+int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipScratch& scratch,
+                  const float* polygon[kMaxPolygonVertices]);
+
+// Clips and emits the result as a triangle fan: emit(v0, v1, v2) per triangle.
+// Fan triangles keep the input's winding, so facing is preserved.
+template <class Emit>
+void clipTriangle(const float* const corners[3], const Viewport& viewport, ClipScratch& scratch, Emit&& emit) {
+  const float* polygon[kMaxPolygonVertices];
+  const int n = clipToPolygon(corners, viewport, scratch, polygon);
+  for (int i = 1; i + 1 < n; ++i) emit(polygon[0], polygon[i], polygon[i + 1]);
+}
+
+}  // namespace tessera::raster

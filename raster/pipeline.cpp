@@ -1,0 +1,12 @@
+#include "raster/pipeline.h"
+
+namespace tessera::raster {
+
+Renderer::Renderer(RenderOptions options) : arena_(options.threads), tileSize_(options.tileSize) {
+  if (options.tileSize < kLanes || options.tileSize > 1024 || options.tileSize % kLanes != 0) {
+    throw std::invalid_argument("tile size " + std::to_string(options.tileSize) + " must be a multiple of " +
+                                std::to_string(kLanes) + " in " + std::to_string(kLanes) + "..1024");
+  }
+}
+
+}  // namespace tessera::raster

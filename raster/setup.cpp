@@ -1,0 +1,89 @@
+#include "raster/setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::raster {
+
+namespace {
+
+struct SnappedVertex {
+  std::int64_t x, y;  // fixed-point window coordinates, y down
+  float invW, zWindow;
+  const float* varyings;
+};
+
+// Perspective divide and viewport transform in double, then round to the
+// nearest 1/256 pixel. Double keeps the transform exact for inputs on the
+// sub-pixel grid at any framebuffer size; the result depends on the vertex
+// alone, so shared vertices snap identically in every triangle.
+SnappedVertex snap(const float* v, const Viewport& viewport) {
+  const double invW = 1.0 / double(v[3]);
+  const double xNdc = double(v[0]) * invW, yNdc = double(v[1]) * invW, zNdc = double(v[2]) * invW;
+  const double xWindow = (xNdc * 0.5 + 0.5) * double(viewport.width);
+  const double yWindow = (0.5 - yNdc * 0.5) * double(viewport.height);  // y down: NDC +1 is row 0's top
+  return {std::llround(xWindow * double(kSubpixelOne)), std::llround(yWindow * double(kSubpixelOne)),
+          float(invW), float(zNdc * 0.5 + 0.5), v + 4};
+}
+
+// Edge from vertex i to vertex j of a triangle wound so that E > 0 inside
+// (clockwise on screen in y-down coordinates).
+EdgeFunction makeEdge(const SnappedVertex& i, const SnappedVertex& j) {
+  EdgeFunction e;
+  e.a = i.y - j.y;
+  e.b = j.x - i.x;
+  e.c = -(e.a * i.x + e.b * i.y);
+  // With this winding a top edge runs exactly horizontally to the right
+  // (a == 0, b > 0) and a left edge runs upwards (y decreasing: a > 0).
+  const bool topOrLeft = e.a > 0 || (e.a == 0 && e.b > 0);
+  e.threshold = topOrLeft ? -1 : 0;
+  return e;
+}
+
+// floor(v / 256) and ceil(v / 256) for signed v (>> is arithmetic in C++20).
+std::int64_t floorDivSubpixel(std::int64_t v) { return v >> kSubpixelBits; }
+std::int64_t ceilDivSubpixel(std::int64_t v) { return -((-v) >> kSubpixelBits); }
+
+}  // namespace
+
+void setupTriangle(const float* v0, const float* v1, const float* v2, int varyingFloats, const Viewport& viewport,
+                   CullMode cull, std::uint32_t primitiveId, SetupChunk& out) {
+  SnappedVertex p[3] = {snap(v0, viewport), snap(v1, viewport), snap(v2, viewport)};
+
+  // Twice the signed area in y-down window coordinates. Negative means
+  // counter-clockwise on screen, i.e. counter-clockwise in NDC (y up): front.
+  const std::int64_t doubleArea = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+  if (doubleArea == 0) return;  // degenerate after snapping: covers nothing
+  const bool frontFacing = doubleArea < 0;
+  if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing)) return;
+  if (frontFacing) std::swap(p[1], p[2]);  // make E > 0 inside for every edge
+
+  // Bounding box of pixel centres X = px * 256 + 128 within the vertices' extent.
+  const std::int64_t minXf = std::min({p[0].x, p[1].x, p[2].x}), maxXf = std::max({p[0].x, p[1].x, p[2].x});
+  const std::int64_t minYf = std::min({p[0].y, p[1].y, p[2].y}), maxYf = std::max({p[0].y, p[1].y, p[2].y});
+  const std::int64_t minX = std::max<std::int64_t>(0, ceilDivSubpixel(minXf - kSubpixelHalf));
+  const std::int64_t maxX = std::min<std::int64_t>(viewport.width - 1, floorDivSubpixel(maxXf - kSubpixelHalf));
+  const std::int64_t minY = std::max<std::int64_t>(0, ceilDivSubpixel(minYf - kSubpixelHalf));
+  const std::int64_t maxY = std::min<std::int64_t>(viewport.height - 1, floorDivSubpixel(maxYf - kSubpixelHalf));
+  if (minX > maxX || minY > maxY) return;  // no pixel centre inside the extent
+
+  SetupTriangle t;
+  t.edge[0] = makeEdge(p[1], p[2]);
+  t.edge[1] = makeEdge(p[2], p[0]);
+  t.edge[2] = makeEdge(p[0], p[1]);
+  t.invDoubleArea = float(1.0 / double(std::abs(doubleArea)));
+  for (int k = 0; k < 3; ++k) {
+    t.invW[k] = p[k].invW;
+    t.zWindow[k] = p[k].zWindow;
+  }
+  t.minX = int(minX);
+  t.maxX = int(maxX);
+  t.minY = int(minY);
+  t.maxY = int(maxY);
+  t.primitiveId = primitiveId;
+  t.frontFacing = frontFacing;
+  out.triangles.push_back(t);
+  for (int k = 0; k < 3; ++k) out.varyings.insert(out.varyings.end(), p[k].varyings, p[k].varyings + varyingFloats);
+}
+
+}  // namespace tessera::raster

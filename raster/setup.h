@@ -1,0 +1,89 @@
+// setup.h — triangle setup: perspective divide, viewport transform, snapping
+// to fixed point, facing and culling, edge functions with the fill rule, and
+// the pixel bounding box. Input: three clipped vertices [x,y,z,w,varyings...];
+// output: a SetupTriangle appended to a SetupChunk (or nothing).
+//
+// Fixed point: window coordinates carry kSubpixelBits = 8 fractional bits
+// (1/256 pixel, as llvmpipe's FIXED_ORDER), rounded to nearest. Bit budget:
+// the guard band (clip.h) keeps |x_win - W/2| <= 2^14 and W <= 2^14, so every
+// snapped coordinate lies in (-2^23, 2^23). Edge coefficients a = yi - yj and
+// b = xj - xi are then below 2^24 in magnitude, c = -(a xi + b yi) below
+// 2^48, and E(X, Y) = a X + b Y + c, evaluated at pixel centres inside the
+// framebuffer (X, Y < 2^22), stays below 2^49: exact in int64 with margin.
+//
+// Fill rule: top-left, as in the D3D11.3 functional spec (§3.4.1 "Triangle
+// Rasterization Rules") and Vulkan, in y-down window coordinates: a pixel
+// centre exactly on an edge belongs to the triangle only if that edge is a top
+// edge (exactly horizontal, triangle below it) or a left edge. So an edge
+// shared by two triangles covers each centre on it exactly once.
+// Does not: rasterize (rasterize.h) or bin (bin.h).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "raster/clip.h"
+#include "raster/raster_state.h"
+
+namespace tessera::raster {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr std::int64_t kSubpixelOne = std::int64_t(1) << kSubpixelBits;
+inline constexpr std::int64_t kSubpixelHalf = kSubpixelOne / 2;
+
+// E(X, Y) = a X + b Y + c over fixed-point window coordinates. A pixel centre
+// is inside the edge when E > threshold: threshold is -1 for top and left
+// edges (E == 0 counts as inside) and 0 for the others (E == 0 is outside).
+struct EdgeFunction {
+  std::int64_t a, b, c;
+  std::int64_t threshold;
+  std::int64_t at(std::int64_t x, std::int64_t y) const { return a * x + b * y + c; }
+};
+
+struct SetupTriangle {
+  // edge[k] is the edge opposite vertex k, oriented so E > 0 inside; its
+  // value at a point is 2 * area of the sub-triangle, i.e. vertex k's
+  // screen-space barycentric weight times 2 * area.
+  EdgeFunction edge[3];
+  float invDoubleArea;  // 1 / (2 * area) in fixed-point units squared
+  float invW[3];        // 1 / w_clip per vertex, for perspective-correct weights
+  float zWindow[3];     // window depth z_ndc * 0.5 + 0.5 per vertex
+  int minX, minY, maxX, maxY;  // pixels whose centres may be covered, inclusive, inside the framebuffer
+  std::uint32_t primitiveId;
+  bool frontFacing;  // counter-clockwise in NDC
+};
+
+// The front end's output for one fixed range of input triangles: setup
+// triangles in submission order, their vertices' varyings, and their bins.
+struct SetupChunk {
+  std::vector<SetupTriangle> triangles;
+  std::vector<float> varyings;  // 3 * varyingFloats per triangle, vertex order as in edge[]
+  int varyingFloats = 0;
+  // Bins in compressed form: the triangles (indices into `triangles`) that
+  // touch tile t are binTriangles[binStart[t] .. binStart[t + 1]), in order.
+  std::vector<std::size_t> binStart;
+  std::vector<std::uint32_t> binTriangles;
+
+  void reset(int varyingFloatsPerVertex) {
+    triangles.clear();
+    varyings.clear();
+    binStart.clear();
+    binTriangles.clear();
+    varyingFloats = varyingFloatsPerVertex;
+  }
+  std::span<const std::uint32_t> bin(std::size_t tile) const {
+    return {binTriangles.data() + binStart[tile], binTriangles.data() + binStart[tile + 1]};
+  }
+  const float* vertexVaryings(std::size_t triangle, int vertex) const {
+    return varyings.data() + (triangle * 3 + std::size_t(vertex)) * std::size_t(varyingFloats);
+  }
+};
+
+// Sets up one clipped triangle (vertices as laid out by clip.h) and appends
+// it to `out` unless it is culled, has zero area after snapping, or covers no
+// pixel centre's bounding box inside the framebuffer.
+void setupTriangle(const float* v0, const float* v1, const float* v2, int varyingFloats, const Viewport& viewport,
+                   CullMode cull, std::uint32_t primitiveId, SetupChunk& out);
+
+}  // namespace tessera::raster
