@@ -4,7 +4,7 @@ file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(tessera_tests ${TESSERA_TEST_SOURCES})
 target_include_directories(tessera_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_tests PRIVATE tessera_scenes PkgConfig::OpenImageIO GTest::gtest_main tessera_warnings)
+target_link_libraries(tessera_tests PRIVATE tessera_scenes PkgConfig::OpenImageIO nlohmann_json::nlohmann_json TBB::tbb GTest::gtest_main tessera_warnings)
 target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TESSERA_CLI="$<TARGET_FILE:tessera>")
