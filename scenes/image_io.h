@@ -1,0 +1,96 @@
+// image_io.h — writes the framebuffer's colour and primitive-ID buffers to
+// image files through OpenImageIO, and reads such files back (for tests and
+// image comparison). The format follows the file extension.
+// Every write goes to a temporary file in the destination's directory that is
+// renamed over the destination only once complete, so a failure never leaves
+// a half-written image (and the temporary file is removed).
+// Does not: tone-map, dither, or resample.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "raster/framebuffer.h"
+
+namespace tessera::scenes {
+
+// Any failure to write or read an image: the message starts with the file.
+struct ImageError : std::runtime_error {
+  ImageError(const std::filesystem::path& file, const std::string& message)
+      : std::runtime_error(file.string() + ": " + message), file(file) {}
+  std::filesystem::path file;
+};
+
+// How 8-bit colour values are encoded. The framebuffer holds linear light.
+//   Linear: byte = round(clamp(c, 0, 1) * 255)            (the default)
+//   Srgb:   byte = round(clamp(srgbEncode(c), 0, 1) * 255), with the
+//           IEC 61966-2-1 transfer function (see srgbEncode).
+// Alpha is never encoded: it is always written linearly.
+enum class ColorEncoding { Linear, Srgb };
+
+// What each extension (case-insensitive) writes:
+//   .png           RGBA, 8 bits per channel, with the chosen encoding; tagged
+//                  as linear (gAMA 1.0) or sRGB so viewers can display it.
+//   .exr           RGBA, 32-bit float per channel, always linear, exactly the
+//                  framebuffer's values (no half rounding), ZIP compression.
+//   .tif / .tiff   RGBA, 32-bit float per channel, always linear, exact.
+// Colour and alpha are written as they are in the framebuffer (never
+// premultiplied or un-premultiplied on the way).
+enum class ImageFormat { Png, Exr, Tiff };
+
+// The format the extension of `file` selects; throws ImageError for any other
+// extension (naming the supported ones).
+ImageFormat imageFormatFor(const std::filesystem::path& file);
+
+// True when the format stores 8-bit values (where ColorEncoding matters).
+bool isEightBit(ImageFormat format);
+
+// IEC 61966-2-1 sRGB transfer function (linear -> encoded), for c in [0, 1]:
+//   12.92 c                      if c <= 0.0031308
+//   1.055 c^(1/2.4) - 0.055      otherwise
+float srgbEncode(float c);
+
+// Writes the colour buffer. Throws ImageError naming `file` on failure.
+void writeImage(const raster::Framebuffer& fb, const std::filesystem::path& file,
+                ColorEncoding encoding = ColorEncoding::Linear);
+
+// Writes the primitive-ID buffer: one uint32 channel per pixel, the input
+// triangle index, raster::kNoPrimitive (0xFFFFFFFF) where none. Only .tif /
+// .tiff (32-bit unsigned samples) and .exr (a UINT channel named "id").
+// Throws ImageError naming `file` on failure or another extension.
+void writePrimitiveIds(const raster::Framebuffer& fb, const std::filesystem::path& file);
+
+// A decoded image: channels interleaved, rows top to bottom.
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> pixels;  // 8-bit files decode to byte / 255; no transfer function is undone
+
+  float at(int x, int y, int channel) const {
+    return pixels[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels) +
+                  std::size_t(channel)];
+  }
+};
+
+// Reads any image OpenImageIO can read, without alpha (de)association.
+// Throws ImageError naming `file`.
+Image readImage(const std::filesystem::path& file);
+
+// A decoded primitive-ID image, row-major, rows top to bottom.
+struct PrimitiveIdImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint32_t> ids;
+
+  std::uint32_t at(int x, int y) const { return ids[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
+};
+
+// Reads a file written by writePrimitiveIds (one uint32 channel); throws
+// ImageError naming `file` if it is not one.
+PrimitiveIdImage readPrimitiveIds(const std::filesystem::path& file);
+
+}  // namespace tessera::scenes

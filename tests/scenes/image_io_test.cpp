@@ -1,0 +1,244 @@
+// Image output round trips through OpenImageIO, checked against encodings
+// computed independently here (byte quantization, the IEC 61966-2-1 sRGB
+// curve in double precision), plus the no-half-written-file guarantees.
+#include "scenes/image_io.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace tessera::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh, empty directory per test, removed afterwards.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() / ("tessera_image_io_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  std::size_t entryCount() const {
+    return std::size_t(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
+  }
+
+ private:
+  fs::path path_;
+};
+
+// Oracle: the 8-bit value of a linear channel, round(clamp(c, 0, 1) * 255).
+int expectedLinearByte(double c) {
+  const double clamped = std::min(1.0, std::max(0.0, c));
+  return int(std::floor(clamped * 255.0 + 0.5));
+}
+
+// Oracle: IEC 61966-2-1 encoding written out here from the standard's
+// formula (threshold 0.0031308, slope 12.92, exponent 1/2.4, offset 0.055).
+int expectedSrgbByte(double c) {
+  const double l = std::min(1.0, std::max(0.0, c));
+  const double v = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
+  return int(std::floor(v * 255.0 + 0.5));
+}
+
+// A framebuffer whose pixels sweep [-0.25, 1.25] in each channel with
+// distinct values per channel, alpha included (not 1, to catch any
+// premultiplication on the way).
+raster::Framebuffer sweepFramebuffer(int w, int h) {
+  raster::Framebuffer fb(w, h);
+  const int n = w * h;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int i = y * w + x;
+      const float t = float(i) / float(n - 1);
+      fb.color(x, y) = glm::vec4(-0.25f + 1.5f * t, 1.25f - 1.5f * t, t * t, 0.1f + 0.8f * t);
+    }
+  }
+  return fb;
+}
+
+int decodedByte(const Image& image, int x, int y, int c) {
+  // 8-bit files decode to byte / 255; the byte is recovered exactly by rounding.
+  return int(std::lround(image.at(x, y, c) * 255.0f));
+}
+
+TEST(ImageIo, PngLinearIsRoundedClampedBytes) {
+  TempDir dir("png_linear");
+  const raster::Framebuffer fb = sweepFramebuffer(64, 16);
+  const fs::path file = dir.path() / "out.png";
+  writeImage(fb, file, ColorEncoding::Linear);
+  const Image image = readImage(file);
+  ASSERT_EQ(image.width, 64);
+  ASSERT_EQ(image.height, 16);
+  ASSERT_EQ(image.channels, 4);
+  for (int y = 0; y < fb.height(); ++y) {
+    for (int x = 0; x < fb.width(); ++x) {
+      const glm::vec4 c = fb.color(x, y);
+      for (int k = 0; k < 4; ++k) {
+        ASSERT_EQ(decodedByte(image, x, y, k), expectedLinearByte(c[k])) << "pixel " << x << "," << y << " ch " << k;
+      }
+    }
+  }
+}
+
+TEST(ImageIo, PngSrgbFollowsIec61966TransferFunction) {
+  TempDir dir("png_srgb");
+  const raster::Framebuffer fb = sweepFramebuffer(64, 16);
+  const fs::path file = dir.path() / "out.png";
+  writeImage(fb, file, ColorEncoding::Srgb);
+  const Image image = readImage(file);
+  ASSERT_EQ(image.channels, 4);
+  for (int y = 0; y < fb.height(); ++y) {
+    for (int x = 0; x < fb.width(); ++x) {
+      const glm::vec4 c = fb.color(x, y);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(decodedByte(image, x, y, k), expectedSrgbByte(c[k])) << "pixel " << x << "," << y << " ch " << k;
+      }
+      // Alpha is never sRGB-encoded.
+      ASSERT_EQ(decodedByte(image, x, y, 3), expectedLinearByte(c[3]));
+    }
+  }
+}
+
+TEST(ImageIo, SrgbCurveKnownPoints) {
+  // Values from the standard's formula, evaluated by hand: the linear
+  // segment's end (0.0031308 -> 0.04045), mid-grey 0.5 -> 0.735357, and the
+  // ends. Tolerance 1e-6: float evaluation of a value of order 1.
+  EXPECT_NEAR(srgbEncode(0.0f), 0.0, 1e-7);
+  EXPECT_NEAR(srgbEncode(0.0031308f), 0.04044994, 1e-6);
+  EXPECT_NEAR(srgbEncode(0.5f), 0.7353569, 1e-6);
+  EXPECT_NEAR(srgbEncode(1.0f), 1.0, 1e-6);
+}
+
+// Float formats keep the framebuffer's values bit for bit (32-bit float
+// samples, so no half rounding), including out-of-range values.
+void expectFloatRoundTripExact(const std::string& name) {
+  TempDir dir("float_" + name.substr(1));
+  raster::Framebuffer fb(37, 11);
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> dist(-2.0f, 3.0f);
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x) fb.color(x, y) = glm::vec4(dist(rng), dist(rng), dist(rng), dist(rng));
+  const fs::path file = dir.path() / ("out" + name);
+  writeImage(fb, file, ColorEncoding::Srgb);  // encoding is ignored for float formats
+  const Image image = readImage(file);
+  ASSERT_EQ(image.width, 37);
+  ASSERT_EQ(image.height, 11);
+  ASSERT_EQ(image.channels, 4);
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x)
+      for (int k = 0; k < 4; ++k) ASSERT_EQ(image.at(x, y, k), fb.color(x, y)[k]) << name << " " << x << "," << y;
+}
+
+TEST(ImageIo, ExrFloatRoundTripIsExact) { expectFloatRoundTripExact(".exr"); }
+TEST(ImageIo, TiffFloatRoundTripIsExact) { expectFloatRoundTripExact(".tif"); }
+TEST(ImageIo, ExtensionIsCaseInsensitive) { expectFloatRoundTripExact(".TIFF"); }
+
+// IDs that a float path would corrupt (above 2^24) and the "none" value.
+void expectPrimitiveIdsRoundTripExact(const std::string& ext) {
+  TempDir dir("ids_" + ext.substr(1));
+  raster::Framebuffer fb(19, 7);  // cleared: every ID is kNoPrimitive
+  const std::uint32_t special[] = {0u, 1u, (1u << 24) + 1u, 0x7FFFFFFFu, 0xFFFFFFFEu};
+  for (int i = 0; i < 5; ++i) fb.primitiveId(i, 0) = special[i];
+  for (int y = 1; y < fb.height(); y += 2)
+    for (int x = 0; x < fb.width(); ++x) fb.primitiveId(x, y) = std::uint32_t(y * 1000003 + x * 7919);
+  const fs::path file = dir.path() / ("ids" + ext);
+  writePrimitiveIds(fb, file);
+  const PrimitiveIdImage ids = readPrimitiveIds(file);
+  ASSERT_EQ(ids.width, 19);
+  ASSERT_EQ(ids.height, 7);
+  for (int y = 0; y < fb.height(); ++y)
+    for (int x = 0; x < fb.width(); ++x) ASSERT_EQ(ids.at(x, y), fb.primitiveId(x, y)) << ext << " " << x << "," << y;
+  EXPECT_EQ(ids.at(fb.width() - 1, 0), 0xFFFFFFFFu);
+  EXPECT_EQ(dir.entryCount(), 1u) << "temporary file left behind";
+}
+
+TEST(ImageIo, PrimitiveIdsTiffRoundTripIsExact) { expectPrimitiveIdsRoundTripExact(".tif"); }
+TEST(ImageIo, PrimitiveIdsExrRoundTripIsExact) { expectPrimitiveIdsRoundTripExact(".exr"); }
+
+TEST(ImageIo, MissingDirectoryThrowsNamingFileAndLeavesNothing) {
+  TempDir dir("missing_dir");
+  const raster::Framebuffer fb(8, 8);
+  const fs::path missing = dir.path() / "no_such_dir";
+  for (const char* name : {"out.png", "out.exr", "out.tif"}) {
+    const fs::path file = missing / name;
+    try {
+      writeImage(fb, file);
+      FAIL() << "no exception for " << file;
+    } catch (const ImageError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(writePrimitiveIds(fb, missing / "ids.tif"), ImageError);
+  }
+  EXPECT_FALSE(fs::exists(missing));
+  EXPECT_EQ(dir.entryCount(), 0u);
+}
+
+TEST(ImageIo, UnknownExtensionThrowsAndLeavesNothing) {
+  TempDir dir("unknown_ext");
+  const raster::Framebuffer fb(8, 8);
+  for (const char* name : {"out.jpg", "out", "out.png.bak"}) {
+    const fs::path file = dir.path() / name;
+    try {
+      writeImage(fb, file);
+      FAIL() << "no exception for " << file;
+    } catch (const ImageError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+  }
+  // PNG cannot hold 32-bit IDs.
+  EXPECT_THROW(writePrimitiveIds(fb, dir.path() / "ids.png"), ImageError);
+  EXPECT_EQ(dir.entryCount(), 0u);
+}
+
+TEST(ImageIo, RewriteReplacesFileAndLeavesNoTemporary) {
+  TempDir dir("rewrite");
+  raster::Framebuffer fb(4, 4);
+  const fs::path file = dir.path() / "out.png";
+  fb.clear(glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+  writeImage(fb, file);
+  fb.clear(glm::vec4(0.0f, 1.0f, 0.0f, 1.0f));
+  writeImage(fb, file);
+  const Image image = readImage(file);
+  EXPECT_EQ(decodedByte(image, 2, 2, 0), 0);
+  EXPECT_EQ(decodedByte(image, 2, 2, 1), 255);
+  EXPECT_EQ(dir.entryCount(), 1u);
+}
+
+TEST(ImageIo, DestinationIsDirectoryThrows) {
+  TempDir dir("dest_dir");
+  fs::create_directory(dir.path() / "x.png");
+  EXPECT_THROW(writeImage(raster::Framebuffer(4, 4), dir.path() / "x.png"), ImageError);
+  EXPECT_EQ(dir.entryCount(), 1u);
+}
+
+TEST(ImageIo, ReadingMissingOrWrongFileThrowsNamingFile) {
+  TempDir dir("read_errors");
+  const fs::path missing = dir.path() / "absent.png";
+  try {
+    readImage(missing);
+    FAIL();
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  // A colour image is not a primitive-ID image.
+  const fs::path colour = dir.path() / "colour.tif";
+  writeImage(raster::Framebuffer(4, 4), colour);
+  EXPECT_THROW(readPrimitiveIds(colour), ImageError);
+}
+
+}  // namespace
+}  // namespace tessera::scenes
