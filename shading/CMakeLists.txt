@@ -1,5 +1,6 @@
 # tessera_shading: the lecture's lighting model and the shader functors.
 add_library(tessera_shading
+  lighting.cpp
   lit_draw.cpp
   normals.cpp
 )

@@ -51,7 +51,8 @@ enum class SpecularModel { Phong, Blinn };
 // Converts a shininess tuned for one specular model to the other. The
 // lecture: the half-angle psi between n and h is half the angle phi between
 // r and v, so (n.h)^a' ~ (r.v)^a needs a' ~ 4a (cos^a(2psi) ~ cos^(4a)(psi)
-// for small psi). Implemented in shading/lighting.h.
+// for small psi). Implemented in shading/lighting.cpp (declared here so scene
+// code can convert without including the lighting equation).
 float convertShininess(float shininess, SpecularModel from, SpecularModel to);
 
 struct LightingEnvironment {

@@ -1,0 +1,49 @@
+// color_varyings.h — the varyings of the paths that light per vertex (flat
+// and Gouraud): an interpolated, unclamped RGBA colour, plus a back colour
+// when lighting is two-sided; and their fragment stage, which outputs the
+// colour (the lecture's `gl_FragColor = color;`).
+// Does not: light anything (the colours arrive lit).
+#pragma once
+
+#include <type_traits>
+
+#include "raster/lane_vec.h"
+#include "raster/lanes.h"
+#include "raster/shader_api.h"
+
+namespace tessera::shading {
+
+// The lecture's `varying vec4 color`, interpolated unclamped.
+template <class F>
+struct ColorVaryings {
+  raster::LaneVec4<F> color;
+};
+
+// Two-sided: OpenGL's front and back colours, both interpolated; the
+// fragment stage picks one by facing (GL_LIGHT_MODEL_TWO_SIDE).
+template <class F>
+struct TwoSidedColorVaryings {
+  raster::LaneVec4<F> front;
+  raster::LaneVec4<F> back;
+};
+
+template <bool kTwoSided, class F>
+using ColorVaryingsFor = std::conditional_t<kTwoSided, TwoSidedColorVaryings<F>, ColorVaryings<F>>;
+
+template <bool kTwoSided>
+struct ColorFragmentShader {
+  template <class F>
+  using Varyings = ColorVaryingsFor<kTwoSided, F>;
+
+  raster::LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>& in,
+                                                      const raster::FragmentContext& ctx) const {
+    if constexpr (kTwoSided) {
+      return ctx.frontFacing ? in.front : in.back;
+    } else {
+      (void)ctx;
+      return in.color;
+    }
+  }
+};
+
+}  // namespace tessera::shading

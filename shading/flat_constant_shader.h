@@ -1,0 +1,87 @@
+// flat_constant_shader.h — flat shading with one colour per face: each
+// triangle is lit once on the CPU at its centroid with its face normal
+// (the lecture's "constant diffuse shading"); no varyings are interpolated,
+// the fragment stage looks the face's colour up by primitive ID.
+// Inputs: positions + indices -> a colour per face (buildFaceColors);
+// model-frame position -> clip position; primitive ID -> colour.
+// Does not: vary within a face, even under a point light (use flat for that).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/lane_vec.h"
+#include "raster/lanes.h"
+#include "raster/shader_api.h"
+#include "shading/draw_transforms.h"
+#include "shading/lane_math.h"
+#include "shading/lighting.h"
+#include "shading/normals.h"
+
+namespace tessera::shading {
+
+// No varyings. Stands in for raster::NoVaryings, which fails
+// raster::VaryingsFamily's `alignof(Varyings<float>) == alignof(float)`
+// (an empty struct has alignment 1; reported to the raster owner, issue 2).
+// alignas(float) satisfies it; std::is_empty_v still holds, so the pipeline
+// interpolates 0 floats.
+template <class F>
+struct alignas(float) FlatConstantVaryings {};
+
+// Colour of every face lit with `material` (lighting.front or *lighting.back),
+// at the eye-space centroid, with the face normal (flipped when `flipNormal`,
+// for the back side of two-sided lighting). Indices must be valid.
+template <LightingFeatures kF>
+std::vector<glm::vec4> buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                                       const DrawTransforms& transforms, const PreparedLighting& lighting,
+                                       const MaterialTerms& material, bool flipNormal) {
+  std::vector<glm::vec4> colors(indices.size() / 3);
+  for (std::size_t t = 0; t < colors.size(); ++t) {
+    const glm::vec3& p0 = positions[indices[3 * t]];
+    const glm::vec3& p1 = positions[indices[3 * t + 1]];
+    const glm::vec3& p2 = positions[indices[3 * t + 2]];
+    const glm::vec3 faceEye = transforms.normalMatrix * faceNormal(p0, p1, p2);
+    LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+    if (flipNormal) n = -n;
+    const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
+    const glm::vec3 c = glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f));
+    const LaneVec4<float> lit = evaluateLighting<kF, float>(lighting, material, LaneVec3<float>{c.x, c.y, c.z}, n);
+    colors[t] = {lit.x, lit.y, lit.z, lit.w};
+  }
+  return colors;
+}
+
+struct FlatConstantVertexShader {
+  using Vertex = glm::vec3;  // the mesh's positions, used in place
+  template <class F>
+  using Varyings = FlatConstantVaryings<F>;
+
+  const DrawTransforms* transforms;
+
+  raster::ShadedVertex<Varyings<float>> shadeVertex(const Vertex& in) const {
+    return {transforms->clipFromModel * glm::vec4(in, 1.0f), {}};
+  }
+};
+
+template <bool kTwoSided>
+struct FlatConstantFragmentShader {
+  template <class F>
+  using Varyings = FlatConstantVaryings<F>;
+
+  const glm::vec4* frontColors;  // one per triangle of the draw
+  const glm::vec4* backColors;   // set iff kTwoSided
+  std::uint32_t firstPrimitiveId;
+
+  LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>&,
+                                              const raster::FragmentContext& ctx) const {
+    const std::uint32_t face = ctx.primitiveId - firstPrimitiveId;
+    const glm::vec4& c = (kTwoSided && !ctx.frontFacing) ? backColors[face] : frontColors[face];
+    return {raster::FloatLanes(c.r), raster::FloatLanes(c.g), raster::FloatLanes(c.b), raster::FloatLanes(c.a)};
+  }
+};
+
+}  // namespace tessera::shading

@@ -1,0 +1,97 @@
+// flat_shader.h — the lecture's "lighting in the application": on the CPU,
+// per triangle, the face normal; a colour per vertex of the face from the
+// same lighting equation (so a point light still varies across the face);
+// the colours are then interpolated like any vertex colour.
+// Inputs: positions + indices (model frame) -> 3 unique FlatVertex per
+// triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
+// Fragment stage: ColorFragmentShader (color_varyings.h).
+// Does not: use the mesh's vertex normals (face normals only).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/shader_api.h"
+#include "shading/color_varyings.h"
+#include "shading/draw_transforms.h"
+#include "shading/lane_math.h"
+#include "shading/lighting.h"
+#include "shading/normals.h"
+
+namespace tessera::shading {
+
+// One vertex of the expanded mesh, with the colour(s) lit on the CPU.
+struct FlatVertex {
+  glm::vec3 position;  // model frame
+  glm::vec4 front;
+};
+struct FlatTwoSidedVertex {
+  glm::vec3 position;
+  glm::vec4 front;
+  glm::vec4 back;
+};
+
+template <bool kTwoSided>
+using FlatVertexFor = std::conditional_t<kTwoSided, FlatTwoSidedVertex, FlatVertex>;
+
+inline LaneVec4<float> toLanes(const glm::vec4& c) { return {c.r, c.g, c.b, c.a}; }
+inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
+
+// The application side: expands the indexed mesh to 3 vertices per triangle
+// (the lecture's vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2])
+// and lights each with the triangle's face normal. Vertex 3t+k is corner k of
+// triangle t, so the draw's index list is 0, 1, 2, ... and primitive IDs are
+// unchanged. Indices must be valid (drawLitMesh checks them).
+template <LightingFeatures kF, bool kTwoSided>
+std::vector<FlatVertexFor<kTwoSided>> buildFlatVertices(std::span<const glm::vec3> positions,
+                                                         std::span<const std::uint32_t> indices,
+                                                         const DrawTransforms& transforms,
+                                                         const PreparedLighting& lighting) {
+  std::vector<FlatVertexFor<kTwoSided>> out(indices.size());
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const glm::vec3 faceModel =
+        faceNormal(positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]);
+    const glm::vec3 faceEye = transforms.normalMatrix * faceModel;
+    const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+    for (std::size_t k = 0; k < 3; ++k) {
+      const glm::vec3& position = positions[indices[t + k]];
+      const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
+      const LaneVec3<float> posEye{p.x, p.y, p.z};
+      FlatVertexFor<kTwoSided>& v = out[t + k];
+      v.position = position;
+      v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
+      if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
+    }
+  }
+  return out;
+}
+
+// Vertex stage of the flat path: transforms the position, passes the
+// application's colour(s) through.
+template <bool kTwoSided>
+struct FlatVertexShader {
+  using Vertex = FlatVertexFor<kTwoSided>;
+  template <class F>
+  using Varyings = ColorVaryingsFor<kTwoSided, F>;
+
+  const DrawTransforms* transforms;
+
+  raster::ShadedVertex<Varyings<float>> shadeVertex(const Vertex& in) const {
+    raster::ShadedVertex<Varyings<float>> out;
+    out.posClip = transforms->clipFromModel * glm::vec4(in.position, 1.0f);
+    if constexpr (kTwoSided) {
+      out.varyings.front = toLanes(in.front);
+      out.varyings.back = toLanes(in.back);
+    } else {
+      out.varyings.color = toLanes(in.front);
+    }
+    return out;
+  }
+};
+
+}  // namespace tessera::shading

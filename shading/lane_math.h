@@ -1,0 +1,48 @@
+// lane_math.h — the few lane-generic vector helpers shading needs beyond
+// raster/lane_vec.h: broadcasting uniforms into lanes, a normalize that
+// cannot produce NaN, and lane-wise selection of vectors.
+// Inputs: LaneVec3<F> / glm values; outputs: LaneVec3<F> / LaneVec4<F>.
+// Does not: add operations to raster/ (its lane types stay minimal).
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/lane_vec.h"
+#include "raster/lanes.h"
+
+namespace tessera::shading {
+
+using raster::LaneVec3;
+using raster::LaneVec4;
+
+// A uniform (per-draw) vector broadcast to every lane.
+template <class F>
+inline LaneVec3<F> broadcast(const glm::vec3& a) {
+  return {F(a.x), F(a.y), F(a.z)};
+}
+
+// select(c, a, b) per component: a where c holds, else b.
+template <class F, class Cond>
+inline LaneVec3<F> lanesSelect(const Cond& c, const LaneVec3<F>& a, const LaneVec3<F>& b) {
+  using raster::lanesSelect;
+  return {lanesSelect(c, a.x, b.x), lanesSelect(c, a.y, b.y), lanesSelect(c, a.z, b.z)};
+}
+
+// normalize(a), except that a zero vector yields the zero vector instead of
+// NaN. Zero vectors do occur: a surface point exactly at the eye (v), a point
+// light exactly on the surface (l), interpolation between opposite normals
+// (n), l = -v (Blinn's h). A zero result then contributes nothing to the
+// dot products, which keeps NaN out of the framebuffer. The test is
+// `dot(a, a) > 0` (no epsilon): any positive float, denormals included, has a
+// finite 1/sqrt, and the scaled components stay finite because |a_i|^2 <= dot(a, a).
+template <class F>
+inline LaneVec3<F> safeNormalize(const LaneVec3<F>& a) {
+  using raster::lanesSelect;
+  using raster::lanesSqrt;
+  const F lengthSquared = dot(a, a);
+  const F inv = lanesSelect(lengthSquared > F(0), F(1) / lanesSqrt(lengthSquared), F(0));
+  return a * inv;
+}
+
+}  // namespace tessera::shading
