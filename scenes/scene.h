@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "raster/raster_state.h"
@@ -36,6 +37,22 @@ struct ImageSettings {
   glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
 };
 
+// The camera as the scene file states it, kept beside the matrices so that a
+// caller that changes the image size (tessera render --size) can rebuild
+// them with scenes::cameraMatrices (scene_file.h) at the new aspect ratio.
+enum class ProjectionType { Perspective, Orthographic };
+
+struct CameraSettings {
+  ProjectionType type = ProjectionType::Perspective;
+  glm::vec3 eye{0.0f, 0.0f, 0.0f};
+  glm::vec3 target{0.0f, 0.0f, -1.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovyDegrees = 60.0f;  // perspective only; aspect = image width / height
+  float zNear = 0.1f;         // distances along -z_eye, as in glFrustum/glOrtho
+  float zFar = 100.0f;
+  float left = -1.0f, right = 1.0f, bottom = -1.0f, top = 1.0f;  // orthographic only
+};
+
 struct SceneObject {
   std::string name;              // for messages and stats: the mesh path or the shape name
   shading::Mesh mesh;            // in the model frame
@@ -46,7 +63,8 @@ struct SceneObject {
 struct Scene {
   std::filesystem::path file;   // empty for the built-in default scene
   ImageSettings image;
-  shading::Camera camera;
+  shading::Camera camera;        // = cameraMatrices(cameraSettings, image.width, image.height)
+  CameraSettings cameraSettings;
   raster::RasterState raster;
   shading::LightingEnvironment lighting;
   std::vector<SceneObject> objects;

@@ -1,0 +1,30 @@
+// mesh_loader.h — reads a triangle mesh file (OBJ, PLY, glTF 2.0 and the
+// other formats assimp reads) into one shading::Mesh in the file's root frame.
+// File path -> positions, optional normals, triangle indices; every problem
+// is an InputError naming the scene file, the field and the mesh path.
+// Does not: read materials, textures, UVs, animations or cameras of the file.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "shading/lit_draw.h"
+
+namespace tessera::scenes {
+
+// All meshes of the file are merged into one, walking the node tree depth
+// first from the root (a node's own meshes in their listed order, then its
+// children in order), each mesh's vertices transformed by its node's
+// accumulated transform (normals by the inverse transpose); a mesh under a
+// mirroring transform has its triangles' winding reversed so that they stay
+// counter-clockwise from outside. Faces keep the file's order within each
+// mesh, so primitive IDs follow the file. Point and line primitives are
+// skipped. Normals are kept when every merged mesh has them and all are
+// finite and non-zero; otherwise the result has none (shading computes smooth
+// normals). Errors (InputError{sceneFile, field, ...}): file missing or
+// unreadable, not a format assimp reads, an import failure, no triangles,
+// an out-of-range index, a non-finite position, more than 2^32 - 1 vertices.
+shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                       const std::string& field);
+
+}  // namespace tessera::scenes

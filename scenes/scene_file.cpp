@@ -1,0 +1,580 @@
+// scene_file.cpp — JSON scene file -> Scene; see scene_file.h and FORMAT.md.
+//
+// Every value is read through a Field: the JSON value plus its path, so
+// each check can name what it rejects. Keys are checked against each
+// object's allowed set first, so a typo is reported as an unknown key rather
+// than silently becoming a default.
+#include "scenes/scene_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "scenes/mesh_loader.h"
+#include "scenes/shapes.h"
+
+namespace tessera::scenes {
+namespace {
+
+using nlohmann::json;
+
+const char* typeName(const json& j) {
+  if (j.is_number_integer()) return "an integer";
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_boolean()) return "a boolean";
+  if (j.is_array()) return "an array";
+  if (j.is_object()) return "an object";
+  return "null";
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// A JSON value and where it is.
+class Field {
+ public:
+  Field(const std::string& file, const json& value, std::string path)
+      : file_(&file), value_(&value), path_(std::move(path)) {}
+
+  const json& value() const { return *value_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& message) const { throw InputError(*file_, path_, message); }
+
+  std::string childPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  // The member `key`, or nothing when absent.
+  std::optional<Field> find(const std::string& key) const {
+    auto it = value_->find(key);
+    if (it == value_->end()) return std::nullopt;
+    return Field(*file_, *it, childPath(key));
+  }
+  Field require(const std::string& key) const {
+    auto f = find(key);
+    if (!f) throw InputError(*file_, childPath(key), "missing required key");
+    return *f;
+  }
+  Field at(std::size_t i) const {
+    return Field(*file_, (*value_)[i], path_ + "[" + std::to_string(i) + "]");
+  }
+
+  // An object whose keys are all in `allowed`.
+  void expectObject(std::initializer_list<const char*> allowed) const {
+    if (!value_->is_object()) fail(std::string("expected an object, got ") + typeName(*value_));
+    for (auto it = value_->begin(); it != value_->end(); ++it) {
+      bool known = false;
+      for (const char* k : allowed) known = known || it.key() == k;
+      if (!known) {
+        std::string list;
+        for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+        throw InputError(*file_, childPath(it.key()), "unknown key '" + it.key() + "' (allowed here: " + list + ")");
+      }
+    }
+  }
+  void expectArray() const {
+    if (!value_->is_array()) fail(std::string("expected an array, got ") + typeName(*value_));
+  }
+
+  double number() const {
+    if (!value_->is_number()) fail(std::string("expected a number, got ") + typeName(*value_));
+    const double v = value_->get<double>();
+    // JSON has no NaN or Infinity literals; an overflowing literal (1e999) is how one gets here.
+    if (!std::isfinite(v)) fail("number is not finite");
+    return v;
+  }
+  float numberFloat() const {
+    const double v = number();
+    if (!std::isfinite(float(v))) fail("number " + formatNumber(v) + " overflows a float");
+    return float(v);
+  }
+  float numberAtLeast(double lo) const {
+    const float v = numberFloat();
+    if (!(v >= lo)) fail("must be >= " + formatNumber(lo) + ", got " + formatNumber(v));
+    return v;
+  }
+  float numberAbove(double lo) const {
+    const float v = numberFloat();
+    if (!(v > lo)) fail("must be > " + formatNumber(lo) + ", got " + formatNumber(v));
+    return v;
+  }
+  int integer(int lo, int hi) const {
+    if (!value_->is_number_integer()) fail(std::string("expected an integer, got ") + typeName(*value_));
+    // Through double: every int is exact, and a huge unsigned value still compares as out of range.
+    const double v = value_->get<double>();
+    if (v < lo || v > hi) {
+      fail("must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + value_->dump());
+    }
+    return int(v);
+  }
+  bool boolean() const {
+    if (!value_->is_boolean()) fail(std::string("expected true or false, got ") + typeName(*value_));
+    return value_->get<bool>();
+  }
+  std::string string() const {
+    if (!value_->is_string()) fail(std::string("expected a string, got ") + typeName(*value_));
+    return value_->get<std::string>();
+  }
+  template <class E>
+  E choice(std::initializer_list<std::pair<const char*, E>> options) const {
+    std::string list;
+    for (const auto& [name, e] : options) list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+    if (!value_->is_string()) fail("expected one of " + list + ", got " + typeName(*value_));
+    const std::string s = value_->get<std::string>();
+    for (const auto& [name, e] : options) {
+      if (s == name) return e;
+    }
+    fail("unknown value \"" + s + "\" (expected one of " + list + ")");
+  }
+  // An array of exactly n finite numbers.
+  std::vector<float> numbers(std::size_t n) const { return numbers(n, n); }
+  std::vector<float> numbers(std::size_t minCount, std::size_t maxCount) const {
+    expectArray();
+    const std::size_t size = value_->size();
+    if (size < minCount || size > maxCount) {
+      fail("expected " + std::to_string(minCount) + (minCount == maxCount ? "" : " or " + std::to_string(maxCount)) +
+           " numbers, got " + std::to_string(size));
+    }
+    std::vector<float> out;
+    for (std::size_t i = 0; i < size; ++i) out.push_back(at(i).numberFloat());
+    return out;
+  }
+  glm::vec3 vec3() const {
+    const auto v = numbers(3);
+    return {v[0], v[1], v[2]};
+  }
+  glm::vec3 nonZeroVec3() const {
+    const glm::vec3 v = vec3();
+    if (v == glm::vec3(0.0f)) fail("must not be the zero vector (it gives a direction)");
+    return v;
+  }
+  // [r, g, b] (alpha 1) or [r, g, b, a]; components >= 0 (no upper bound:
+  // light intensities above 1 are meaningful), alpha in [0, 1].
+  glm::vec4 colour() const {
+    const auto v = numbers(3, 4);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (v[i] < 0.0f) at(i).fail("colour component must be >= 0");
+    }
+    if (v.size() == 4 && v[3] > 1.0f) at(3).fail("alpha must be in [0, 1]");
+    return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
+  }
+
+ private:
+  const std::string* file_;
+  const json* value_;
+  std::string path_;
+};
+
+// Duplicate keys: nlohmann keeps the last silently, which would hide a
+// copy-paste slip, so the parser callback tracks the path and rejects them.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: frames_.push_back({false, 0, {}, {}}); break;
+      case json::parse_event_t::array_start: frames_.push_back({true, 0, {}, {}}); break;
+      case json::parse_event_t::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          throw InputError(file_, path(), "duplicate key '" + top.key + "'");
+        }
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        advance();
+        break;
+      case json::parse_event_t::value: advance(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool isArray;
+    std::size_t index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void advance() {
+    if (!frames_.empty() && frames_.back().isArray) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.isArray) {
+        p += "[" + std::to_string(f.index) + "]";
+      } else {
+        p += (p.empty() ? "" : ".") + f.key;
+      }
+    }
+    return p;
+  }
+  const std::string& file_;
+  std::vector<Frame> frames_;
+};
+
+json parseJson(const std::filesystem::path& file, const std::string& fileName) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fileName, "", std::string("cannot open scene file: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(fileName, "", "cannot read scene file");
+  try {
+    return json::parse(text.str(), DuplicateKeyCheck(fileName));
+  } catch (const json::parse_error& e) {
+    // what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."; drop the tag.
+    std::string message = e.what();
+    if (auto pos = message.find("] "); message.starts_with("[json.exception") && pos != std::string::npos) {
+      message.erase(0, pos + 2);
+    }
+    throw InputError(fileName, "", "invalid JSON: " + message);
+  }
+}
+
+shading::ShadingPath parseShadingPath(const Field& f) {
+  using shading::ShadingPath;
+  return f.choice<ShadingPath>({{"flat", ShadingPath::Flat},
+                                {"flat_constant", ShadingPath::FlatConstant},
+                                {"gouraud", ShadingPath::Gouraud},
+                                {"phong", ShadingPath::Phong}});
+}
+
+shading::SpecularModel parseSpecularModel(const Field& f) {
+  using shading::SpecularModel;
+  return f.choice<SpecularModel>({{"phong", SpecularModel::Phong}, {"blinn", SpecularModel::Blinn}});
+}
+
+ImageSettings parseImage(const Field& f) {
+  f.expectObject({"width", "height", "background"});
+  ImageSettings image;
+  if (auto w = f.find("width")) image.width = w->integer(1, kMaxImageSize);
+  if (auto h = f.find("height")) image.height = h->integer(1, kMaxImageSize);
+  if (auto b = f.find("background")) image.background = b->colour();
+  return image;
+}
+
+CameraSettings parseCamera(const Field& f) {
+  if (!f.value().is_object()) f.fail(std::string("expected an object, got ") + typeName(f.value()));
+  CameraSettings cam;
+  cam.type = f.require("type").choice<ProjectionType>(
+      {{"perspective", ProjectionType::Perspective}, {"orthographic", ProjectionType::Orthographic}});
+  if (cam.type == ProjectionType::Perspective) {
+    f.expectObject({"type", "eye", "target", "up", "fovy", "near", "far"});
+  } else {
+    f.expectObject({"type", "eye", "target", "up", "left", "right", "bottom", "top", "near", "far"});
+    cam.zNear = -1.0f;  // glOrtho's usual unit cube, z_eye in [-1, 1]
+    cam.zFar = 1.0f;
+  }
+  if (auto e = f.find("eye")) cam.eye = e->vec3();
+  if (auto t = f.find("target")) cam.target = t->vec3();
+  if (auto u = f.find("up")) cam.up = u->nonZeroVec3();
+  const glm::vec3 forward = cam.target - cam.eye;
+  if (forward == glm::vec3(0.0f)) {
+    (f.find("target") ? *f.find("target") : f).fail("target equals eye: no viewing direction");
+  }
+  // |forward x up| / (|forward| |up|) is sin of their angle. Below 1e-6
+  // (float rounding of the unit vectors is ~6e-8) glm::lookAt's
+  // normalize(cross) would amplify rounding into an arbitrary basis.
+  const float sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(cam.up)));
+  if (!(sine > 1e-6f)) (f.find("up") ? *f.find("up") : f).fail("up is parallel to the viewing direction");
+
+  if (auto n = f.find("near")) cam.zNear = n->numberFloat();
+  if (auto fa = f.find("far")) cam.zFar = fa->numberFloat();
+  auto farField = [&] { return f.find("far") ? *f.find("far") : f; };
+  if (cam.type == ProjectionType::Perspective) {
+    if (auto fovy = f.find("fovy")) {
+      cam.fovyDegrees = fovy->numberFloat();
+      if (!(cam.fovyDegrees > 0.0f && cam.fovyDegrees < 180.0f)) fovy->fail("fovy must be in (0, 180) degrees");
+    }
+    if (!(cam.zNear > 0.0f)) (f.find("near") ? *f.find("near") : f).fail("near must be > 0 for a perspective camera");
+    if (!(cam.zFar > cam.zNear)) farField().fail("far must be > near");
+  } else {
+    if (auto l = f.find("left")) cam.left = l->numberFloat();
+    if (auto r = f.find("right")) cam.right = r->numberFloat();
+    if (auto b = f.find("bottom")) cam.bottom = b->numberFloat();
+    if (auto t = f.find("top")) cam.top = t->numberFloat();
+    if (cam.left == cam.right) (f.find("right") ? *f.find("right") : f).fail("left equals right");
+    if (cam.bottom == cam.top) (f.find("top") ? *f.find("top") : f).fail("bottom equals top");
+    if (cam.zNear == cam.zFar) farField().fail("near equals far");
+  }
+  return cam;
+}
+
+raster::DepthState parseDepth(const Field& f) {
+  f.expectObject({"test", "func", "write"});
+  using raster::DepthFunc;
+  raster::DepthState depth;
+  if (auto t = f.find("test")) depth.test = t->boolean();
+  if (auto fn = f.find("func")) {
+    depth.func = fn->choice<DepthFunc>({{"never", DepthFunc::Never},
+                                        {"less", DepthFunc::Less},
+                                        {"lequal", DepthFunc::LEqual},
+                                        {"equal", DepthFunc::Equal},
+                                        {"greater", DepthFunc::Greater},
+                                        {"gequal", DepthFunc::GEqual},
+                                        {"notequal", DepthFunc::NotEqual},
+                                        {"always", DepthFunc::Always}});
+  }
+  if (auto w = f.find("write")) depth.write = w->boolean();
+  return depth;
+}
+
+shading::Light parseLight(const Field& f) {
+  f.expectObject({"position", "ambient", "diffuse", "specular", "attenuation", "frame", "spot"});
+  shading::Light light;
+  if (auto p = f.find("position")) {
+    const auto v = p->numbers(4);
+    light.position = {v[0], v[1], v[2], v[3]};
+    // Only the lecture's two cases: a point (w = 1) or a direction (w = 0).
+    if (v[3] != 0.0f && v[3] != 1.0f) p->at(3).fail("w must be 1 (positional light) or 0 (distant light)");
+    if (v[3] == 0.0f && v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) {
+      p->fail("a distant light (w = 0) needs a non-zero direction");
+    }
+  }
+  if (auto a = f.find("ambient")) light.ambient = a->colour();
+  if (auto d = f.find("diffuse")) light.diffuse = d->colour();
+  if (auto s = f.find("specular")) light.specular = s->colour();
+  if (auto at = f.find("attenuation")) {
+    const auto v = at->numbers(3);
+    for (int i = 0; i < 3; ++i) {
+      if (v[i] < 0.0f) at->at(i).fail("attenuation coefficients must be >= 0");
+    }
+    if (v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) at->fail("attenuation must not be all zero (1 / 0)");
+    light.attenuation = {v[0], v[1], v[2]};
+  }
+  if (auto fr = f.find("frame")) {
+    light.frame = fr->choice<shading::LightFrame>({{"camera", shading::LightFrame::Camera},
+                                                   {"world", shading::LightFrame::World}});
+  }
+  if (auto s = f.find("spot")) {
+    s->expectObject({"direction", "cutoff", "exponent"});
+    if (light.position.w != 1.0f) s->fail("a spotlight needs a positional light (position w = 1)");
+    shading::Spot spot;
+    if (auto d = s->find("direction")) spot.direction = d->nonZeroVec3();
+    if (auto c = s->find("cutoff")) {
+      spot.cutoffDegrees = c->numberFloat();
+      // OpenGL's GL_SPOT_CUTOFF range: [0, 90], or exactly 180 for no cone.
+      if (!((spot.cutoffDegrees >= 0.0f && spot.cutoffDegrees <= 90.0f) || spot.cutoffDegrees == 180.0f)) {
+        c->fail("cutoff must be in [0, 90] degrees, or 180 (no cone)");
+      }
+    }
+    if (auto e = s->find("exponent")) spot.exponent = e->numberAtLeast(0.0);
+    light.spot = spot;
+  }
+  return light;
+}
+
+shading::Material parseMaterial(const Field& f) {
+  f.expectObject({"ambient", "diffuse", "specular", "emission", "shininess"});
+  shading::Material m;
+  if (auto a = f.find("ambient")) m.ambient = a->colour();
+  if (auto d = f.find("diffuse")) m.diffuse = d->colour();
+  if (auto s = f.find("specular")) m.specular = s->colour();
+  if (auto e = f.find("emission")) m.emission = e->colour();
+  if (auto s = f.find("shininess")) m.shininess = s->numberAtLeast(0.0);
+  return m;
+}
+
+glm::mat4 parseTransform(const Field& f) {
+  f.expectObject({"translate", "rotate", "scale"});
+  glm::vec3 translate(0.0f), scale(1.0f);
+  glm::mat4 rotation(1.0f);
+  if (auto t = f.find("translate")) translate = t->vec3();
+  if (auto r = f.find("rotate")) {
+    r->expectObject({"axis", "degrees"});
+    const glm::vec3 axis = r->require("axis").nonZeroVec3();
+    const float degrees = r->require("degrees").numberFloat();
+    rotation = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::normalize(axis));
+  }
+  if (auto s = f.find("scale")) {
+    if (s->value().is_number()) {
+      scale = glm::vec3(s->numberFloat());
+      if (scale.x == 0.0f) s->fail("scale must be non-zero (the normal matrix needs an inverse)");
+    } else if (s->value().is_array()) {
+      scale = s->vec3();
+      for (int i = 0; i < 3; ++i) {
+        if (scale[i] == 0.0f) s->at(std::size_t(i)).fail("scale must be non-zero (the normal matrix needs an inverse)");
+      }
+    } else {
+      s->fail(std::string("expected a number or [x, y, z], got ") + typeName(s->value()));
+    }
+  }
+  // T * R * S: scale in the model frame, then rotate, then translate.
+  return glm::translate(glm::mat4(1.0f), translate) * rotation * glm::scale(glm::mat4(1.0f), scale);
+}
+
+// A shape's parameter checks name the field; the vertex cap is checked by the shape itself.
+template <class MakeFn, class Params>
+shading::Mesh buildShape(const Field& f, MakeFn make, const Params& params) {
+  try {
+    return make(params);
+  } catch (const std::invalid_argument& e) {
+    f.fail(e.what());
+  }
+}
+
+shading::Mesh parseShape(const Field& mesh, std::string& shapeName) {
+  mesh.expectObject({"sphere", "cube", "plane", "torus"});
+  if (mesh.value().size() != 1) mesh.fail("expected exactly one shape key: sphere, cube, plane or torus");
+  const std::string key = mesh.value().begin().key();
+  const Field f = mesh.require(key);
+  shapeName = key;
+  const std::string maxSegments = std::to_string(kMaxShapeSegments);
+  if (key == "sphere") {
+    f.expectObject({"stacks", "slices", "radius"});
+    SphereParams p;
+    if (auto s = f.find("stacks")) p.stacks = s->integer(2, kMaxShapeSegments);
+    if (auto s = f.find("slices")) p.slices = s->integer(3, kMaxShapeSegments);
+    if (auto r = f.find("radius")) p.radius = r->numberAbove(0.0);
+    return buildShape(f, makeSphere, p);
+  }
+  if (key == "cube") {
+    f.expectObject({"size"});
+    CubeParams p;
+    if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
+    return buildShape(f, makeCube, p);
+  }
+  if (key == "plane") {
+    f.expectObject({"size", "subdivisions"});
+    PlaneParams p;
+    if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
+    if (auto s = f.find("subdivisions")) p.subdivisions = s->integer(1, kMaxShapeSegments);
+    return buildShape(f, makePlane, p);
+  }
+  f.expectObject({"major_radius", "minor_radius", "major_segments", "minor_segments"});
+  TorusParams p;
+  if (auto r = f.find("major_radius")) p.majorRadius = r->numberAbove(0.0);
+  if (auto r = f.find("minor_radius")) p.minorRadius = r->numberAbove(0.0);
+  if (!(p.minorRadius < p.majorRadius)) {
+    (f.find("minor_radius") ? *f.find("minor_radius") : f).fail("minor_radius must be smaller than major_radius");
+  }
+  if (auto s = f.find("major_segments")) p.majorSegments = s->integer(3, kMaxShapeSegments);
+  if (auto s = f.find("minor_segments")) p.minorSegments = s->integer(3, kMaxShapeSegments);
+  return buildShape(f, makeTorus, p);
+}
+
+}  // namespace
+
+shading::Camera cameraMatrices(const CameraSettings& s, int width, int height) {
+  shading::Camera camera;
+  camera.eyeFromWorld = glm::lookAt(s.eye, s.target, s.up);
+  if (s.type == ProjectionType::Perspective) {
+    camera.clipFromEye =
+        glm::perspective(glm::radians(s.fovyDegrees), float(width) / float(height), s.zNear, s.zFar);
+  } else {
+    camera.clipFromEye = glm::ortho(s.left, s.right, s.bottom, s.top, s.zNear, s.zFar);
+  }
+  return camera;
+}
+
+Scene loadSceneFile(const std::filesystem::path& file) {
+  const std::string fileName = file.string();
+  const json root = parseJson(file, fileName);
+  const Field top(fileName, root, "");
+  top.expectObject({"description", "image", "camera", "cull", "depth", "shading", "specular_model",
+                    "shininess_model", "global_ambient", "lights", "materials", "objects"});
+
+  Scene scene;
+  scene.file = file;
+  if (auto d = top.find("description")) d->string();  // documentation only; must be a string
+  if (auto i = top.find("image")) scene.image = parseImage(*i);
+  scene.cameraSettings = parseCamera(top.require("camera"));
+  scene.camera = cameraMatrices(scene.cameraSettings, scene.image.width, scene.image.height);
+  if (auto c = top.find("cull")) {
+    using raster::CullMode;
+    scene.raster.cull = c->choice<CullMode>({{"back", CullMode::Back}, {"front", CullMode::Front}, {"none", CullMode::None}});
+  }
+  if (auto d = top.find("depth")) scene.raster.depth = parseDepth(*d);
+
+  shading::ShadingPath scenePath = shading::ShadingPath::Phong;
+  if (auto s = top.find("shading")) scenePath = parseShadingPath(*s);
+  if (auto s = top.find("specular_model")) scene.lighting.specularModel = parseSpecularModel(*s);
+  shading::SpecularModel shininessModel = scene.lighting.specularModel;
+  if (auto s = top.find("shininess_model")) shininessModel = parseSpecularModel(*s);
+  if (auto g = top.find("global_ambient")) scene.lighting.globalAmbient = g->colour();
+
+  if (auto lights = top.find("lights")) {
+    lights->expectArray();
+    if (lights->value().size() > std::size_t(kMaxLights)) {
+      lights->fail("at most " + std::to_string(kMaxLights) + " lights, got " + std::to_string(lights->value().size()));
+    }
+    for (std::size_t i = 0; i < lights->value().size(); ++i) scene.lighting.lights.push_back(parseLight(lights->at(i)));
+  }
+
+  std::map<std::string, shading::Material> materials;
+  if (auto m = top.find("materials")) {
+    if (!m->value().is_object()) m->fail(std::string("expected an object of named materials, got ") + typeName(m->value()));
+    for (auto it = m->value().begin(); it != m->value().end(); ++it) {
+      const Field entry = m->require(it.key());
+      if (it.key().empty()) entry.fail("a material name must not be empty");
+      shading::Material material = parseMaterial(entry);
+      if (shininessModel != scene.lighting.specularModel) {
+        material.shininess = shading::convertShininess(material.shininess, shininessModel, scene.lighting.specularModel);
+      }
+      materials.emplace(it.key(), material);
+    }
+  }
+  auto lookUpMaterial = [&](const Field& f) {
+    const std::string name = f.string();
+    auto it = materials.find(name);
+    if (it == materials.end()) {
+      std::string known;
+      for (const auto& [n, m] : materials) known += (known.empty() ? "" : ", ") + n;
+      f.fail("unknown material \"" + name + "\" (defined: " + (known.empty() ? "none" : known) + ")");
+    }
+    return it->second;
+  };
+
+  if (auto objects = top.find("objects")) {
+    objects->expectArray();
+    for (std::size_t i = 0; i < objects->value().size(); ++i) {
+      const Field f = objects->at(i);
+      f.expectObject({"name", "mesh", "transform", "material", "back_material", "shading"});
+      SceneObject object;
+      const Field mesh = f.require("mesh");
+      if (mesh.value().is_string()) {
+        const std::string path = mesh.string();
+        if (path.empty()) mesh.fail("mesh path is empty");
+        const std::filesystem::path meshPath = std::filesystem::path(path).is_absolute() ? std::filesystem::path(path)
+                                                                                         : file.parent_path() / path;
+        object.mesh = loadMesh(meshPath, fileName, mesh.path());
+        object.name = path;
+      } else if (mesh.value().is_object()) {
+        object.mesh = parseShape(mesh, object.name);
+      } else {
+        mesh.fail(std::string("expected a mesh file path or a shape object, got ") + typeName(mesh.value()));
+      }
+      if (auto n = f.find("name")) object.name = n->string();
+      if (auto t = f.find("transform")) object.worldFromModel = parseTransform(*t);
+      if (auto m = f.find("material")) object.surface.front = lookUpMaterial(*m);
+      if (auto b = f.find("back_material")) object.surface.back = lookUpMaterial(*b);
+      object.surface.path = scenePath;
+      if (auto s = f.find("shading")) object.surface.path = parseShadingPath(*s);
+      scene.objects.push_back(std::move(object));
+    }
+  }
+  return scene;
+}
+
+}  // namespace tessera::scenes
