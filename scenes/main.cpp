@@ -1,0 +1,317 @@
+// main.cpp — the `tessera` command: parses the command line, loads a scene
+// (or the built-in default), renders it one or more times and writes the
+// image, the primitive-ID buffer and the statistics.
+// Exit status: 0 success; 1 an input or output error (scene file, mesh,
+// image file); 2 a usage error (bad option or value). Every error prints one
+// line "tessera: <message>" on stderr.
+// Does not: parse scene files or shade anything itself.
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "raster/framebuffer.h"
+#include "raster/parallel.h"
+#include "raster/pipeline.h"
+#include "scenes/default_scene.h"
+#include "scenes/image_io.h"
+#include "scenes/render.h"
+#include "scenes/scene.h"
+#include "scenes/scene_file.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace tessera;
+
+constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s each is not a benchmark
+
+constexpr std::string_view kUsage =
+    "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "       tessera --help | --version\n";
+
+constexpr std::string_view kRenderHelp =
+    "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "\n"
+    "Renders SCENE.json (without one: the built-in default scene, a lit sphere)\n"
+    "and writes the image to OUT.\n"
+    "\n"
+    "  -o, --output OUT       image file, format by extension:\n"
+    "                           .png          8-bit RGBA, linear (round(clamp(c,0,1)*255))\n"
+    "                                         unless --srgb\n"
+    "                           .exr          32-bit float RGBA, linear\n"
+    "                           .tif, .tiff   32-bit float RGBA, linear\n"
+    "  --threads N            worker threads, 1..1024 (default: all hardware threads)\n"
+    "  --tile-size T          tile edge in pixels, a multiple of 8 in 8..1024 (default 64)\n"
+    "  --size WxH             image size in pixels, 1..16384 each; overrides the scene's\n"
+    "                         (the vertical field of view is kept)\n"
+    "  --repeat K             render K frames, 1..100000 (default 1), and report the\n"
+    "                         median and minimum frame time\n"
+    "  --stats PATH|-         write statistics as JSON to PATH, or to stdout with '-'\n"
+    "  --primitive-ids FILE   write each pixel's input triangle index (uint32, counted\n"
+    "                         across the scene's objects in order; 4294967295 = none)\n"
+    "                         as .tif/.tiff or .exr\n"
+    "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
+    "                         function; alpha stays linear\n"
+    "  -h, --help             show this help\n"
+    "\n"
+    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
+
+constexpr std::string_view kTopHelp =
+    "tessera — a tiled, deterministic CPU triangle rasterizer\n"
+    "\n"
+    "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "       tessera render --help     options of the render command\n"
+    "       tessera --help            this help\n"
+    "       tessera --version         print the version\n";
+
+// A bad command line: exit status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct RenderArgs {
+  std::optional<fs::path> scene;
+  std::optional<fs::path> output;
+  int threads = 0;  // 0: all hardware threads
+  int tileSize = raster::kDefaultTileSize;
+  std::optional<std::pair<int, int>> size;
+  int repeat = 1;
+  std::optional<std::string> stats;  // "-" = stdout
+  std::optional<fs::path> primitiveIds;
+  bool srgb = false;
+  bool help = false;
+};
+
+// The whole of `text` as a decimal integer in [lo, hi], or a UsageError
+// naming the option.
+int parseInt(std::string_view option, std::string_view text, int lo, int hi) {
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not an integer");
+  }
+  if (value < lo || value > hi) {
+    throw UsageError(std::string(option) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
+                     ".." + std::to_string(hi));
+  }
+  return int(value);
+}
+
+std::pair<int, int> parseSize(std::string_view text) {
+  const std::size_t x = text.find('x');
+  if (x == std::string_view::npos) {
+    throw UsageError("--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (for example 1920x1080)");
+  }
+  return {parseInt("--size width", text.substr(0, x), 1, raster::kMaxFramebufferDimension),
+          parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
+}
+
+RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
+  RenderArgs r;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string_view arg = args[i];
+    // "--name=value" and "--name value" are both accepted.
+    std::optional<std::string_view> inlineValue;
+    if (arg.starts_with("--")) {
+      if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
+        inlineValue = arg.substr(eq + 1);
+        arg = arg.substr(0, eq);
+      }
+    }
+    auto value = [&]() -> std::string_view {
+      if (inlineValue) return *inlineValue;
+      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a value");
+      return args[++i];
+    };
+    auto flag = [&] {
+      if (inlineValue) throw UsageError(std::string(arg) + " takes no value");
+    };
+    if (arg == "-h" || arg == "--help") {
+      flag();
+      r.help = true;
+    } else if (arg == "-o" || arg == "--output") {
+      r.output = fs::path(value());
+    } else if (arg == "--threads") {
+      r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+    } else if (arg == "--tile-size") {
+      r.tileSize = parseInt(arg, value(), 8, 1024);
+      if (r.tileSize % raster::kLanes != 0) {
+        throw UsageError("--tile-size: " + std::to_string(r.tileSize) + " is not a multiple of " +
+                         std::to_string(raster::kLanes));
+      }
+    } else if (arg == "--size") {
+      r.size = parseSize(value());
+    } else if (arg == "--repeat") {
+      r.repeat = parseInt(arg, value(), 1, kMaxRepeat);
+    } else if (arg == "--stats") {
+      r.stats = std::string(value());
+    } else if (arg == "--primitive-ids") {
+      r.primitiveIds = fs::path(value());
+    } else if (arg == "--srgb") {
+      flag();
+      r.srgb = true;
+    } else if (arg.starts_with("-") && arg != "-") {
+      throw UsageError("unknown option '" + std::string(arg) + "' (see tessera render --help)");
+    } else if (!r.scene) {
+      r.scene = fs::path(arg);
+    } else {
+      throw UsageError("unexpected argument '" + std::string(arg) + "': only one scene file is rendered");
+    }
+    if (r.output && r.output->empty()) throw UsageError("-o: empty file name");
+    if (r.stats && r.stats->empty()) throw UsageError("--stats: empty file name");
+    if (r.primitiveIds && r.primitiveIds->empty()) throw UsageError("--primitive-ids: empty file name");
+  }
+  if (r.help) return r;
+  if (!r.output) throw UsageError("missing -o OUT (the image file to write)");
+  // Check the extensions now, before a long render is wasted on them.
+  try {
+    const scenes::ImageFormat format = scenes::imageFormatFor(*r.output);
+    if (r.srgb && !scenes::isEightBit(format)) {
+      throw UsageError("--srgb applies to .png output only (" + r.output->string() +
+                       " is 32-bit float, always linear)");
+    }
+    if (r.primitiveIds) {
+      const scenes::ImageFormat idFormat = scenes::imageFormatFor(*r.primitiveIds);
+      if (idFormat == scenes::ImageFormat::Png) {
+        throw UsageError("--primitive-ids: " + r.primitiveIds->string() +
+                         ": use .tif, .tiff or .exr (PNG cannot hold 32-bit IDs)");
+      }
+      if (fs::absolute(*r.primitiveIds).lexically_normal() == fs::absolute(*r.output).lexically_normal()) {
+        throw UsageError("--primitive-ids and -o name the same file " + r.output->string());
+      }
+    }
+  } catch (const scenes::ImageError& e) {
+    throw UsageError(e.what());
+  }
+  return r;
+}
+
+// Writes `text` to `path` through a temporary file and a rename (as images
+// are), so a failed write leaves no truncated statistics file.
+void writeTextFile(const fs::path& path, const std::string& text) {
+  const fs::path tmp =
+      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw scenes::ImageError(path, "cannot write statistics file");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw scenes::ImageError(path, "cannot write statistics file: " + ec.message());
+  }
+}
+
+int runRender(const RenderArgs& args) {
+  scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
+  if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+
+  raster::Renderer renderer(raster::RenderOptions{args.threads, args.tileSize});
+  raster::Framebuffer fb(scene.image.width, scene.image.height);
+  std::vector<scenes::RenderResult> frames;
+  frames.reserve(std::size_t(args.repeat));
+  for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, fb));
+
+  const auto outputStart = std::chrono::steady_clock::now();
+  scenes::writeImage(fb, *args.output, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
+  if (args.primitiveIds) scenes::writePrimitiveIds(fb, *args.primitiveIds);
+  const double msOutput =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
+
+  scenes::StatsReport report;
+  report.sceneFile = scene.file;
+  report.objects = scene.objects.size();
+  report.width = fb.width();
+  report.height = fb.height();
+  report.threads = renderer.threads();
+  report.tileSize = renderer.tileSize();
+  report.frames = scenes::summarizeFrames(frames);
+  report.msOutput = msOutput;
+  report.output = *args.output;
+  report.primitiveIds = args.primitiveIds.value_or(fs::path());
+  report.srgb = args.srgb;
+  if (args.stats) {
+    const std::string json = scenes::statsJson(report) + "\n";
+    if (*args.stats == "-") {
+      std::fwrite(json.data(), 1, json.size(), stdout);
+      std::fflush(stdout);
+    } else {
+      writeTextFile(*args.stats, json);
+    }
+  }
+
+  const raster::FrameStats& s = report.frames.stats;
+  std::fprintf(stderr, "tessera: %s: %dx%d, %llu triangles (%llu rasterized), %d thread(s), %.2f ms/frame",
+               args.output->string().c_str(), fb.width(), fb.height(), (unsigned long long)s.trianglesIn,
+               (unsigned long long)s.trianglesRasterized, renderer.threads(), report.frames.msMedian);
+  if (args.repeat > 1) {
+    std::fprintf(stderr, " (median of %d, min %.2f ms)", args.repeat, report.frames.msMin);
+  }
+  std::fprintf(stderr, "\n");
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string_view> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fprintf(stderr, "tessera: no command\n%.*s", int(kUsage.size()), kUsage.data());
+    return 2;
+  }
+  const std::string_view command = args.front();
+  if (command == "-h" || command == "--help" || command == "help") {
+    std::fwrite(kTopHelp.data(), 1, kTopHelp.size(), stdout);
+    return 0;
+  }
+  if (command == "--version" || command == "version") {
+    std::printf("tessera %s\n", TESSERA_VERSION);
+    return 0;
+  }
+  if (command != "render") {
+    std::fprintf(stderr, "tessera: unknown command '%.*s'\n%.*s", int(command.size()), command.data(),
+                 int(kUsage.size()), kUsage.data());
+    return 2;
+  }
+  const RenderArgs renderArgs = parseRenderArgs({args.begin() + 1, args.end()});
+  if (renderArgs.help) {
+    std::fwrite(kRenderHelp.data(), 1, kRenderHelp.size(), stdout);
+    return 0;
+  }
+  return runRender(renderArgs);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tessera: %s\n", e.what());
+    return 2;
+  } catch (const tessera::scenes::InputError& e) {
+    std::fprintf(stderr, "tessera: %s\n", e.what());  // "file: field: message"
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tessera: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "tessera: unknown error\n");
+    return 1;
+  }
+}

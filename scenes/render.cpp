@@ -1,0 +1,129 @@
+#include "scenes/render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "shading/lit_draw.h"
+
+namespace tessera::scenes {
+namespace {
+
+std::string sceneName(const Scene& scene) {
+  return scene.file.empty() ? std::string("<default scene>") : scene.file.string();
+}
+
+}  // namespace
+
+std::uint64_t triangleCount(const Scene& scene) {
+  std::uint64_t n = 0;
+  for (const SceneObject& object : scene.objects) n += object.mesh.indices.size() / 3;
+  return n;
+}
+
+RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb) {
+  // kNoPrimitive is reserved for "no triangle", so the largest usable ID is
+  // one below it.
+  if (triangleCount(scene) >= std::uint64_t(raster::kNoPrimitive)) {
+    throw InputError(sceneName(scene), "objects",
+                     std::to_string(triangleCount(scene)) + " triangles do not fit 32-bit primitive IDs");
+  }
+  renderer.resetStats();
+  const auto start = std::chrono::steady_clock::now();
+  fb.clear(scene.image.background);
+  std::uint32_t firstPrimitiveId = 0;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& object = scene.objects[i];
+    try {
+      shading::drawLitMesh(renderer, fb, scene.raster, object.mesh, object.worldFromModel, scene.camera,
+                           scene.lighting, object.surface, firstPrimitiveId);
+    } catch (const std::invalid_argument& e) {
+      // The library reports the mesh; the user needs to know which object.
+      throw InputError(sceneName(scene), "objects[" + std::to_string(i) + "]",
+                       "cannot draw '" + object.name + "': " + e.what());
+    }
+    firstPrimitiveId += std::uint32_t(object.mesh.indices.size() / 3);
+  }
+  RenderResult result;
+  result.msFrame = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.stats = renderer.stats();
+  return result;
+}
+
+void setImageSize(Scene& scene, int width, int height) {
+  if (width < 1 || height < 1) {
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " must be at least 1x1");
+  }
+  // A perspective matrix has x_clip = (f / aspect) x_eye and an orthographic
+  // one x_clip = 2 / (right - left) x_eye + c; neither mixes x into the other
+  // rows. Scaling row 0 by oldAspect / newAspect therefore equals rebuilding
+  // the projection for the new aspect with the vertical extent kept (for the
+  // orthographic case about the view's centre, where x_clip = 0).
+  const double oldAspect = double(scene.image.width) / double(scene.image.height);
+  const double newAspect = double(width) / double(height);
+  const float sx = float(oldAspect / newAspect);
+  for (int column = 0; column < 4; ++column) scene.camera.clipFromEye[column][0] *= sx;
+  scene.image.width = width;
+  scene.image.height = height;
+}
+
+double median(std::span<const double> values) {
+  if (values.empty()) throw std::invalid_argument("median of no values");
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  return n % 2 == 1 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
+
+FrameSummary summarizeFrames(std::span<const RenderResult> frames) {
+  if (frames.empty()) throw std::invalid_argument("no frames to summarize");
+  FrameSummary summary;
+  summary.frames = int(frames.size());
+  // Counters are the same every frame (same scene, deterministic pipeline);
+  // report the last frame's.
+  summary.stats = frames.back().stats;
+  std::vector<double> total, vertex, setup, raster;
+  for (const RenderResult& f : frames) {
+    total.push_back(f.msFrame);
+    vertex.push_back(f.stats.msVertex);
+    setup.push_back(f.stats.msSetup);
+    raster.push_back(f.stats.msRaster);
+  }
+  summary.msMedian = median(total);
+  summary.msMin = *std::min_element(total.begin(), total.end());
+  summary.stats.msVertex = median(vertex);
+  summary.stats.msSetup = median(setup);
+  summary.stats.msRaster = median(raster);
+  return summary;
+}
+
+std::string statsJson(const StatsReport& report) {
+  using json = nlohmann::ordered_json;  // keys in the order written, for people reading it
+  const raster::FrameStats& s = report.frames.stats;
+  json j;
+  j["version"] = TESSERA_VERSION;
+  j["scene"] = report.sceneFile.empty() ? json(nullptr) : json(report.sceneFile.string());
+  j["objects"] = report.objects;
+  j["width"] = report.width;
+  j["height"] = report.height;
+  j["threads"] = report.threads;
+  j["tile_size"] = report.tileSize;
+  j["frames"] = report.frames.frames;
+  j["triangles_in"] = s.trianglesIn;
+  j["triangles_rasterized"] = s.trianglesRasterized;
+  j["fragments_shaded"] = s.fragmentsShaded;
+  j["ms_median"] = report.frames.msMedian;
+  j["ms_min"] = report.frames.msMin;
+  j["ms_per_stage"] = {
+      {"vertex", s.msVertex}, {"setup", s.msSetup}, {"raster", s.msRaster}, {"output", report.msOutput}};
+  j["output"] = report.output.string();
+  j["primitive_ids"] = report.primitiveIds.empty() ? json(nullptr) : json(report.primitiveIds.string());
+  j["encoding"] = report.srgb ? "srgb" : "linear";
+  return j.dump(2);
+}
+
+}  // namespace tessera::scenes

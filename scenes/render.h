@@ -1,0 +1,79 @@
+// render.h — draws a parsed scene into a framebuffer, one frame at a time,
+// and summarizes repeated frames for `tessera render --repeat/--stats`.
+// Scene -> cleared framebuffer, every object drawn in order with primitive
+// IDs counted across objects; frames -> median/min times and a JSON report.
+// Does not: parse scene files (scene_file.h) or write images (image_io.h).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "raster/framebuffer.h"
+#include "raster/pipeline.h"
+#include "scenes/scene.h"
+
+namespace tessera::scenes {
+
+struct RenderResult {
+  raster::FrameStats stats;  // this frame only (the renderer's stats are reset first)
+  double msFrame = 0;        // wall time of the whole frame: clear plus every draw
+};
+
+// Clears `fb` to the scene's background (depth 1, no primitive), then draws
+// each object with shading::drawLitMesh in scene order; object i's triangles
+// get primitive IDs starting at the number of triangles of objects 0..i-1.
+// `fb` may have any size (the camera maps to the whole framebuffer).
+// Throws InputError (file, "objects[i]") when an object cannot be drawn, or
+// when the scene has too many triangles for 32-bit primitive IDs.
+RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb);
+
+// Total triangles over all objects.
+std::uint64_t triangleCount(const Scene& scene);
+
+// Sets the image size (`--size`) and adapts the projection to the new
+// aspect ratio: the vertical extent (fovy, or bottom..top) and the view's
+// centre are kept, the horizontal extent follows width/height. Exact for
+// perspective and orthographic projections alike, as both scale x_clip by
+// 1/aspect only. Throws std::invalid_argument unless both are >= 1.
+void setImageSize(Scene& scene, int width, int height);
+
+// Per-frame numbers of a run of repeated frames.
+struct FrameSummary {
+  raster::FrameStats stats;  // counters of one frame (every frame draws the same);
+                             // stage times: the median over frames of each stage
+  double msMedian = 0;       // median of RenderResult::msFrame
+  double msMin = 0;          // minimum of RenderResult::msFrame
+  int frames = 0;
+};
+
+// Throws std::invalid_argument for an empty span.
+FrameSummary summarizeFrames(std::span<const RenderResult> frames);
+
+// Median of `values` (mean of the two middle values for an even count).
+// Throws std::invalid_argument for an empty span.
+double median(std::span<const double> values);
+
+// Everything `--stats` reports.
+struct StatsReport {
+  std::filesystem::path sceneFile;  // empty: the built-in default scene
+  std::size_t objects = 0;
+  int width = 0, height = 0;
+  int threads = 0, tileSize = 0;
+  FrameSummary frames;
+  double msOutput = 0;  // writing the image (and primitive-ID) files, once, after the last frame
+  std::filesystem::path output;
+  std::filesystem::path primitiveIds;  // empty: not written
+  bool srgb = false;
+};
+
+// The report as one JSON object (schema in the README, "tessera render"):
+// {"version", "scene" (string or null), "objects", "width", "height",
+//  "threads", "tile_size", "frames", "triangles_in", "triangles_rasterized",
+//  "fragments_shaded", "ms_median", "ms_min",
+//  "ms_per_stage": {"vertex", "setup", "raster", "output"},
+//  "output", "primitive_ids" (string or null), "encoding" ("linear"|"srgb")}
+std::string statsJson(const StatsReport& report);
+
+}  // namespace tessera::scenes
