@@ -43,8 +43,14 @@ std::uint8_t quantize8(float c, bool srgb) {
 // same extension (OpenImageIO picks its writer by extension).
 fs::path temporaryPathFor(const fs::path& file) {
   static std::atomic<unsigned> counter{0};
-  const std::string name = "." + file.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter.fetch_add(1)) + file.extension().string();
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string.
+  std::string name(".");
+  name += file.stem().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(counter.fetch_add(1));
+  name += file.extension().string();
   return file.parent_path() / name;
 }
 

@@ -1,0 +1,346 @@
+// The `tessera` command end to end: the built binary (TESSERA_CLI) is run in
+// a temporary directory and its exit status, messages, output files and
+// statistics are checked — primitive IDs against pixels computed by hand from
+// an orthographic scene whose units are pixels.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "scenes/image_io.h"
+
+namespace tessera::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() / ("tessera_cli_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+void writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliResult {
+  int exitCode;
+  std::string out, err;
+};
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs `tessera ARGS...` with `dir` as the working directory.
+CliResult runCli(const TempDir& dir, const std::vector<std::string>& args) {
+  std::string command = "cd " + shellQuote(dir.path().string()) + " && " + shellQuote(TESSERA_CLI);
+  for (const std::string& a : args) command += " " + shellQuote(a);
+  command += " >cli.stdout 2>cli.stderr";
+  const int status = std::system(command.c_str());
+  CliResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = readFile(dir / "cli.stdout");
+  r.err = readFile(dir / "cli.stderr");
+  fs::remove(dir / "cli.stdout");
+  fs::remove(dir / "cli.stderr");
+  return r;
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// --- The known scene -------------------------------------------------------
+// A 24x16 image, orthographic camera left=0 right=24 bottom=0 top=16, so one
+// scene unit is one pixel, y up. Two objects, each a quad [x0,x1]x[y0,y1]
+// made of triangles (x0,y0)(x1,y0)(x1,y1) and (x0,y0)(x1,y1)(x0,y1).
+// Corners are integers, so pixel centres (at .5) never lie on a quad's
+// border; and (x1-x0) - (y1-y0) is odd, so no centre lies on the diagonal
+// either ((j+.5)(x1-x0) = (i+.5)(y1-y0) would need equal parity), hence no
+// pixel depends on the fill rule's tie-breaking.
+struct Quad {
+  int x0, y0, x1, y1;
+};
+constexpr Quad kQuads[2] = {{2, 3, 7, 7}, {10, 5, 22, 14}};
+constexpr int kWidth = 24, kHeight = 16;
+
+std::string quadObj(const Quad& q) {
+  std::ostringstream s;
+  s << "v " << q.x0 << " " << q.y0 << " 0\n"
+    << "v " << q.x1 << " " << q.y0 << " 0\n"
+    << "v " << q.x1 << " " << q.y1 << " 0\n"
+    << "v " << q.x0 << " " << q.y1 << " 0\n"
+    << "f 1 2 3\nf 1 3 4\n";
+  return s.str();
+}
+
+// Writes quads.json (plus its two OBJ files) into `dir`.
+fs::path writeQuadScene(const TempDir& dir) {
+  writeFile(dir / "a.obj", quadObj(kQuads[0]));
+  writeFile(dir / "b.obj", quadObj(kQuads[1]));
+  writeFile(dir / "quads.json", R"({
+  "image": {"width": 24, "height": 16, "background": [0.25, 0.5, 1.0, 1.0]},
+  "camera": {"type": "orthographic", "left": 0, "right": 24, "bottom": 0, "top": 16, "near": -1, "far": 1},
+  "cull": "none",
+  "objects": [{"mesh": "a.obj"}, {"mesh": "b.obj"}]
+})");
+  return dir / "quads.json";
+}
+
+// The primitive ID at pixel (px, row) of a width x height image whose
+// columns span scene x in [xMin, xMax] and rows scene y in [0, 16], top row
+// first. Object k's triangles are 2k (below the diagonal) and 2k+1.
+std::uint32_t expectedId(int px, int row, int width, int height, double xMin, double xMax) {
+  const double x = xMin + (px + 0.5) * (xMax - xMin) / width;
+  const double y = (height - row - 0.5) * double(kHeight) / height;
+  for (int k = 0; k < 2; ++k) {
+    const Quad& q = kQuads[k];
+    if (x < q.x0 || x > q.x1 || y < q.y0 || y > q.y1) continue;
+    const bool belowDiagonal = (y - q.y0) * (q.x1 - q.x0) < (x - q.x0) * (q.y1 - q.y0);
+    return std::uint32_t(2 * k + (belowDiagonal ? 0 : 1));
+  }
+  return 0xFFFFFFFFu;
+}
+
+void expectIds(const fs::path& file, int width, int height, double xMin, double xMax) {
+  const PrimitiveIdImage ids = readPrimitiveIds(file);
+  ASSERT_EQ(ids.width, width);
+  ASSERT_EQ(ids.height, height);
+  int covered = 0;
+  for (int row = 0; row < height; ++row) {
+    for (int px = 0; px < width; ++px) {
+      const std::uint32_t want = expectedId(px, row, width, height, xMin, xMax);
+      covered += want != 0xFFFFFFFFu;
+      ASSERT_EQ(ids.at(px, row), want) << "pixel " << px << ", row " << row;
+    }
+  }
+  EXPECT_GT(covered, 0);
+}
+
+// --- Tests -------------------------------------------------------------------
+
+TEST(Cli, VersionPrintsVersion) {
+  TempDir dir("version");
+  const CliResult r = runCli(dir, {"--version"});
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("^tessera [0-9]+\\.[0-9]+\\.[0-9]+\n$"))) << r.out;
+}
+
+TEST(Cli, HelpDescribesCommands) {
+  TempDir dir("help");
+  const CliResult top = runCli(dir, {"--help"});
+  EXPECT_EQ(top.exitCode, 0);
+  EXPECT_TRUE(contains(top.out, "tessera render")) << top.out;
+  const CliResult render = runCli(dir, {"render", "--help"});
+  EXPECT_EQ(render.exitCode, 0);
+  for (const char* option : {"-o", "--threads", "--tile-size", "--size", "--repeat", "--stats", "--primitive-ids",
+                             "--srgb"}) {
+    EXPECT_TRUE(contains(render.out, option)) << option;
+  }
+}
+
+TEST(Cli, NoCommandOrUnknownCommandIsUsageError) {
+  TempDir dir("no_command");
+  EXPECT_EQ(runCli(dir, {}).exitCode, 2);
+  const CliResult r = runCli(dir, {"paint"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "paint")) << r.err;
+}
+
+TEST(Cli, MissingOutputIsUsageError) {
+  TempDir dir("missing_o");
+  const CliResult r = runCli(dir, {"render"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "tessera: ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "-o")) << r.err;
+}
+
+TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
+  TempDir dir("bad_values");
+  // Each run costs a process start (about 1 s here, the OpenImageIO
+  // dependency chain loads ~260 shared libraries), so one case per kind of
+  // check; the parser's other branches are the same code.
+  const std::vector<std::vector<std::string>> cases = {
+      {"--threads", "0"}, {"--threads", "2000"}, {"--size", "0x0"},       {"--size", "100000x1"},
+      {"--repeat", "0"},  {"--frobnicate"},      {"--srgb", "-o", "out.exr"},
+  };
+  for (const std::vector<std::string>& extra : cases) {
+    std::vector<std::string> args = {"render", "-o", "out.png"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = runCli(dir, args);
+    EXPECT_EQ(r.exitCode, 2) << extra[0] << " " << r.err;
+    EXPECT_TRUE(contains(r.err, "tessera: ")) << r.err;
+    EXPECT_TRUE(contains(r.err, extra[0].starts_with("--") ? extra[0] : std::string("--"))) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png")) << extra[0];
+    EXPECT_FALSE(fs::exists(dir / "out.exr")) << extra[0];
+  }
+  const CliResult jpg = runCli(dir, {"render", "-o", "out.jpg"});
+  EXPECT_EQ(jpg.exitCode, 2);
+  EXPECT_TRUE(contains(jpg.err, "out.jpg")) << jpg.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 0);
+}
+
+TEST(Cli, MalformedSceneNamesFileAndFieldAndWritesNothing) {
+  TempDir dir("malformed");
+  struct Case {
+    std::string name, text, field;
+  };
+  const std::vector<Case> cases = {
+      {"wrong_type.json", R"({"image": {"width": "wide", "height": 16}})", "image.width"},
+      {"missing_mesh.json",
+       R"({"camera": {"type": "orthographic", "left": 0, "right": 1, "bottom": 0, "top": 1},
+           "objects": [{"mesh": "no_such_mesh.obj"}]})",
+       "objects[0].mesh"},
+      {"syntax.json", R"({"image": {"width": 16,)", ""},
+  };
+  for (const Case& c : cases) {
+    writeFile(dir / c.name, c.text);
+    const CliResult r = runCli(dir, {"render", c.name, "-o", "out.png", "--primitive-ids", "ids.tif"});
+    EXPECT_EQ(r.exitCode, 1) << c.name << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "tessera: ")) << r.err;
+    EXPECT_TRUE(contains(r.err, c.name)) << r.err;
+    EXPECT_TRUE(contains(r.err, c.field)) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png")) << c.name;
+    EXPECT_FALSE(fs::exists(dir / "ids.tif")) << c.name;
+  }
+}
+
+TEST(Cli, MissingSceneFileIsInputError) {
+  TempDir dir("missing_scene");
+  const CliResult r = runCli(dir, {"render", "absent.json", "-o", "out.png"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_TRUE(contains(r.err, "absent.json")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
+TEST(Cli, UnwritableOutputIsErrorAndLeavesNothing) {
+  TempDir dir("unwritable");
+  writeQuadScene(dir);
+  const CliResult r = runCli(dir, {"render", "quads.json", "-o", "no_dir/out.png"});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_TRUE(contains(r.err, "no_dir/out.png")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "no_dir"));
+}
+
+TEST(Cli, PrimitiveIdsOfKnownSceneMatchHandComputedPixels) {
+  TempDir dir("ids");
+  writeQuadScene(dir);
+  const CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--primitive-ids", "ids.tif"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  expectIds(dir / "ids.tif", kWidth, kHeight, 0.0, 24.0);
+
+  // Uncovered pixels show the background, encoded linearly: round(c * 255).
+  const Image image = readImage(dir / "out.png");
+  ASSERT_EQ(image.width, kWidth);
+  EXPECT_EQ(std::lround(image.at(0, 0, 0) * 255.0f), 64);   // 0.25
+  EXPECT_EQ(std::lround(image.at(0, 0, 1) * 255.0f), 128);  // 0.5 (127.5 rounds up)
+  EXPECT_EQ(std::lround(image.at(0, 0, 2) * 255.0f), 255);
+  EXPECT_EQ(std::lround(image.at(0, 0, 3) * 255.0f), 255);
+}
+
+TEST(Cli, PrimitiveIdsAreIndependentOfThreadsAndTiles) {
+  TempDir dir("ids_threads");
+  writeQuadScene(dir);
+  for (const auto& [threads, tile] : {std::pair{"1", "8"}, std::pair{"3", "16"}}) {
+    const CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.exr", "--primitive-ids", "ids.exr",
+                                     "--threads", threads, "--tile-size", tile});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    expectIds(dir / "ids.exr", kWidth, kHeight, 0.0, 24.0);
+  }
+}
+
+TEST(Cli, SizeScalesViewAndKeepsVerticalExtent) {
+  TempDir dir("size");
+  writeQuadScene(dir);
+  // Same aspect ratio: every scene unit becomes 2x2 pixels.
+  CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--size", "48x32", "--primitive-ids", "a.tif"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  expectIds(dir / "a.tif", 48, 32, 0.0, 24.0);
+  // Twice as wide relative to its height: the vertical extent 0..16 stays,
+  // the horizontal one doubles about the centre x = 12, to -12..36.
+  r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--size", "48x16", "--primitive-ids", "b.tif"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  expectIds(dir / "b.tif", 48, 16, -12.0, 36.0);
+}
+
+TEST(Cli, StatsJsonReportsTheFrame) {
+  TempDir dir("stats");
+  writeQuadScene(dir);
+  const CliResult r =
+      runCli(dir, {"render", "quads.json", "-o", "out.png", "--threads", "2", "--repeat", "3", "--stats", "-"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // throws (fails the test) unless stdout is only JSON
+  EXPECT_EQ(j.at("width"), kWidth);
+  EXPECT_EQ(j.at("height"), kHeight);
+  EXPECT_EQ(j.at("threads"), 2);
+  EXPECT_EQ(j.at("tile_size"), 64);
+  EXPECT_EQ(j.at("frames"), 3);
+  EXPECT_EQ(j.at("objects"), 2);
+  EXPECT_TRUE(contains(j.at("scene").get<std::string>(), "quads.json"));
+  EXPECT_EQ(j.at("triangles_in"), 4);
+  EXPECT_EQ(j.at("triangles_rasterized"), 4);  // nothing culled (cull none) or clipped
+  // One fragment per covered pixel: the quads' areas, 5x4 + 12x9.
+  EXPECT_EQ(j.at("fragments_shaded"), 5 * 4 + 12 * 9);
+  EXPECT_GE(j.at("ms_median").get<double>(), j.at("ms_min").get<double>());
+  EXPECT_GE(j.at("ms_min").get<double>(), 0.0);
+  for (const char* stage : {"vertex", "setup", "raster", "output"}) {
+    EXPECT_GE(j.at("ms_per_stage").at(stage).get<double>(), 0.0) << stage;
+  }
+  EXPECT_EQ(j.at("encoding"), "linear");
+  EXPECT_TRUE(j.at("primitive_ids").is_null());
+  // The one-line summary goes to stderr.
+  EXPECT_TRUE(contains(r.err, "24x16")) << r.err;
+}
+
+TEST(Cli, StatsFileAndDefaultScene) {
+  TempDir dir("stats_file");
+  const CliResult r = runCli(dir, {"render", "-o", "sphere.png", "--size", "64x48", "--srgb", "--stats", "s.json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(readFile(dir / "s.json"));
+  EXPECT_EQ(j.at("width"), 64);
+  EXPECT_EQ(j.at("height"), 48);
+  EXPECT_TRUE(j.at("scene").is_null());
+  EXPECT_EQ(j.at("encoding"), "srgb");
+  EXPECT_GT(j.at("triangles_in").get<int>(), 0);
+  EXPECT_GT(j.at("fragments_shaded").get<int>(), 0);
+  EXPECT_TRUE(fs::exists(dir / "sphere.png"));
+}
+
+}  // namespace
+}  // namespace tessera::scenes
