@@ -54,9 +54,13 @@ struct PassThroughVS {
   }
 };
 
-// Colour r = primitiveId (exact in float below 2^24), g = frontFacing,
+// Colour r = primitiveId * 2^-24 (exact, and inside the framebuffer's [0, 1]
+// clamp, below 2^24), g = frontFacing,
 // b = attr[0], a = attr[1] (0 where not declared). When `counts` is set,
 // adds one to counts[y*width + x] for every lane of ctx.mask.
+// Scale of the primitive ID in IdColourFS's red channel.
+inline constexpr float kIdScale = 1.0f / 16777216.0f;
+
 template <int N>
 struct IdColourFS {
   template <class F>
@@ -79,7 +83,7 @@ struct IdColourFS {
         counts[std::size_t(ctx.y) * std::size_t(width) + std::size_t(x)].fetch_add(1, std::memory_order_relaxed);
       }
     }
-    raster::LaneVec4<raster::FloatLanes> out{raster::FloatLanes(float(ctx.primitiveId)),
+    raster::LaneVec4<raster::FloatLanes> out{raster::FloatLanes(float(ctx.primitiveId) * kIdScale),
                                              raster::FloatLanes(ctx.frontFacing ? 1.0f : 0.0f),
                                              raster::FloatLanes(0.0f), raster::FloatLanes(0.0f)};
     if constexpr (N > 0) out.z = in.attr[0];

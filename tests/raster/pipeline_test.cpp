@@ -1,0 +1,206 @@
+// Renderer as a whole: bit-identical output for any thread count and tile
+// size, primitive IDs and counters, and validation at the API boundary.
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "raster/pipeline.h"
+#include "tests/support/raster_harness.h"
+#include "tests/support/reference_raster.h"
+#include "tests/support/test_shaders.h"
+
+namespace tessera::testing {
+namespace {
+
+using raster::Framebuffer;
+using raster::Renderer;
+
+// Random overlapping triangles with perspective (w varies), varyings, some
+// crossing the near plane or the screen edge; more than one front-end chunk.
+std::vector<AttrVertex<2>> randomScene(std::size_t triangles, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> centre(-1.2f, 1.2f), offset(-0.25f, 0.25f), wDist(0.5f, 3.0f),
+      zDist(-1.1f, 1.0f), attr(0.0f, 1.0f);
+  std::vector<AttrVertex<2>> vertices;
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const float cx = centre(rng), cy = centre(rng);
+    const float scale = t % 50 == 0 ? 6.0f : 1.0f;  // a few large ones
+    for (int k = 0; k < 3; ++k) {
+      const float w = wDist(rng);
+      const glm::vec4 ndc{cx + scale * offset(rng), cy + scale * offset(rng), zDist(rng), 1.0f};
+      vertices.push_back({glm::vec4(ndc.x * w, ndc.y * w, ndc.z * w, w), {attr(rng), attr(rng)}});
+    }
+  }
+  return vertices;
+}
+
+TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
+  const int w = 203, h = 149;  // not multiples of any tile size
+  const std::vector<AttrVertex<2>> vertices = randomScene(5000, 99);  // > kTrianglesPerChunk
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+
+  std::vector<glm::vec4> colour0;
+  std::vector<float> depth0;
+  std::vector<std::uint32_t> ids0;
+  raster::FrameStats stats0;
+  for (int threads : {1, 2, 7}) {
+    for (int tile : {16, 64, 256}) {
+      Renderer renderer({.threads = threads, .tileSize = tile});
+      Framebuffer fb(w, h);
+      fb.clear(glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+      drawList<2>(renderer, fb, state, vertices, IdColourFS<2>{});
+      if (colour0.empty()) {
+        colour0 = fb.colors();
+        depth0 = fb.depths();
+        ids0 = fb.primitiveIds();
+        stats0 = renderer.stats();
+        continue;
+      }
+      const std::string label = "threads " + std::to_string(threads) + " tile " + std::to_string(tile);
+      EXPECT_EQ(std::memcmp(fb.colors().data(), colour0.data(), colour0.size() * sizeof(glm::vec4)), 0) << label;
+      EXPECT_EQ(std::memcmp(fb.depths().data(), depth0.data(), depth0.size() * sizeof(float)), 0) << label;
+      EXPECT_EQ(fb.primitiveIds(), ids0) << label;
+      EXPECT_EQ(renderer.stats().trianglesRasterized, stats0.trianglesRasterized) << label;
+      EXPECT_EQ(renderer.stats().fragmentsShaded, stats0.fragmentsShaded) << label;
+    }
+  }
+  // The scene is non-trivial: many visible triangles, overdraw rejected by depth.
+  std::vector<bool> seen(5000, false);
+  int distinct = 0;
+  for (std::uint32_t id : ids0) {
+    if (id != raster::kNoPrimitive && !seen[id]) {
+      seen[id] = true;
+      ++distinct;
+    }
+  }
+  EXPECT_GT(distinct, 1000);
+  EXPECT_GT(stats0.fragmentsShaded, std::uint64_t(w) * std::uint64_t(h));
+}
+
+TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {
+  const int w = 32, h = 32;
+  // A quad of two triangles sharing vertices through an index buffer; the
+  // left half (x < 16) belongs to triangle 0, the right to triangle 1.
+  const std::vector<AttrVertex<1>> vertices = {{{-1, -1, 0, 1}, {0}}, {{0, -1, 0, 1}, {0}}, {{0, 1, 0, 1}, {0}},
+                                               {{-1, 1, 0, 1}, {0}}, {{1, -1, 0, 1}, {0}}, {{1, 1, 0, 1}, {0}}};
+  const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2};
+  Renderer renderer({.threads = 2, .tileSize = 8});
+  Framebuffer fb(w, h);
+  renderer.draw(fb, coverageState(), std::span<const AttrVertex<1>>(vertices), std::span<const std::uint32_t>(indices),
+                PassThroughVS<1>{}, IdColourFS<1>{}, 1000);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t id = fb.primitiveId(x, y);
+      // Left half: triangles 0, 1 (ids 1000, 1001); right half: 1002, 1003.
+      if (x < 16) {
+        EXPECT_TRUE(id == 1000 || id == 1001) << x << "," << y << " " << id;
+      } else {
+        EXPECT_TRUE(id == 1002 || id == 1003) << x << "," << y << " " << id;
+      }
+      EXPECT_EQ(fb.color(x, y).r, float(id) * kIdScale);  // the shader saw the same ID
+    }
+  }
+  EXPECT_EQ(renderer.stats().trianglesIn, 4u);
+  EXPECT_EQ(renderer.stats().trianglesRasterized, 4u);
+  EXPECT_EQ(renderer.stats().fragmentsShaded, std::uint64_t(w * h));
+}
+
+TEST(Renderer, RejectsBadIndicesWithInvalidArgument) {
+  const std::vector<AttrVertex<1>> vertices = {{{-1, -1, 0, 1}, {0}}, {{1, -1, 0, 1}, {0}}, {{0, 1, 0, 1}, {0}}};
+  Renderer renderer({.threads = 1});
+  Framebuffer fb(8, 8);
+  auto drawIndices = [&](const std::vector<std::uint32_t>& indices) {
+    renderer.draw(fb, coverageState(), std::span<const AttrVertex<1>>(vertices),
+                  std::span<const std::uint32_t>(indices), PassThroughVS<1>{}, IdColourFS<1>{});
+  };
+  EXPECT_THROW(drawIndices({0, 1, 3}), std::invalid_argument);           // index == vertex count
+  EXPECT_THROW(drawIndices({0, 1, 2, 0, 0xFFFFFFFFu, 1}), std::invalid_argument);
+  EXPECT_THROW(drawIndices({0, 1}), std::invalid_argument);              // not a multiple of 3
+  EXPECT_THROW(drawIndices({0, 1, 2, 0}), std::invalid_argument);
+  // A rejected draw leaves the framebuffer untouched.
+  for (std::uint32_t id : fb.primitiveIds()) EXPECT_EQ(id, raster::kNoPrimitive);
+  EXPECT_NO_THROW(drawIndices({}));
+  EXPECT_NO_THROW(drawIndices({2, 1, 0}));
+}
+
+TEST(Renderer, RejectsBadOptions) {
+  EXPECT_THROW(Renderer({.threads = -1}), std::invalid_argument);
+  EXPECT_THROW(Renderer({.threads = 1, .tileSize = 0}), std::invalid_argument);
+  EXPECT_THROW(Renderer({.threads = 1, .tileSize = 12}), std::invalid_argument);  // not a multiple of 8
+  EXPECT_THROW(Renderer({.threads = 1, .tileSize = 2048}), std::invalid_argument);
+  EXPECT_NO_THROW(Renderer({.threads = 1, .tileSize = 8}));
+  EXPECT_GE(Renderer({.threads = 0}).threads(), 1);
+}
+
+TEST(Framebuffer, RejectsSizesOutsideOneTo16384) {
+  EXPECT_THROW(Framebuffer(0, 10), std::invalid_argument);
+  EXPECT_THROW(Framebuffer(10, 0), std::invalid_argument);
+  EXPECT_THROW(Framebuffer(-4, 10), std::invalid_argument);
+  EXPECT_THROW(Framebuffer(16385, 1), std::invalid_argument);
+  EXPECT_THROW(Framebuffer(1, 16385), std::invalid_argument);
+  EXPECT_NO_THROW(Framebuffer(16384, 1));
+  EXPECT_NO_THROW(Framebuffer(1, 16384));
+}
+
+// The largest framebuffer edge with the guard band: a triangle far outside
+// still rasterizes exactly (no fixed-point overflow) along a 16384-px row.
+TEST(Framebuffer, WidestRowRasterizesExactly) {
+  const int w = 16384, h = 1;
+  Renderer renderer({.threads = 2});
+  Framebuffer fb(w, h);
+  // Edge through window x = 12345.5 (a pixel centre, left edge: covered) and
+  // vertices far in the guard band.
+  const std::vector<AttrVertex<1>> vertices = {{clipFromWindow({12345.5, -1e4}, w, h), {0}},
+                                               {clipFromWindow({3e4, 0.5}, w, h), {0}},
+                                               {clipFromWindow({12345.5, 1e4}, w, h), {0}}};
+  drawList<1>(renderer, fb, coverageState(), vertices, IdColourFS<1>{});
+  FixedPoint p[3];
+  for (int k = 0; k < 3; ++k) p[k] = fixedFromClip(vertices[k].posClip, w, h);
+  EXPECT_EQ(countDifferences(maskOfAny(fb), referenceCoverage(p[0], p[1], p[2], w, h)), 0);
+  EXPECT_EQ(fb.primitiveId(12344, 0), raster::kNoPrimitive);
+  EXPECT_EQ(fb.primitiveId(12345, 0), 0u);
+  EXPECT_EQ(fb.primitiveId(16383, 0), 0u);
+}
+
+// NoVaryings is the API's declared way to have no varyings; a shader pair
+// using it must satisfy the concepts and draw like any other.
+struct NoVaryingsFS {
+  template <class F>
+  using Varyings = raster::NoVaryings<F>;
+  raster::LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>&,
+                                                      const raster::FragmentContext& ctx) const {
+    return {raster::FloatLanes(float(ctx.primitiveId)), raster::FloatLanes(0), raster::FloatLanes(0),
+            raster::FloatLanes(1)};
+  }
+};
+
+// A template, so that the draw is discarded (not compiled) while the pair is
+// rejected, and the test reports the defect instead of breaking the build.
+template <class VS, class FS>
+void expectDrawsWithoutVaryings() {
+  constexpr bool pairOk = raster::ShaderPair<VS, FS>;
+  EXPECT_TRUE(pairOk) << "raster::NoVaryings is rejected by VaryingsFamily (alignof an empty struct is 1, not "
+                         "alignof(float))";
+  if constexpr (pairOk) {
+    const std::vector<typename VS::Vertex> vertices = {{{-1, -1, 0, 1}, {}}, {{1, -1, 0, 1}, {}}, {{0, 1, 0, 1}, {}}};
+    const std::vector<std::uint32_t> indices = {0, 1, 2};
+    Renderer renderer({.threads = 1});
+    Framebuffer fb(16, 16);
+    renderer.draw(fb, coverageState(), std::span<const typename VS::Vertex>(vertices),
+                  std::span<const std::uint32_t>(indices), VS{}, FS{});
+    FixedPoint p[3];
+    for (int k = 0; k < 3; ++k) p[k] = fixedFromClip(vertices[k].posClip, 16, 16);
+    EXPECT_EQ(countDifferences(maskOfAny(fb), referenceCoverage(p[0], p[1], p[2], 16, 16)), 0);
+  }
+}
+
+TEST(ShaderApi, NoVaryingsSatisfiesTheConcepts) { expectDrawsWithoutVaryings<PassThroughVS<0>, NoVaryingsFS>(); }
+
+}  // namespace
+}  // namespace tessera::testing
