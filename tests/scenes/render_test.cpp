@@ -1,0 +1,89 @@
+// scenes/render: the --size projection rule against GLM's own projections
+// for the new aspect ratio, the frame summary's median/min, and the stats
+// JSON's keys.
+#include "scenes/render.h"
+
+#include <cmath>
+#include <vector>
+
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace tessera::scenes {
+namespace {
+
+void expectMatricesNear(const glm::mat4& a, const glm::mat4& b) {
+  // 1e-6 relative: the two are computed by different float expressions
+  // (one scaling, one dividing) of entries of order 1.
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], 1e-6f * (1.0f + std::abs(b[c][r]))) << c << "," << r;
+}
+
+TEST(SetImageSize, PerspectiveEqualsProjectionBuiltForNewAspect) {
+  const float fovy = glm::radians(50.0f);
+  for (const auto& [w, h] : {std::pair{1920, 1080}, std::pair{100, 400}, std::pair{640, 480}}) {
+    Scene scene;
+    scene.image.width = 800;
+    scene.image.height = 600;
+    scene.camera.clipFromEye = glm::perspective(fovy, 800.0f / 600.0f, 0.1f, 50.0f);
+    setImageSize(scene, w, h);
+    EXPECT_EQ(scene.image.width, w);
+    EXPECT_EQ(scene.image.height, h);
+    expectMatricesNear(scene.camera.clipFromEye, glm::perspective(fovy, float(w) / float(h), 0.1f, 50.0f));
+  }
+}
+
+TEST(SetImageSize, OrthographicKeepsVerticalExtentAndCentre) {
+  Scene scene;
+  scene.image.width = 24;
+  scene.image.height = 16;
+  scene.camera.clipFromEye = glm::ortho(0.0f, 24.0f, 0.0f, 16.0f, -1.0f, 1.0f);
+  setImageSize(scene, 48, 16);
+  // Aspect 3 instead of 1.5: height 0..16 kept, width 48 about centre x = 12.
+  expectMatricesNear(scene.camera.clipFromEye, glm::ortho(-12.0f, 36.0f, 0.0f, 16.0f, -1.0f, 1.0f));
+  EXPECT_THROW(setImageSize(scene, 0, 16), std::invalid_argument);
+}
+
+TEST(SummarizeFrames, MedianMinAndStageMedians) {
+  std::vector<RenderResult> frames(4);
+  const double total[4] = {9.0, 3.0, 5.0, 100.0};
+  const double vertex[4] = {1.0, 4.0, 2.0, 3.0};
+  for (int i = 0; i < 4; ++i) {
+    frames[i].msFrame = total[i];
+    frames[i].stats.msVertex = vertex[i];
+    frames[i].stats.trianglesIn = 7;
+  }
+  const FrameSummary s = summarizeFrames(frames);
+  EXPECT_EQ(s.frames, 4);
+  EXPECT_DOUBLE_EQ(s.msMedian, 7.0);  // (5 + 9) / 2
+  EXPECT_DOUBLE_EQ(s.msMin, 3.0);
+  EXPECT_DOUBLE_EQ(s.stats.msVertex, 2.5);  // (2 + 3) / 2
+  EXPECT_EQ(s.stats.trianglesIn, 7u);       // one frame's count, not the sum
+  const double odd[3] = {4.0, 1.0, 2.0};
+  EXPECT_DOUBLE_EQ(median(odd), 2.0);
+  EXPECT_THROW(median(std::span<const double>()), std::invalid_argument);
+}
+
+TEST(StatsJson, HasDocumentedKeys) {
+  StatsReport report;
+  report.width = 3;
+  report.height = 2;
+  report.frames.stats.fragmentsShaded = 5;
+  report.output = "a \"quoted\" name.png";  // must survive JSON escaping
+  const nlohmann::json j = nlohmann::json::parse(statsJson(report));
+  for (const char* key : {"version", "scene", "objects", "width", "height", "threads", "tile_size", "frames",
+                          "triangles_in", "triangles_rasterized", "fragments_shaded", "ms_median", "ms_min",
+                          "ms_per_stage", "output", "primitive_ids", "encoding"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* stage : {"vertex", "setup", "raster", "output"}) EXPECT_TRUE(j["ms_per_stage"].contains(stage));
+  EXPECT_EQ(j["width"], 3);
+  EXPECT_EQ(j["fragments_shaded"], 5);
+  EXPECT_EQ(j["output"], "a \"quoted\" name.png");
+  EXPECT_TRUE(j["scene"].is_null());
+}
+
+}  // namespace
+}  // namespace tessera::scenes
