@@ -68,8 +68,15 @@ std::string shellQuote(const std::string& s) {
 
 // Runs `tessera ARGS...` with `dir` as the working directory.
 CliResult runCli(const TempDir& dir, const std::vector<std::string>& args) {
-  std::string command = "cd " + shellQuote(dir.path().string()) + " && " + shellQuote(TESSERA_CLI);
-  for (const std::string& a : args) command += " " + shellQuote(a);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on " " + string.
+  std::string command = "cd ";
+  command += shellQuote(dir.path().string());
+  command += " && ";
+  command += shellQuote(TESSERA_CLI);
+  for (const std::string& a : args) {
+    command += ' ';
+    command += shellQuote(a);
+  }
   command += " >cli.stdout 2>cli.stderr";
   const int status = std::system(command.c_str());
   CliResult r;
