@@ -66,6 +66,13 @@ inline std::vector<std::uint8_t> maskOfAny(const raster::Framebuffer& fb) {
   return mask;
 }
 
+// 1 where an ID buffer holds any primitive.
+inline std::vector<std::uint8_t> maskOfAnyIds(const std::vector<std::uint32_t>& ids) {
+  std::vector<std::uint8_t> mask(ids.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = ids[i] != raster::kNoPrimitive ? 1 : 0;
+  return mask;
+}
+
 // Count of pixels where the two masks differ.
 inline int countDifferences(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
   int n = 0;
