@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <exception>
+#include <fstream>
 #include <limits>
 #include <system_error>
 #include <utility>
@@ -33,6 +35,29 @@ glm::dmat4 toGlm(const aiMatrix4x4& m) {
   return out;
 }
 
+// assimp 5.2.5's OFF reader reserves the header's vertex and face counts
+// before reading any (its test file invalid/OutOfMemory.off asks for 3.5e9
+// vertices; with Linux overcommit the reserve succeeds and the import runs
+// for minutes). Every OFF vertex or face takes at least 2 bytes of the file
+// (a digit and a separator), so larger counts are a lie: reject them first.
+// Returns an error message, empty when the header is plausible or not OFF.
+std::string checkOffHeader(const std::filesystem::path& file, std::uintmax_t fileSize) {
+  std::ifstream in(file, std::ios::binary);
+  std::string keyword;
+  if (!(in >> keyword)) return {};
+  // [ST][C][N][4][n]OFF, as the OFF format's optional prefixes.
+  if (keyword.size() < 3 || keyword.size() > 8 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0) return {};
+  double vertices = 0, faces = 0;
+  if (!(in >> vertices >> faces)) return {};  // assimp reports a malformed header itself
+  const double limit = double(fileSize) / 2.0;
+  if (vertices > limit || faces > limit) {
+    return "OFF header claims " + std::to_string(std::uint64_t(std::max(vertices, 0.0))) + " vertices and " +
+           std::to_string(std::uint64_t(std::max(faces, 0.0))) + " faces, more than a " + std::to_string(fileSize) +
+           "-byte file can hold";
+  }
+  return {};
+}
+
 bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
@@ -45,6 +70,9 @@ shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string&
   std::error_code ec;
   if (!std::filesystem::exists(meshFile, ec)) fail("not found");
   if (!std::filesystem::is_regular_file(meshFile, ec)) fail("not a regular file");
+  const std::uintmax_t fileSize = std::filesystem::file_size(meshFile, ec);
+  if (ec) fail("cannot read its size: " + ec.message());
+  if (const std::string offError = checkOffHeader(meshFile, fileSize); !offError.empty()) fail(offError);
 
   Assimp::Importer importer;
   // Triangulate: polygons become fans in the file's face order.

@@ -209,16 +209,7 @@ class DuplicateKeyCheck {
     return true;
   }
 
- private:
-  struct Frame {
-    bool isArray;
-    std::size_t index;
-    std::string key;
-    std::set<std::string> keys;
-  };
-  void advance() {
-    if (!frames_.empty() && frames_.back().isArray) ++frames_.back().index;
-  }
+  // Where the parser is: the last key of each open object, the index of each open array.
   std::string path() const {
     std::string p;
     for (const Frame& f : frames_) {
@@ -230,6 +221,17 @@ class DuplicateKeyCheck {
     }
     return p;
   }
+
+ private:
+  struct Frame {
+    bool isArray;
+    std::size_t index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void advance() {
+    if (!frames_.empty() && frames_.back().isArray) ++frames_.back().index;
+  }
   const std::string& file_;
   std::vector<Frame> frames_;
 };
@@ -240,8 +242,18 @@ json parseJson(const std::filesystem::path& file, const std::string& fileName) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(fileName, "", "cannot read scene file");
+  DuplicateKeyCheck check(fileName);
   try {
-    return json::parse(text.str(), DuplicateKeyCheck(fileName));
+    // Through a lambda, so `check` (not a copy inside the parser) keeps the path for the handler below.
+    return json::parse(text.str(), [&check](int depth, json::parse_event_t event, json& parsed) {
+      return check(depth, event, parsed);
+    });
+  } catch (const json::out_of_range& e) {
+    // A literal beyond double range (1e999): the lexer throws before the
+    // value's callback, so the current path is the value's own.
+    std::string message = e.what();
+    if (auto pos = message.find("] "); pos != std::string::npos) message.erase(0, pos + 2);
+    throw InputError(fileName, check.path(), "number is not finite: " + message);
   } catch (const json::parse_error& e) {
     // what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."; drop the tag.
     std::string message = e.what();
@@ -249,6 +261,8 @@ json parseJson(const std::filesystem::path& file, const std::string& fileName) {
       message.erase(0, pos + 2);
     }
     throw InputError(fileName, "", "invalid JSON: " + message);
+  } catch (const json::exception& e) {
+    throw InputError(fileName, "", std::string("invalid JSON: ") + e.what());
   }
 }
 
@@ -526,8 +540,8 @@ Scene loadSceneFile(const std::filesystem::path& file) {
   if (auto m = top.find("materials")) {
     if (!m->value().is_object()) m->fail(std::string("expected an object of named materials, got ") + typeName(m->value()));
     for (auto it = m->value().begin(); it != m->value().end(); ++it) {
+      if (it.key().empty()) m->fail("a material name must not be empty");
       const Field entry = m->require(it.key());
-      if (it.key().empty()) entry.fail("a material name must not be empty");
       shading::Material material = parseMaterial(entry);
       if (shininessModel != scene.lighting.specularModel) {
         material.shininess = shading::convertShininess(material.shininess, shininessModel, scene.lighting.specularModel);
