@@ -43,7 +43,7 @@ struct FragmentContext {
 
 // An empty set of varyings (a shader that needs none).
 template <class F>
-struct NoVaryings {};
+struct alignas(float) NoVaryings {};
 
 // Number of floats in one vertex's varyings.
 template <class V>
