@@ -67,6 +67,17 @@ void setImageSize(Scene& scene, int width, int height) {
   const double newAspect = double(width) / double(height);
   const float sx = float(oldAspect / newAspect);
   for (int column = 0; column < 4; ++column) scene.camera.clipFromEye[column][0] *= sx;
+  // Keep the stated camera in step, so that
+  // scene.camera == cameraMatrices(scene.cameraSettings, width, height) still
+  // holds: a perspective camera's fovy is unchanged; an orthographic one's
+  // left..right widens or narrows about its centre.
+  CameraSettings& cam = scene.cameraSettings;
+  if (cam.type == ProjectionType::Orthographic) {
+    const double centre = 0.5 * (double(cam.left) + double(cam.right));
+    const double half = 0.5 * (double(cam.right) - double(cam.left)) / sx;
+    cam.left = float(centre - half);
+    cam.right = float(centre + half);
+  }
   scene.image.width = width;
   scene.image.height = height;
 }

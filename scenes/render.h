@@ -36,7 +36,8 @@ std::uint64_t triangleCount(const Scene& scene);
 // aspect ratio: the vertical extent (fovy, or bottom..top) and the view's
 // centre are kept, the horizontal extent follows width/height. Exact for
 // perspective and orthographic projections alike, as both scale x_clip by
-// 1/aspect only. Throws std::invalid_argument unless both are >= 1.
+// 1/aspect only. scene.cameraSettings is updated to match (orthographic
+// left/right). Throws std::invalid_argument unless both are >= 1.
 void setImageSize(Scene& scene, int width, int height);
 
 // Per-frame numbers of a run of repeated frames.
@@ -68,7 +69,7 @@ struct StatsReport {
   bool srgb = false;
 };
 
-// The report as one JSON object (schema in the README, "tessera render"):
+// The report as one JSON object, keys in this order:
 // {"version", "scene" (string or null), "objects", "width", "height",
 //  "threads", "tile_size", "frames", "triangles_in", "triangles_rasterized",
 //  "fragments_shaded", "ms_median", "ms_min",

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scenes/scene_file.h"
+
 namespace tessera::scenes {
 namespace {
 
@@ -44,6 +46,20 @@ TEST(SetImageSize, OrthographicKeepsVerticalExtentAndCentre) {
   // Aspect 3 instead of 1.5: height 0..16 kept, width 48 about centre x = 12.
   expectMatricesNear(scene.camera.clipFromEye, glm::ortho(-12.0f, 36.0f, 0.0f, 16.0f, -1.0f, 1.0f));
   EXPECT_THROW(setImageSize(scene, 0, 16), std::invalid_argument);
+}
+
+TEST(SetImageSize, CameraSettingsStayInStepWithMatrices) {
+  for (ProjectionType type : {ProjectionType::Perspective, ProjectionType::Orthographic}) {
+    Scene scene;
+    scene.image.width = 30;
+    scene.image.height = 20;
+    scene.cameraSettings.type = type;
+    scene.cameraSettings.left = 2.0f;
+    scene.cameraSettings.right = 8.0f;
+    scene.camera = cameraMatrices(scene.cameraSettings, 30, 20);
+    setImageSize(scene, 10, 40);
+    expectMatricesNear(scene.camera.clipFromEye, cameraMatrices(scene.cameraSettings, 10, 40).clipFromEye);
+  }
 }
 
 TEST(SummarizeFrames, MedianMinAndStageMedians) {
