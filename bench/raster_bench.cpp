@@ -20,16 +20,11 @@ using raster::FloatLanes;
 
 constexpr int kWidth = 1920, kHeight = 1080;
 
-// No varyings. Not raster::NoVaryings: its alignof is 1, which the
-// VaryingsFamily concept rejects (alignof must equal alignof(float)).
-template <class F>
-struct alignas(float) EmptyVaryings {};
-
 // No varyings: measures coverage and depth without interpolation.
 struct ConstantShader {
   using Vertex = glm::vec4;  // already a clip-space position
   template <class F>
-  using Varyings = EmptyVaryings<F>;
+  using Varyings = raster::NoVaryings<F>;
   raster::ShadedVertex<Varyings<float>> shadeVertex(const Vertex& v) const { return {v, {}}; }
   raster::LaneVec4<FloatLanes> shadeFragments(const Varyings<FloatLanes>&, const raster::FragmentContext&) const {
     return {FloatLanes(1.0f), FloatLanes(0.5f), FloatLanes(0.25f), FloatLanes(1.0f)};
