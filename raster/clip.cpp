@@ -8,16 +8,6 @@ namespace tessera::raster {
 ClipScratch::ClipScratch(int varyingFloats)
     : stride_(4 + varyingFloats), storage_(std::size_t(kClipScratchSlots) * std::size_t(4 + varyingFloats)) {}
 
-const float* ClipScratch::loadInput(int k, const glm::vec4& posClip, const float* varyings) {
-  float* out = vertex(k);
-  out[0] = posClip.x;
-  out[1] = posClip.y;
-  out[2] = posClip.z;
-  out[3] = posClip.w;
-  if (stride_ > 4) std::memcpy(out + 4, varyings, sizeof(float) * std::size_t(stride_ - 4));
-  return out;
-}
-
 namespace {
 
 constexpr int kPlaneCount = 6;
@@ -71,7 +61,7 @@ int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipS
   const float* in[kMaxPolygonVertices];
   int n = 3;
   for (int k = 0; k < 3; ++k) in[k] = corners[k];
-  int nextSlotBase = 3;
+  int nextSlotBase = 0;
   const unsigned straddled = c0 | c1 | c2;
   for (int p = 0; p < kPlaneCount; ++p) {
     if (!(straddled & (1u << p))) continue;
@@ -105,7 +95,7 @@ int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipS
     n = m;
     if (n < 3) return 0;
     for (int i = 0; i < n; ++i) in[i] = out[i];
-    nextSlotBase = nextSlotBase == 3 ? 3 + kMaxPolygonVertices : 3;
+    nextSlotBase = nextSlotBase == 0 ? kMaxPolygonVertices : 0;
   }
   for (int i = 0; i < n; ++i) {
     if (!(in[i][3] > 0.0f)) return 0;

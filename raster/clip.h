@@ -14,8 +14,6 @@
 
 #include <vector>
 
-#include <glm/vec4.hpp>
-
 namespace tessera::raster {
 
 // Half-extent of the guard band in pixels around the viewport centre.
@@ -31,8 +29,6 @@ class ClipScratch {
   explicit ClipScratch(int varyingFloats);
 
   int stride() const { return stride_; }
-  // Copies input corner k (0..2) into the scratch and returns its floats.
-  const float* loadInput(int k, const glm::vec4& posClip, const float* varyings);
 
   // Storage for polygon vertices during clipping (used by clipToPolygon).
   float* vertex(int slot) { return storage_.data() + std::size_t(slot) * std::size_t(stride_); }
@@ -43,9 +39,9 @@ class ClipScratch {
 };
 
 // Most vertices a triangle clipped by 6 planes can have (3 + one per plane),
-// plus the 3 input corners, times the two ping-pong buffers.
+// times the two ping-pong buffers.
 inline constexpr int kMaxPolygonVertices = 9;
-inline constexpr int kClipScratchSlots = 3 + 2 * kMaxPolygonVertices;
+inline constexpr int kClipScratchSlots = 2 * kMaxPolygonVertices;
 
 // Clips the triangle; on return polygon[0..n) point at the vertices of the
 // convex clipped polygon in order (n == 0: nothing left). Triangles wholly

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -44,7 +45,8 @@ struct RenderOptions {
 struct FrameStats {
   std::uint64_t trianglesIn = 0;          // triangles submitted
   std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several) and snapping
-  std::uint64_t fragmentsShaded = 0;      // lanes that passed coverage and depth and were shaded
+  std::uint64_t fragmentsShaded = 0;      // fragment-shader lanes run on real pixels: the visible pixels
+                                          // (deferred order), or every depth-passing fragment (immediate)
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
@@ -76,7 +78,9 @@ class Renderer {
   TaskArena arena_;
   int tileSize_;
   FrameStats stats_;
-  std::vector<SetupChunk> chunks_;  // reused across draws: no allocation per frame once warm
+  // Reused across draws and frames: no allocation per frame once warm.
+  std::vector<float> vertexOutputs_;
+  std::vector<SetupChunk> chunks_;
 };
 
 // ---------------------------------------------------------------------------
@@ -108,11 +112,21 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   stats_.trianglesIn += triangleCount;
   if (triangleCount == 0) return;
 
-  // 1. Vertex stage.
+  // 1. Vertex stage, into packed floats [x, y, z, w, varyings...] per vertex.
   StageTimer timer;
-  std::vector<ShadedVertex<Varyings>> shaded(vertices.size());
+  constexpr std::size_t kStride = 4 + std::size_t(kVaryings);
+  vertexOutputs_.resize(vertices.size() * kStride);
+  float* const outputs = vertexOutputs_.data();
   arena_.parallelFor(vertices.size(), 1024, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) shaded[i] = vs.shadeVertex(vertices[i]);
+    for (std::size_t i = begin; i < end; ++i) {
+      const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[i]);
+      float* out = outputs + i * kStride;
+      out[0] = v.posClip.x;
+      out[1] = v.posClip.y;
+      out[2] = v.posClip.z;
+      out[3] = v.posClip.w;
+      if constexpr (kVaryings > 0) std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVaryings));
+    }
   });
   stats_.msVertex += timer.lapMs();
 
@@ -129,11 +143,8 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
       const std::size_t t0 = c * kTrianglesPerChunk;
       const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
       for (std::size_t t = t0; t < t1; ++t) {
-        const float* corners[3];
-        for (int k = 0; k < 3; ++k) {
-          corners[k] = scratch.loadInput(k, shaded[indices[3 * t + k]].posClip,
-                                         reinterpret_cast<const float*>(&shaded[indices[3 * t + k]].varyings));
-        }
+        const float* const corners[3] = {outputs + indices[3 * t] * kStride, outputs + indices[3 * t + 1] * kStride,
+                                         outputs + indices[3 * t + 2] * kStride};
         const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
         clipTriangle(corners, viewport, scratch, [&](const float* a, const float* b, const float* d) {
           setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
@@ -149,9 +160,10 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   std::vector<std::uint64_t> fragmentsPerTile(grid.tileCount(), 0);
   const std::span<const SetupChunk> chunks(chunks_.data(), chunkCount);
   arena_.parallelFor(grid.tileCount(), 1, [&](std::size_t begin, std::size_t end) {
+    TileScratch scratch;
     for (std::size_t tile = begin; tile < end; ++tile) {
       fragmentsPerTile[tile] =
-          rasterizeTile<kVaryings, FS>(grid.tileRect(tile), tile, chunks, state.depth, fs, fb);
+          rasterizeTile<kVaryings, FS>(grid.tileRect(tile), tile, chunks, state.depth, fs, fb, scratch);
     }
   });
   for (std::uint64_t n : fragmentsPerTile) stats_.fragmentsShaded += n;

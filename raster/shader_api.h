@@ -12,7 +12,7 @@
 // with fewer varyings interpolates fewer. All varyings are interpolated
 // perspective-correctly (GLSL `smooth`).
 // Does not: let the fragment stage write depth (so depth is always tested
-// before shading, "early Z"), discard, or read derivatives.
+// before shading, "early Z"), discard, blend, or read derivatives.
 #pragma once
 
 #include <concepts>
@@ -33,13 +33,21 @@ struct ShadedVertex {
   VaryingsT varyings;  // interpolated across the triangle
 };
 
-// Per-packet facts the fragment stage may use.
+// Per-packet facts the fragment stage may use. All lanes of a packet belong
+// to one triangle; they need not be adjacent pixels (see rasterize.h).
 struct FragmentContext {
   std::uint32_t primitiveId;  // input triangle index, counted across the frame's draws
   bool frontFacing;           // counter-clockwise in NDC (the lecture's right-hand rule)
-  int x0, y;                  // window pixel of lane 0 (y counts rows top-down)
   LaneMask mask;              // lanes that will be written (covered, depth-passed)
+  int x[kLanes], y[kLanes];   // window pixel of each lane (y counts rows top-down)
 };
+
+// A fragment shader normally sees only the fragments that end up visible
+// (rasterize.h shades after the tile's depth test is resolved). One that must
+// observe every fragment passing the depth test, in submission order, declares
+//   static constexpr bool kShadeEveryFragment = true;
+template <class FS>
+inline constexpr bool kShadesEveryFragment = requires { requires FS::kShadeEveryFragment; };
 
 // An empty set of varyings (a shader that needs none).
 template <class F>

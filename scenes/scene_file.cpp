@@ -25,6 +25,7 @@
 
 #include "scenes/mesh_loader.h"
 #include "scenes/shapes.h"
+#include "shading/normals.h"
 
 namespace tessera::scenes {
 namespace {
@@ -573,6 +574,10 @@ Scene loadSceneFile(const std::filesystem::path& file) {
         const std::filesystem::path meshPath = std::filesystem::path(path).is_absolute() ? std::filesystem::path(path)
                                                                                          : file.parent_path() / path;
         object.mesh = loadMesh(meshPath, fileName, mesh.path());
+        // Smooth normals once at load, not per frame inside the draw.
+        if (object.mesh.normals.empty()) {
+          object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);
+        }
         object.name = path;
       } else if (mesh.value().is_object()) {
         object.mesh = parseShape(mesh, object.name);
