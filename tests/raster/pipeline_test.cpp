@@ -38,9 +38,11 @@ std::vector<AttrVertex<2>> randomScene(std::size_t triangles, unsigned seed) {
   return vertices;
 }
 
-TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
-  const int w = 203, h = 149;  // not multiples of any tile size
-  const std::vector<AttrVertex<2>> vertices = randomScene(5000, 99);  // > kTrianglesPerChunk
+// Renders the scene with every thread count and tile size; returns the
+// common output (after asserting that all runs agree byte for byte).
+template <class FS>
+Framebuffer expectIdenticalRenders(const std::vector<AttrVertex<2>>& vertices, int w, int h) {
+  Framebuffer result(w, h);
   raster::RasterState state;
   state.cull = raster::CullMode::None;
   state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
@@ -54,7 +56,7 @@ TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
       Renderer renderer({.threads = threads, .tileSize = tile});
       Framebuffer fb(w, h);
       fb.clear(glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
-      drawList<2>(renderer, fb, state, vertices, IdColourFS<2>{});
+      drawList<2>(renderer, fb, state, vertices, FS{});
       if (colour0.empty()) {
         colour0 = fb.colors();
         depth0 = fb.depths();
@@ -68,19 +70,31 @@ TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
       EXPECT_EQ(fb.primitiveIds(), ids0) << label;
       EXPECT_EQ(renderer.stats().trianglesRasterized, stats0.trianglesRasterized) << label;
       EXPECT_EQ(renderer.stats().fragmentsShaded, stats0.fragmentsShaded) << label;
+      if (threads == 7 && tile == 256) result = fb;
     }
   }
+  return result;
+}
+
+TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
+  const int w = 203, h = 149;  // not multiples of any tile size
+  const std::vector<AttrVertex<2>> vertices = randomScene(5000, 99);  // > kTrianglesPerChunk
+  // Both shading orders; and the order itself is not observable in the output.
+  const Framebuffer deferred = expectIdenticalRenders<IdColourFS<2, false>>(vertices, w, h);
+  const Framebuffer immediate = expectIdenticalRenders<IdColourFS<2, true>>(vertices, w, h);
+  EXPECT_EQ(std::memcmp(deferred.colors().data(), immediate.colors().data(), deferred.colors().size() * sizeof(glm::vec4)), 0);
+  EXPECT_EQ(std::memcmp(deferred.depths().data(), immediate.depths().data(), deferred.depths().size() * sizeof(float)), 0);
+  EXPECT_EQ(deferred.primitiveIds(), immediate.primitiveIds());
   // The scene is non-trivial: many visible triangles, overdraw rejected by depth.
   std::vector<bool> seen(5000, false);
   int distinct = 0;
-  for (std::uint32_t id : ids0) {
+  for (std::uint32_t id : deferred.primitiveIds()) {
     if (id != raster::kNoPrimitive && !seen[id]) {
       seen[id] = true;
       ++distinct;
     }
   }
   EXPECT_GT(distinct, 1000);
-  EXPECT_GT(stats0.fragmentsShaded, std::uint64_t(w) * std::uint64_t(h));
 }
 
 TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {

@@ -3,7 +3,9 @@
 // and the framebuffer write (clamping, NaN never stored).
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -183,6 +185,43 @@ TEST(FramebufferWrite, ColourIsClampedAndNanBecomesZero) {
     EXPECT_EQ(c.g, 0.0f);
     EXPECT_EQ(c.b, 1.0f);
     EXPECT_EQ(c.a, 1.0f);
+  }
+}
+
+// Default (deferred) order: each visible pixel is shaded exactly once, and
+// with the colour the immediate order leaves there.
+TEST(ShadingOrder, DefaultOrderShadesEachVisiblePixelOnce) {
+  const int w = 72, h = 56;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> pos(-1.1f, 1.1f), z(-0.9f, 0.9f), attr(0.0f, 1.0f);
+  std::vector<AttrVertex<2>> vertices;
+  for (int i = 0; i < 3 * 300; ++i) vertices.push_back({{pos(rng), pos(rng), z(rng), 1.0f}, {attr(rng), attr(rng)}});
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  for (bool depthTest : {true, false}) {
+    state.depth.test = depthTest;
+    Renderer renderer({.threads = 2, .tileSize = 16});
+    Framebuffer deferred(w, h), immediate(w, h);
+    PixelCounts visibleCounts(w, h), allCounts(w, h);
+    drawList<2>(renderer, deferred, state, vertices, visibleCounts.shader<2, false>());
+    const std::uint64_t shadedDeferred = renderer.stats().fragmentsShaded;
+    renderer.resetStats();
+    drawList<2>(renderer, immediate, state, vertices, allCounts.shader<2, true>());
+    std::uint64_t visible = 0, overdraw = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const bool covered = deferred.primitiveId(x, y) != raster::kNoPrimitive;
+        visible += covered ? 1 : 0;
+        overdraw += allCounts.at(x, y) > 1 ? 1 : 0;
+        EXPECT_EQ(visibleCounts.at(x, y), covered ? 1u : 0u) << x << "," << y;
+      }
+    }
+    EXPECT_EQ(visibleCounts.outOfBounds(), 0u);
+    EXPECT_EQ(shadedDeferred, visible);
+    EXPECT_GE(renderer.stats().fragmentsShaded, visible);
+    EXPECT_GT(overdraw, 100u) << "the scene must overlap for this test to mean anything";
+    EXPECT_EQ(deferred.primitiveIds(), immediate.primitiveIds());
+    EXPECT_EQ(std::memcmp(deferred.colors().data(), immediate.colors().data(), deferred.colors().size() * sizeof(glm::vec4)), 0);
   }
 }
 

@@ -45,6 +45,9 @@ std::vector<std::uint8_t> maskWhere(int width, int height, const std::function<b
   return mask;
 }
 
+// Fractions of a 1/256 unit that keep positions off rounding ties.
+const double kOffGrid[4] = {-0.75, -0.25, 0.25, 0.75};
+
 // A grid of (cols+1) x (rows+1) window positions; the outer ring lies off
 // screen so that the quads cover every pixel of the framebuffer.
 std::vector<glm::dvec2> gridVertices(int width, int height, int cols, int rows, bool jitter, std::mt19937& rng) {
@@ -59,10 +62,11 @@ std::vector<glm::dvec2> gridVertices(int width, int height, int cols, int rows, 
       if (i != 0 && i != cols) p.x = std::floor(double(i) * width / cols) + 0.5;  // a pixel centre
       if (j != 0 && j != rows) p.y = std::floor(double(j) * height / rows) + 0.5;
       if (jitter) {
-        // Irregular sub-pixel positions on the 1/256 grid (plus 1/4 unit, so
-        // the float NDC round trip can never land on a rounding tie).
-        p.x += (jitterFixed(rng) + 0.25) / 256.0;
-        p.y += (jitterFixed(rng) - 0.25) / 256.0;
+        // Irregular sub-pixel positions between grid points (a quarter or three
+        // quarters of a unit off the 1/256 grid: rounding to nearest differs
+        // from truncation, and the float NDC round trip never lands on a tie).
+        p.x += (jitterFixed(rng) + kOffGrid[rng() % 4]) / 256.0;
+        p.y += (jitterFixed(rng) + kOffGrid[rng() % 4]) / 256.0;
       }
       grid.push_back(p);
     }
@@ -177,7 +181,7 @@ TEST(Watertight, RandomFansCoverInteriorExactlyOnce) {
         const double radius = 3.0 + 27.0 * unit(rng);
         glm::dvec2 p = centre + radius * glm::dvec2(std::cos(angle), std::sin(angle));
         if (onCentres) p = centre + glm::dvec2(std::round(p.x - centre.x), std::round(p.y - centre.y));
-        else p = {(std::round(p.x * 256.0) + 0.25) / 256.0, (std::round(p.y * 256.0) - 0.25) / 256.0};
+        else p = {(std::round(p.x * 256.0) + kOffGrid[rng() % 4]) / 256.0, (std::round(p.y * 256.0) + kOffGrid[rng() % 4]) / 256.0};
         rim.push_back(p);
       }
       // Rounding onto centres may fold a thin triangle over: require every
@@ -331,7 +335,7 @@ TEST(SubpixelPrecision, RandomTrianglesMatchReferenceExactly) {
   for (int trial = 0; trial < 300; ++trial) {
     glm::dvec2 tri[3];
     for (glm::dvec2& p : tri) {
-      if (trial % 2 == 0) p = {fx(rng) / 256.0 + 0.25 / 256.0, fy(rng) / 256.0 - 0.25 / 256.0};
+      if (trial % 2 == 0) p = {(fx(rng) + kOffGrid[rng() % 4]) / 256.0, (fy(rng) + kOffGrid[rng() % 4]) / 256.0};
       else p = {std::floor(fx(rng) / 256.0) + 0.5, std::floor(fy(rng) / 256.0) + 0.5};  // on centres
     }
     EXPECT_EQ(countDifferences(renderAlone(renderer, w, h, tri), referenceAlone(w, h, tri)), 0) << "trial " << trial;

@@ -44,9 +44,9 @@ inline std::vector<std::uint32_t> sequentialIndices(std::size_t count) {
 }
 
 // Draws vertices as a triangle list (vertex 3i..3i+2 = triangle i).
-template <int N>
+template <int N, class FS>
 void drawList(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
-              std::span<const AttrVertex<N>> vertices, const IdColourFS<N>& fs, std::uint32_t firstPrimitiveId = 0) {
+              std::span<const AttrVertex<N>> vertices, const FS& fs, std::uint32_t firstPrimitiveId = 0) {
   const std::vector<std::uint32_t> indices = sequentialIndices(vertices.size());
   renderer.draw(fb, state, vertices, std::span<const std::uint32_t>(indices), PassThroughVS<N>{}, fs,
                 firstPrimitiveId);

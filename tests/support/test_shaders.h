@@ -1,9 +1,10 @@
 // test_shaders.h — minimal shader pairs for the raster tests.
 //
 // Vertex: {posClip, N floats} -> passed through unchanged as N varyings.
-// Fragment shaders: colour = (primitiveId, frontFacing, attr[0], attr[1]),
-// optionally counting every shaded lane per pixel into a caller-owned array,
-// which lets a single draw reveal a pixel covered twice.
+// Fragment shader: colour = (primitiveId, frontFacing, attr[0], attr[1]),
+// optionally counting every shaded lane per pixel into a caller-owned array;
+// in the immediate shading order (every depth-passing fragment shaded) that
+// lets a single draw reveal a pixel covered twice.
 // Does not: light anything or transform positions (tests supply clip space).
 #pragma once
 
@@ -61,10 +62,31 @@ struct PassThroughVS {
 // Scale of the primitive ID in IdColourFS's red channel.
 inline constexpr float kIdScale = 1.0f / 16777216.0f;
 
-template <int N>
+// Window pixel of lane i, for either form of FragmentContext (a row run
+// starting at x0, or explicit per-lane x[i], y[i]).
+template <class Ctx>
+int laneX(const Ctx& ctx, int i) {
+  if constexpr (requires { ctx.x0; }) return ctx.x0 + i;
+  else return ctx.x[i];
+}
+template <class Ctx>
+int laneY(const Ctx& ctx, int i) {
+  if constexpr (requires { ctx.x0; }) {
+    (void)i;
+    return ctx.y;
+  } else {
+    return ctx.y[i];
+  }
+}
+
+// kEveryFragment selects the pipeline's immediate order (shader_api.h
+// kShadeEveryFragment): every fragment passing the depth test is shaded, in
+// submission order. Otherwise the pipeline's default order applies.
+template <int N, bool kEveryFragment = false>
 struct IdColourFS {
   template <class F>
   using Varyings = typename AttrVaryingsOf<N>::template Type<F>;
+  static constexpr bool kShadeEveryFragment = kEveryFragment;
 
   std::atomic<std::uint32_t>* counts = nullptr;
   std::atomic<std::uint32_t>* outOfBounds = nullptr;  // lanes reported outside the framebuffer
@@ -75,12 +97,12 @@ struct IdColourFS {
     if (counts != nullptr) {
       for (int i = 0; i < raster::kLanes; ++i) {
         if (!(ctx.mask & (1u << i))) continue;
-        const int x = ctx.x0 + i;
-        if (x < 0 || x >= width || ctx.y < 0 || ctx.y >= height) {
+        const int x = laneX(ctx, i), y = laneY(ctx, i);
+        if (x < 0 || x >= width || y < 0 || y >= height) {
           outOfBounds->fetch_add(1, std::memory_order_relaxed);
           continue;
         }
-        counts[std::size_t(ctx.y) * std::size_t(width) + std::size_t(x)].fetch_add(1, std::memory_order_relaxed);
+        counts[std::size_t(y) * std::size_t(width) + std::size_t(x)].fetch_add(1, std::memory_order_relaxed);
       }
     }
     raster::LaneVec4<raster::FloatLanes> out{raster::FloatLanes(float(ctx.primitiveId) * kIdScale),
@@ -97,9 +119,10 @@ class PixelCounts {
  public:
   PixelCounts(int width, int height)
       : width_(width), height_(height), counts_(std::size_t(width) * std::size_t(height)) {}
-  template <int N>
-  IdColourFS<N> shader() {
-    return IdColourFS<N>{counts_.data(), &outOfBounds_, width_, height_};
+  // Counts every depth-passing fragment (immediate order) by default.
+  template <int N, bool kEveryFragment = true>
+  IdColourFS<N, kEveryFragment> shader() {
+    return IdColourFS<N, kEveryFragment>{counts_.data(), &outOfBounds_, width_, height_};
   }
   std::uint32_t outOfBounds() const { return outOfBounds_.load(); }
   std::uint32_t at(int x, int y) const {
