@@ -33,6 +33,14 @@
 #include "tests/support/reference_raster.h"
 #include "tests/support/test_shaders.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa's OSMesa keeps small allocations it never frees (seen with Debian 12's
+// libOSMesa.so.8: 16 + 304 bytes per process from inside the library, even
+// with the context kept alive). Suppress leaks whose stack lies in that
+// library only, so the asan-ubsan build still reports every leak of ours.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 namespace tessera::testing {
 namespace {
 
@@ -144,8 +152,14 @@ bool anyCentreOnEdge(const FixedPoint (&t)[3]) {
   return false;
 }
 
-#define TESSERA_REQUIRE_LLVMPIPE(gl)                                                             \
-  if (!(gl).ok()) {                                                                               \
+// One context per process, never destroyed (its memory stays reachable).
+LlvmpipeContext& sharedLlvmpipe() {
+  static LlvmpipeContext* const context = new LlvmpipeContext();
+  return *context;
+}
+
+#define TESSERA_REQUIRE_LLVMPIPE(gl)                                                                 \
+  if (!(gl).ok()) {                                                                                   \
     GTEST_SKIP() << "OSMesa/llvmpipe context unavailable (renderer '" << (gl).rendererName() << "')"; \
   }
 
@@ -161,7 +175,7 @@ double centreDistanceToLineFixed(const FixedPoint& a, const FixedPoint& b, int p
 // edge: coverage identical, triangle by triangle and for an overlapping set
 // (the last triangle drawn owns each pixel in both).
 TEST(LlvmpipeCoverage, IdenticalWhenNoCentreLiesOnAnEdge) {
-  LlvmpipeContext gl;
+  LlvmpipeContext& gl = sharedLlvmpipe();
   TESSERA_REQUIRE_LLVMPIPE(gl);
   std::mt19937 rng(4242);
   std::uniform_int_distribution<std::int64_t> fx(0, kW * 256), fy(0, kH * 256);
@@ -188,7 +202,7 @@ TEST(LlvmpipeCoverage, IdenticalWhenNoCentreLiesOnAnEdge) {
 // the original edges. So coverage may differ only at centres closer than
 // 1/256 px to an edge; everywhere else it is identical.
 TEST(LlvmpipeCoverage, OffScreenTrianglesDifferOnlyWithinASubpixelOfAnEdge) {
-  LlvmpipeContext gl;
+  LlvmpipeContext& gl = sharedLlvmpipe();
   TESSERA_REQUIRE_LLVMPIPE(gl);
   std::mt19937 rng(99);
   int differing = 0, triangles = 0;
@@ -223,7 +237,7 @@ TEST(LlvmpipeCoverage, OffScreenTrianglesDifferOnlyWithinASubpixelOfAnEdge) {
 // the vertically mirrored triangles exactly, and Tessera's own image differs
 // from llvmpipe's only at centres on horizontal edges.
 TEST(LlvmpipeCoverage, EqualsTesseraMirroredAndDiffersOnlyOnHorizontalEdges) {
-  LlvmpipeContext gl;
+  LlvmpipeContext& gl = sharedLlvmpipe();
   TESSERA_REQUIRE_LLVMPIPE(gl);
   std::mt19937 rng(777);
   int differing = 0;
@@ -288,7 +302,7 @@ std::vector<glm::vec2> gridNdc(bool jitter, std::mt19937& rng) {
 }
 
 TEST(LlvmpipeCoverage, SharedEdgeGridOwnersMatch) {
-  LlvmpipeContext gl;
+  LlvmpipeContext& gl = sharedLlvmpipe();
   TESSERA_REQUIRE_LLVMPIPE(gl);
   std::mt19937 rng(5);
   // Jittered: no horizontal edge on screen, so the owners are identical.
