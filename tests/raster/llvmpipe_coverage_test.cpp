@@ -158,10 +158,21 @@ LlvmpipeContext& sharedLlvmpipe() {
   return *context;
 }
 
-#define TESSERA_REQUIRE_LLVMPIPE(gl)                                                                 \
+#if defined(__SANITIZE_THREAD__)
+// llvmpipe's worker threads run uninstrumented Mesa code, whose own
+// synchronization ThreadSanitizer cannot see: it would report Mesa's
+// internals, and slowly. The comparison runs in the other builds.
+#define TESSERA_LLVMPIPE_OR_SKIP(gl) \
+  GTEST_SKIP() << "llvmpipe comparison is not run under ThreadSanitizer"; \
+  LlvmpipeContext& gl = sharedLlvmpipe()
+#else
+// Declares `gl`, the shared context, or skips the test when none can be made.
+#define TESSERA_LLVMPIPE_OR_SKIP(gl)                                                                  \
+  LlvmpipeContext& gl = sharedLlvmpipe();                                                            \
   if (!(gl).ok()) {                                                                                   \
     GTEST_SKIP() << "OSMesa/llvmpipe context unavailable (renderer '" << (gl).rendererName() << "')"; \
   }
+#endif
 
 // Distance in 1/256 px from the centre of (px, py) to the line through ab.
 double centreDistanceToLineFixed(const FixedPoint& a, const FixedPoint& b, int px, int py) {
@@ -175,8 +186,7 @@ double centreDistanceToLineFixed(const FixedPoint& a, const FixedPoint& b, int p
 // edge: coverage identical, triangle by triangle and for an overlapping set
 // (the last triangle drawn owns each pixel in both).
 TEST(LlvmpipeCoverage, IdenticalWhenNoCentreLiesOnAnEdge) {
-  LlvmpipeContext& gl = sharedLlvmpipe();
-  TESSERA_REQUIRE_LLVMPIPE(gl);
+  TESSERA_LLVMPIPE_OR_SKIP(gl);
   std::mt19937 rng(4242);
   std::uniform_int_distribution<std::int64_t> fx(0, kW * 256), fy(0, kH * 256);
   std::vector<glm::vec2> all;
@@ -202,8 +212,7 @@ TEST(LlvmpipeCoverage, IdenticalWhenNoCentreLiesOnAnEdge) {
 // the original edges. So coverage may differ only at centres closer than
 // 1/256 px to an edge; everywhere else it is identical.
 TEST(LlvmpipeCoverage, OffScreenTrianglesDifferOnlyWithinASubpixelOfAnEdge) {
-  LlvmpipeContext& gl = sharedLlvmpipe();
-  TESSERA_REQUIRE_LLVMPIPE(gl);
+  TESSERA_LLVMPIPE_OR_SKIP(gl);
   std::mt19937 rng(99);
   int differing = 0, triangles = 0;
   for (int margin : {8, 200}) {
@@ -237,8 +246,7 @@ TEST(LlvmpipeCoverage, OffScreenTrianglesDifferOnlyWithinASubpixelOfAnEdge) {
 // the vertically mirrored triangles exactly, and Tessera's own image differs
 // from llvmpipe's only at centres on horizontal edges.
 TEST(LlvmpipeCoverage, EqualsTesseraMirroredAndDiffersOnlyOnHorizontalEdges) {
-  LlvmpipeContext& gl = sharedLlvmpipe();
-  TESSERA_REQUIRE_LLVMPIPE(gl);
+  TESSERA_LLVMPIPE_OR_SKIP(gl);
   std::mt19937 rng(777);
   int differing = 0;
   for (int trial = 0; trial < 300; ++trial) {
@@ -302,8 +310,7 @@ std::vector<glm::vec2> gridNdc(bool jitter, std::mt19937& rng) {
 }
 
 TEST(LlvmpipeCoverage, SharedEdgeGridOwnersMatch) {
-  LlvmpipeContext& gl = sharedLlvmpipe();
-  TESSERA_REQUIRE_LLVMPIPE(gl);
+  TESSERA_LLVMPIPE_OR_SKIP(gl);
   std::mt19937 rng(5);
   // Jittered: no horizontal edge on screen, so the owners are identical.
   for (int i = 0; i < 3; ++i) {
