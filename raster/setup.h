@@ -4,7 +4,8 @@
 // output: a SetupTriangle appended to a SetupChunk (or nothing).
 //
 // Fixed point: window coordinates carry kSubpixelBits = 8 fractional bits
-// (1/256 pixel, as llvmpipe's FIXED_ORDER), rounded to nearest. Bit budget:
+// (1/256 pixel, as llvmpipe's FIXED_ORDER), rounded to nearest with ties
+// away from zero (std::llround; a test pins the tie at 1/512 pixel). Bit budget:
 // the guard band (clip.h) keeps |x_win - W/2| <= 2^14 and W <= 2^14, so every
 // snapped coordinate lies in (-2^23, 2^23). Edge coefficients a = yi - yj and
 // b = xj - xi are then below 2^24 in magnitude, c = -(a xi + b yi) below

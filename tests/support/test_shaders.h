@@ -62,23 +62,6 @@ struct PassThroughVS {
 // Scale of the primitive ID in IdColourFS's red channel.
 inline constexpr float kIdScale = 1.0f / 16777216.0f;
 
-// Window pixel of lane i, for either form of FragmentContext (a row run
-// starting at x0, or explicit per-lane x[i], y[i]).
-template <class Ctx>
-int laneX(const Ctx& ctx, int i) {
-  if constexpr (requires { ctx.x0; }) return ctx.x0 + i;
-  else return ctx.x[i];
-}
-template <class Ctx>
-int laneY(const Ctx& ctx, int i) {
-  if constexpr (requires { ctx.x0; }) {
-    (void)i;
-    return ctx.y;
-  } else {
-    return ctx.y[i];
-  }
-}
-
 // kEveryFragment selects the pipeline's immediate order (shader_api.h
 // kShadeEveryFragment): every fragment passing the depth test is shaded, in
 // submission order. Otherwise the pipeline's default order applies.
@@ -97,7 +80,7 @@ struct IdColourFS {
     if (counts != nullptr) {
       for (int i = 0; i < raster::kLanes; ++i) {
         if (!(ctx.mask & (1u << i))) continue;
-        const int x = laneX(ctx, i), y = laneY(ctx, i);
+        const int x = ctx.x[i], y = ctx.y[i];
         if (x < 0 || x >= width || y < 0 || y >= height) {
           outOfBounds->fetch_add(1, std::memory_order_relaxed);
           continue;
