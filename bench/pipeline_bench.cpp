@@ -19,6 +19,7 @@
 #include "scenes/mesh_loader.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
+#include "shading/normals.h"
 
 namespace {
 
@@ -44,6 +45,8 @@ std::optional<scenes::Scene> bunnyScene(int width, int height) {
   scenes::SceneObject bunny = scene.objects.front();
   bunny.name = kBunnyObj;
   bunny.mesh = scenes::loadMesh(kBunnyObj, "<bench>", "objects[0].mesh");
+  // As the scene loader does: smooth normals once, not inside every frame.
+  bunny.mesh.normals = shading::smoothNormals(bunny.mesh.positions, bunny.mesh.indices);
   bunny.worldFromModel = glm::mat4(1.0f);
   bunny.surface.path = shading::ShadingPath::Phong;
   scene.objects = {bunny};

@@ -20,28 +20,14 @@
 
 #include "scenes/image_io.h"
 
+#include "tests/support/temp_dir.h"
+
 namespace tessera::scenes {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / ("tessera_cli_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using tessera::testing::TempDir;
 
 void writeFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
@@ -162,14 +148,14 @@ void expectIds(const fs::path& file, int width, int height, double xMin, double 
 // --- Tests -------------------------------------------------------------------
 
 TEST(Cli, VersionPrintsVersion) {
-  TempDir dir("version");
+  TempDir dir("cli_version");
   const CliResult r = runCli(dir, {"--version"});
   EXPECT_EQ(r.exitCode, 0);
   EXPECT_TRUE(std::regex_search(r.out, std::regex("^tessera [0-9]+\\.[0-9]+\\.[0-9]+\n$"))) << r.out;
 }
 
 TEST(Cli, HelpDescribesCommands) {
-  TempDir dir("help");
+  TempDir dir("cli_help");
   const CliResult top = runCli(dir, {"--help"});
   EXPECT_EQ(top.exitCode, 0);
   EXPECT_TRUE(contains(top.out, "tessera render")) << top.out;
@@ -182,7 +168,7 @@ TEST(Cli, HelpDescribesCommands) {
 }
 
 TEST(Cli, NoCommandOrUnknownCommandIsUsageError) {
-  TempDir dir("no_command");
+  TempDir dir("cli_no_command");
   EXPECT_EQ(runCli(dir, {}).exitCode, 2);
   const CliResult r = runCli(dir, {"paint"});
   EXPECT_EQ(r.exitCode, 2);
@@ -190,7 +176,7 @@ TEST(Cli, NoCommandOrUnknownCommandIsUsageError) {
 }
 
 TEST(Cli, MissingOutputIsUsageError) {
-  TempDir dir("missing_o");
+  TempDir dir("cli_missing_o");
   const CliResult r = runCli(dir, {"render"});
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_TRUE(contains(r.err, "tessera: ")) << r.err;
@@ -198,7 +184,7 @@ TEST(Cli, MissingOutputIsUsageError) {
 }
 
 TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
-  TempDir dir("bad_values");
+  TempDir dir("cli_bad_values");
   // Each run costs a process start (about 1 s here, the OpenImageIO
   // dependency chain loads ~260 shared libraries), so one case per kind of
   // check; the parser's other branches are the same code.
@@ -223,7 +209,7 @@ TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
 }
 
 TEST(Cli, MalformedSceneNamesFileAndFieldAndWritesNothing) {
-  TempDir dir("malformed");
+  TempDir dir("cli_malformed");
   struct Case {
     std::string name, text, field;
   };
@@ -248,7 +234,7 @@ TEST(Cli, MalformedSceneNamesFileAndFieldAndWritesNothing) {
 }
 
 TEST(Cli, MissingSceneFileIsInputError) {
-  TempDir dir("missing_scene");
+  TempDir dir("cli_missing_scene");
   const CliResult r = runCli(dir, {"render", "absent.json", "-o", "out.png"});
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_TRUE(contains(r.err, "absent.json")) << r.err;
@@ -256,7 +242,7 @@ TEST(Cli, MissingSceneFileIsInputError) {
 }
 
 TEST(Cli, UnwritableOutputIsErrorAndLeavesNothing) {
-  TempDir dir("unwritable");
+  TempDir dir("cli_unwritable");
   writeQuadScene(dir);
   const CliResult r = runCli(dir, {"render", "quads.json", "-o", "no_dir/out.png"});
   EXPECT_EQ(r.exitCode, 1);
@@ -265,7 +251,7 @@ TEST(Cli, UnwritableOutputIsErrorAndLeavesNothing) {
 }
 
 TEST(Cli, PrimitiveIdsOfKnownSceneMatchHandComputedPixels) {
-  TempDir dir("ids");
+  TempDir dir("cli_ids");
   writeQuadScene(dir);
   const CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--primitive-ids", "ids.tif"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -281,7 +267,7 @@ TEST(Cli, PrimitiveIdsOfKnownSceneMatchHandComputedPixels) {
 }
 
 TEST(Cli, PrimitiveIdsAreIndependentOfThreadsAndTiles) {
-  TempDir dir("ids_threads");
+  TempDir dir("cli_ids_threads");
   writeQuadScene(dir);
   for (const auto& [threads, tile] : {std::pair{"1", "8"}, std::pair{"3", "16"}}) {
     const CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.exr", "--primitive-ids", "ids.exr",
@@ -292,7 +278,7 @@ TEST(Cli, PrimitiveIdsAreIndependentOfThreadsAndTiles) {
 }
 
 TEST(Cli, SizeScalesViewAndKeepsVerticalExtent) {
-  TempDir dir("size");
+  TempDir dir("cli_size");
   writeQuadScene(dir);
   // Same aspect ratio: every scene unit becomes 2x2 pixels.
   CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--size", "48x32", "--primitive-ids", "a.tif"});
@@ -306,7 +292,7 @@ TEST(Cli, SizeScalesViewAndKeepsVerticalExtent) {
 }
 
 TEST(Cli, StatsJsonReportsTheFrame) {
-  TempDir dir("stats");
+  TempDir dir("cli_stats");
   writeQuadScene(dir);
   const CliResult r =
       runCli(dir, {"render", "quads.json", "-o", "out.png", "--threads", "2", "--repeat", "3", "--stats", "-"});
@@ -335,7 +321,7 @@ TEST(Cli, StatsJsonReportsTheFrame) {
 }
 
 TEST(Cli, StatsFileAndDefaultScene) {
-  TempDir dir("stats_file");
+  TempDir dir("cli_stats_file");
   const CliResult r = runCli(dir, {"render", "-o", "sphere.png", "--size", "64x48", "--srgb", "--stats", "s.json"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;

@@ -14,31 +14,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/temp_dir.h"
+
 namespace tessera::scenes {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty directory per test, removed afterwards.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / ("tessera_image_io_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-  std::size_t entryCount() const {
-    return std::size_t(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
-  }
-
- private:
-  fs::path path_;
-};
+using tessera::testing::TempDir;
 
 // Oracle: the 8-bit value of a linear channel, round(clamp(c, 0, 1) * 255).
 int expectedLinearByte(double c) {
@@ -76,7 +59,7 @@ int decodedByte(const Image& image, int x, int y, int c) {
 }
 
 TEST(ImageIo, PngLinearIsRoundedClampedBytes) {
-  TempDir dir("png_linear");
+  TempDir dir("image_io_png_linear");
   const raster::Framebuffer fb = sweepFramebuffer(64, 16);
   const fs::path file = dir.path() / "out.png";
   writeImage(fb, file, ColorEncoding::Linear);
@@ -95,7 +78,7 @@ TEST(ImageIo, PngLinearIsRoundedClampedBytes) {
 }
 
 TEST(ImageIo, PngSrgbFollowsIec61966TransferFunction) {
-  TempDir dir("png_srgb");
+  TempDir dir("image_io_png_srgb");
   const raster::Framebuffer fb = sweepFramebuffer(64, 16);
   const fs::path file = dir.path() / "out.png";
   writeImage(fb, file, ColorEncoding::Srgb);
@@ -126,7 +109,7 @@ TEST(ImageIo, SrgbCurveKnownPoints) {
 // Float formats keep the framebuffer's values bit for bit (32-bit float
 // samples, so no half rounding), including out-of-range values.
 void expectFloatRoundTripExact(const std::string& name) {
-  TempDir dir("float_" + name.substr(1));
+  TempDir dir("image_io_float_" + name.substr(1));
   raster::Framebuffer fb(37, 11);
   std::mt19937 rng(1234);
   std::uniform_real_distribution<float> dist(-2.0f, 3.0f);
@@ -149,7 +132,7 @@ TEST(ImageIo, ExtensionIsCaseInsensitive) { expectFloatRoundTripExact(".TIFF"); 
 
 // IDs that a float path would corrupt (above 2^24) and the "none" value.
 void expectPrimitiveIdsRoundTripExact(const std::string& ext) {
-  TempDir dir("ids_" + ext.substr(1));
+  TempDir dir("image_io_ids_" + ext.substr(1));
   raster::Framebuffer fb(19, 7);  // cleared: every ID is kNoPrimitive
   const std::uint32_t special[] = {0u, 1u, (1u << 24) + 1u, 0x7FFFFFFFu, 0xFFFFFFFEu};
   for (int i = 0; i < 5; ++i) fb.primitiveId(i, 0) = special[i];
@@ -170,7 +153,7 @@ TEST(ImageIo, PrimitiveIdsTiffRoundTripIsExact) { expectPrimitiveIdsRoundTripExa
 TEST(ImageIo, PrimitiveIdsExrRoundTripIsExact) { expectPrimitiveIdsRoundTripExact(".exr"); }
 
 TEST(ImageIo, MissingDirectoryThrowsNamingFileAndLeavesNothing) {
-  TempDir dir("missing_dir");
+  TempDir dir("image_io_missing_dir");
   const raster::Framebuffer fb(8, 8);
   const fs::path missing = dir.path() / "no_such_dir";
   for (const char* name : {"out.png", "out.exr", "out.tif"}) {
@@ -188,7 +171,7 @@ TEST(ImageIo, MissingDirectoryThrowsNamingFileAndLeavesNothing) {
 }
 
 TEST(ImageIo, UnknownExtensionThrowsAndLeavesNothing) {
-  TempDir dir("unknown_ext");
+  TempDir dir("image_io_unknown_ext");
   const raster::Framebuffer fb(8, 8);
   for (const char* name : {"out.jpg", "out", "out.png.bak"}) {
     const fs::path file = dir.path() / name;
@@ -205,7 +188,7 @@ TEST(ImageIo, UnknownExtensionThrowsAndLeavesNothing) {
 }
 
 TEST(ImageIo, RewriteReplacesFileAndLeavesNoTemporary) {
-  TempDir dir("rewrite");
+  TempDir dir("image_io_rewrite");
   raster::Framebuffer fb(4, 4);
   const fs::path file = dir.path() / "out.png";
   fb.clear(glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
@@ -219,14 +202,14 @@ TEST(ImageIo, RewriteReplacesFileAndLeavesNoTemporary) {
 }
 
 TEST(ImageIo, DestinationIsDirectoryThrows) {
-  TempDir dir("dest_dir");
+  TempDir dir("image_io_dest_dir");
   fs::create_directory(dir.path() / "x.png");
   EXPECT_THROW(writeImage(raster::Framebuffer(4, 4), dir.path() / "x.png"), ImageError);
   EXPECT_EQ(dir.entryCount(), 1u);
 }
 
 TEST(ImageIo, ReadingMissingOrWrongFileThrowsNamingFile) {
-  TempDir dir("read_errors");
+  TempDir dir("image_io_read_errors");
   const fs::path missing = dir.path() / "absent.png";
   try {
     readImage(missing);
