@@ -16,14 +16,17 @@
 
 #include "scenes/scene.h"
 
+#include "tests/support/temp_dir.h"
+
 namespace tessera::scenes {
 namespace {
 
 namespace fs = std::filesystem;
 
+// One directory per test process: ctest -j runs tests of this binary in
+// parallel processes, which must not overwrite each other's files.
 fs::path writeFile(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "tessera_mesh_loader_test";
-  fs::create_directories(dir);
+  static const tessera::testing::TempDir dir("mesh_loader_test");
   const fs::path file = dir / name;
   std::ofstream(file, std::ios::binary) << text;
   return file;
@@ -160,7 +163,7 @@ TEST(MeshLoader, NoTrianglesMissingAndUnreadableFiles) {
   expectInputError(writeFile("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n"), "");
   expectInputError(writeFile("garbage.xyz", "not a mesh"), "cannot import");
   expectInputError(writeFile("empty.obj", ""), "cannot import");
-  expectInputError(fs::path(::testing::TempDir()) / "tessera_no_such_mesh.obj", "not found");
+  expectInputError(fs::path(::testing::TempDir()) / "tessera_no_such_mesh.obj", "not found");  // never created
   expectInputError(fs::path(::testing::TempDir()), "not a regular file");
   // An OFF header claiming billions of vertices (assimp would reserve them all).
   expectInputError(writeFile("huge.off", "OFF\n3000000000 1 0\n0 0 0\n"), "OFF header");

@@ -15,15 +15,18 @@
 
 #include "scenes/shapes.h"
 
+#include "tests/support/temp_dir.h"
+
 namespace tessera::scenes {
 namespace {
 
 namespace fs = std::filesystem;
 
+// One directory per test process: ctest -j runs tests of this binary in
+// parallel processes, which must not overwrite each other's files.
 fs::path testDir() {
-  const fs::path dir = fs::path(::testing::TempDir()) / "tessera_scene_file_test";
-  fs::create_directories(dir);
-  return dir;
+  static const tessera::testing::TempDir dir("scene_file_test");
+  return dir.path();
 }
 
 fs::path writeScene(const std::string& name, const std::string& text) {
