@@ -8,20 +8,17 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-// Debian's libtbb is not built with ThreadSanitizer, so TSan cannot see that
-// parallel_for's join orders each stage's writes before the next stage's
-// reads, and reports those as races. Under TSan we state the ordering
-// ourselves: everything before the loop happens before every body, and every
-// body before everything after the join. Two handles, so that bodies are not
-// ordered among themselves and real races between them stay visible.
+// Debian's libtbb is not built with ThreadSanitizer: TSan cannot see the
+// synchronization inside it (task hand-off, the small-object pool, the join)
+// and reports races in TBB's own inlined code. Under TSan the same loop
+// contract therefore runs on plain std::threads, which TSan does see, so it
+// checks what matters here: that our loop bodies write disjoint data.
 #if defined(__SANITIZE_THREAD__)
-extern "C" void __tsan_acquire(void* addr);
-extern "C" void __tsan_release(void* addr);
-#define TESSERA_TSAN_ACQUIRE(p) __tsan_acquire(p)
-#define TESSERA_TSAN_RELEASE(p) __tsan_release(p)
-#else
-#define TESSERA_TSAN_ACQUIRE(p) ((void)(p))
-#define TESSERA_TSAN_RELEASE(p) ((void)(p))
+#define TESSERA_PLAIN_THREADS 1
+#include <algorithm>
+#include <atomic>
+#include <thread>
+#include <vector>
 #endif
 
 namespace tessera::raster {
@@ -48,19 +45,24 @@ void TaskArena::run(std::size_t count, std::size_t grain, RangeFn fn, void* ctx)
     fn(ctx, 0, count);  // no task overhead for the serial case
     return;
   }
-  // Any two distinct addresses serve as TSan's handles.
-  char* const forkHandle = reinterpret_cast<char*>(impl_.get());
-  char* const joinHandle = forkHandle + 1;
-  TESSERA_TSAN_RELEASE(forkHandle);
+#if defined(TESSERA_PLAIN_THREADS)
+  // Workers take grain-sized ranges from a shared counter.
+  const std::size_t step = grain == 0 ? 1 : grain;
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t b = next.fetch_add(step); b < count; b = next.fetch_add(step)) fn(ctx, b, std::min(count, b + step));
+  };
+  const std::size_t ranges = (count + step - 1) / step;
+  std::vector<std::thread> helpers;
+  for (std::size_t i = 1; i < std::min<std::size_t>(std::size_t(threads_), ranges); ++i) helpers.emplace_back(worker);
+  worker();
+  for (std::thread& t : helpers) t.join();
+#else
   impl_->arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain == 0 ? 1 : grain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        TESSERA_TSAN_ACQUIRE(forkHandle);
-                        fn(ctx, r.begin(), r.end());
-                        TESSERA_TSAN_RELEASE(joinHandle);
-                      });
+                      [&](const tbb::blocked_range<std::size_t>& r) { fn(ctx, r.begin(), r.end()); });
   });
-  TESSERA_TSAN_ACQUIRE(joinHandle);
+#endif
 }
 
 }  // namespace tessera::raster

@@ -16,6 +16,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Under ThreadSanitizer, OpenImageIO's and OpenEXR's own worker pools live in
+// uninstrumented Debian libraries, so TSan cannot see their hand-offs and
+// reports races inside them. Image files are read and written on the calling
+// thread there; elsewhere the libraries keep their defaults.
+void configureImageLibrary() {
+#if defined(__SANITIZE_THREAD__)
+  static const bool configured = [] {
+    OIIO::attribute("threads", 1);
+    OIIO::attribute("exr_threads", -1);  // OpenImageIO: -1 = no OpenEXR worker threads
+    return true;
+  }();
+  (void)configured;
+#endif
+}
+
 std::string lowerExtension(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -73,6 +88,7 @@ void writeAtomically(const fs::path& file, const OIIO::ImageSpec& spec, OIIO::Ty
     throw ImageError(file, message);
   };
   {
+    configureImageLibrary();
     std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp.string());
     if (!out) fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
     if (!out->open(tmp.string(), spec)) fail("cannot open for writing: " + out->geterror());
@@ -91,6 +107,7 @@ void writeAtomically(const fs::path& file, const OIIO::ImageSpec& spec, OIIO::Ty
 std::unique_ptr<OIIO::ImageInput> openForReading(const fs::path& file) {
   // Without this hint OpenImageIO premultiplies colour by alpha when it reads
   // a PNG (or a TIFF with unassociated alpha); tests want the stored values.
+  configureImageLibrary();
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
