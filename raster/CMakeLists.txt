@@ -3,6 +3,7 @@ add_library(tessera_raster
   bin.cpp
   clip.cpp
   framebuffer.cpp
+  index_validation.cpp
   parallel.cpp
   pipeline.cpp
   setup.cpp

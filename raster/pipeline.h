@@ -24,6 +24,7 @@
 #include "raster/bin.h"
 #include "raster/clip.h"
 #include "raster/framebuffer.h"
+#include "raster/index_validation.h"
 #include "raster/parallel.h"
 #include "raster/raster_state.h"
 #include "raster/rasterize.h"
@@ -99,15 +100,7 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   constexpr int kVaryings = kVaryingFloats<Varyings>;
 
   // Validate at the API boundary; nothing below checks again.
-  if (indices.size() % 3 != 0) {
-    throw std::invalid_argument("index count " + std::to_string(indices.size()) + " is not a multiple of 3");
-  }
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    if (indices[i] >= vertices.size()) {
-      throw std::invalid_argument("index " + std::to_string(i) + " = " + std::to_string(indices[i]) +
-                                  " out of range (" + std::to_string(vertices.size()) + " vertices)");
-    }
-  }
+  validateTriangleIndices(indices, vertices.size());
   const std::size_t triangleCount = indices.size() / 3;
   stats_.trianglesIn += triangleCount;
   if (triangleCount == 0) return;

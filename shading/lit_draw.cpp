@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "raster/index_validation.h"
 #include "shading/color_varyings.h"
 #include "shading/draw_transforms.h"
 #include "shading/flat_constant_shader.h"
@@ -30,17 +31,8 @@ void validate(const Mesh& mesh) {
     throw std::invalid_argument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
                                 std::to_string(mesh.positions.size()) + " positions");
   }
-  // The flat paths index positions on the CPU before the pipeline's own
-  // check, so indices are checked here too.
-  if (mesh.indices.size() % 3 != 0) {
-    throw std::invalid_argument("index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
-  }
-  for (std::size_t i = 0; i < mesh.indices.size(); ++i) {
-    if (mesh.indices[i] >= mesh.positions.size()) {
-      throw std::invalid_argument("index " + std::to_string(i) + " = " + std::to_string(mesh.indices[i]) +
-                                  " out of range (" + std::to_string(mesh.positions.size()) + " vertices)");
-    }
-  }
+  // The flat paths index positions on the CPU before the pipeline checks.
+  raster::validateTriangleIndices(mesh.indices, mesh.positions.size());
 }
 
 // Interleaves positions with the mesh's normals, or with angle-weighted

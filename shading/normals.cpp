@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "raster/index_validation.h"
+
 namespace tessera::shading {
 
 glm::vec3 faceNormal(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
@@ -19,15 +21,7 @@ glm::vec3 faceNormal(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& 
 }
 
 std::vector<glm::vec3> smoothNormals(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices) {
-  if (indices.size() % 3 != 0) {
-    throw std::invalid_argument("index count " + std::to_string(indices.size()) + " is not a multiple of 3");
-  }
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    if (indices[i] >= positions.size()) {
-      throw std::invalid_argument("index " + std::to_string(i) + " = " + std::to_string(indices[i]) +
-                                  " out of range (" + std::to_string(positions.size()) + " vertices)");
-    }
-  }
+  raster::validateTriangleIndices(indices, positions.size());
   std::vector<glm::vec3> sums(positions.size(), glm::vec3(0.0f));
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
     const std::uint32_t corner[3] = {indices[t], indices[t + 1], indices[t + 2]};
