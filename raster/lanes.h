@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "raster/lane_exp_log.h"
+
 namespace tessera::raster {
 
 // Pixels per fragment packet: a horizontal run of 8 pixels of one row.
@@ -64,7 +66,13 @@ inline float lanesSelect(bool c, float a, float b) { return c ? a : b; }
 inline double lanesSelect(bool c, double a, double b) { return c ? a : b; }
 inline float lanesSqrt(float a) { return std::sqrt(a); }
 inline double lanesSqrt(double a) { return std::sqrt(a); }
-inline float lanesPow(float a, float b) { return std::pow(a, b); }
+// pow, exp2, log2: one branch-free kernel per lane (raster/lane_exp_log.h),
+// within 1 ULP of the correctly rounded result, so float and every lane of a
+// FloatLanes agree bit for bit on any instruction set. The double overload is
+// the double-precision reference path and stays std::pow.
+inline float lanesPow(float a, float b) { return powLane(a, b); }
+inline float lanesExp2(float a) { return exp2Lane(a); }
+inline float lanesLog2(float a) { return log2Lane(a); }
 inline double lanesPow(double a, double b) { return std::pow(a, b); }
 
 // Lane mask of a comparison, as a packet of booleans.
@@ -113,9 +121,22 @@ inline FloatLanes lanesSqrt(const FloatLanes& a) {
   for (int i = 0; i < kLanes; ++i) r.v[i] = std::sqrt(a.v[i]);
   return r;
 }
+// GCC vectorizes these loops for every x86-64 level, SSE2 (the default
+// build) included: the kernel is branch-free and all its selects use
+// 32-bit-comparison masks.
 inline FloatLanes lanesPow(const FloatLanes& a, const FloatLanes& b) {
   FloatLanes r;
-  for (int i = 0; i < kLanes; ++i) r.v[i] = std::pow(a.v[i], b.v[i]);
+  for (int i = 0; i < kLanes; ++i) r.v[i] = powLane(a.v[i], b.v[i]);
+  return r;
+}
+inline FloatLanes lanesExp2(const FloatLanes& a) {
+  FloatLanes r;
+  for (int i = 0; i < kLanes; ++i) r.v[i] = exp2Lane(a.v[i]);
+  return r;
+}
+inline FloatLanes lanesLog2(const FloatLanes& a) {
+  FloatLanes r;
+  for (int i = 0; i < kLanes; ++i) r.v[i] = log2Lane(a.v[i]);
   return r;
 }
 
