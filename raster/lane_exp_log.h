@@ -2,7 +2,7 @@
 // used both for scalar floats and, lane by lane, for FloatLanes (raster/lanes.h
 // wraps them as lanesExp2 / lanesLog2 / lanesPow). Bit-identical for every
 // instruction set: the kernels use only correctly rounded IEEE operations
-// (+ - * / on double, float<->double conversions, compares, selects) and
+// (+ - * / on double and float, float<->double conversions, compares) and
 // integer operations on the bit patterns; no FMA (the build has
 // -ffp-contract=off), no libm call, no table, no branch (selects only, so the
 // per-lane loop vectorizes). Requires the default floating-point environment
