@@ -22,7 +22,7 @@ set(TESSERA_SANITIZE "" CACHE STRING "Sanitizer set: '', 'asan-ubsan' or 'tsan'"
 # -ffp-contract=off: no silent FMA contraction, so scalar and SIMD paths and
 # different compilers round identically (determinism, STYLE §8). Never -ffast-math.
 add_library(tessera_warnings INTERFACE)
-target_compile_options(tessera_warnings INTERFACE -Wall -Wextra -ffp-contract=off)
+target_compile_options(tessera_warnings INTERFACE -Wall -Wextra -Wno-psabi -ffp-contract=off -fno-math-errno)
 
 if(TESSERA_SANITIZE STREQUAL "asan-ubsan")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -6,7 +6,7 @@
 
 namespace tessera::raster {
 
-Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
+Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids) : width_(width), height_(height) {
   if (width < 1 || height < 1 || width > kMaxFramebufferDimension || height > kMaxFramebufferDimension) {
     throw std::invalid_argument("framebuffer size " + std::to_string(width) + "x" + std::to_string(height) +
                                 " outside 1.." + std::to_string(kMaxFramebufferDimension));
@@ -14,7 +14,7 @@ Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height)
   const std::size_t n = std::size_t(width) * std::size_t(height);
   color_.resize(n);
   depth_.resize(n);
-  primitiveId_.resize(n);
+  if (ids == PrimitiveIdPlane::Yes) primitiveId_.resize(n);
   clear(glm::vec4(0.0f));
 }
 

@@ -19,12 +19,18 @@ inline constexpr int kMaxFramebufferDimension = 16384;
 // Primitive-ID value of a pixel no triangle covered.
 inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
 
+// Which planes a framebuffer holds beyond colour and depth.
+enum class PrimitiveIdPlane { Yes, No };
+
 struct Framebuffer {
   // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
-  Framebuffer(int width, int height);
+  // Without the primitive-ID plane, draws skip the ID write entirely (a frame
+  // that does not need IDs does not pay for them) and primitiveIds() is empty.
+  Framebuffer(int width, int height, PrimitiveIdPlane ids = PrimitiveIdPlane::Yes);
 
   int width() const { return width_; }
   int height() const { return height_; }
+  bool hasPrimitiveIds() const { return !primitiveId_.empty(); }
 
   // Colour to `background`, depth to `depth`, primitive IDs to kNoPrimitive.
   void clear(const glm::vec4& background, float depth = 1.0f);

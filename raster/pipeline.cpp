@@ -2,7 +2,11 @@
 
 namespace tessera::raster {
 
-Renderer::Renderer(RenderOptions options) : arena_(options.threads), tileSize_(options.tileSize) {
+Renderer::Renderer(RenderOptions options)
+    : arena_(options.threads), tileSize_(options.tileSize), isa_(options.isa.value_or(defaultIsa())) {
+  if (!cpuSupports(isa_)) {
+    throw std::invalid_argument("this CPU does not support the " + std::string(isaName(isa_)) + " instruction set");
+  }
   if (options.tileSize < kLanes || options.tileSize > 1024 || options.tileSize % kLanes != 0) {
     throw std::invalid_argument("tile size " + std::to_string(options.tileSize) + " must be a multiple of " +
                                 std::to_string(kLanes) + " in " + std::to_string(kLanes) + "..1024");

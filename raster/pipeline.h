@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -25,12 +26,14 @@
 #include "raster/clip.h"
 #include "raster/framebuffer.h"
 #include "raster/index_validation.h"
+#include "raster/isa.h"
 #include "raster/parallel.h"
 #include "raster/raster_state.h"
 #include "raster/rasterize.h"
 #include "raster/setup.h"
 #include "raster/shader_api.h"
 #include "raster/stage_timer.h"
+#include "raster/tile_kernels.h"
 
 namespace tessera::raster {
 
@@ -40,6 +43,7 @@ inline constexpr int kDefaultTileSize = 64;
 struct RenderOptions {
   int threads = 0;                   // 0 = all hardware threads
   int tileSize = kDefaultTileSize;   // a multiple of kLanes, 8..1024
+  std::optional<Isa> isa = std::nullopt;  // back-end target; unset = defaultIsa() (TESSERA_ISA or the best)
 };
 
 // Counters and per-stage wall times, accumulated over draws until reset.
@@ -55,11 +59,13 @@ struct FrameStats {
 
 class Renderer {
  public:
-  // Throws std::invalid_argument for a bad thread count or tile size.
+  // Throws std::invalid_argument for a bad thread count or tile size, or
+  // an instruction set this CPU lacks (or a bad TESSERA_ISA when unset).
   explicit Renderer(RenderOptions options = {});
 
   int threads() const { return arena_.threads(); }
   int tileSize() const { return tileSize_; }
+  Isa isa() const { return isa_; }
 
   // Draws indexed triangles (three indices each) into `fb`. Primitive IDs
   // written are firstPrimitiveId + triangle index. Throws
@@ -78,6 +84,7 @@ class Renderer {
  private:
   TaskArena arena_;
   int tileSize_;
+  Isa isa_;
   FrameStats stats_;
   // Reused across draws and frames: no allocation per frame once warm.
   std::vector<float> vertexOutputs_;
@@ -149,14 +156,21 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   for (std::size_t c = 0; c < chunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
   stats_.msSetup += timer.lapMs();
 
-  // 3. Rasterization and shading, one task per tile.
+  // 3. Rasterization and shading, one task per tile, on the chosen target.
   std::vector<std::uint64_t> fragmentsPerTile(grid.tileCount(), 0);
   const std::span<const SetupChunk> chunks(chunks_.data(), chunkCount);
+  const CoverDeferredFn cover = coverDeferredKernel(isa_);
+  const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
   arena_.parallelFor(grid.tileCount(), 1, [&](std::size_t begin, std::size_t end) {
     TileScratch scratch;
     for (std::size_t tile = begin; tile < end; ++tile) {
-      fragmentsPerTile[tile] =
-          rasterizeTile<kVaryings, FS>(grid.tileRect(tile), tile, chunks, state.depth, fs, fb, scratch);
+      const TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
+      if constexpr (kShadesEveryFragment<FS>) {
+        fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
+      } else {
+        cover(job, fb, scratch);
+        fragmentsPerTile[tile] = shade(job, scratch, &fs, fb);
+      }
     }
   });
   for (std::uint64_t n : fragmentsPerTile) stats_.fragmentsShaded += n;

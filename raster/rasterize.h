@@ -1,30 +1,57 @@
-// rasterize.h — the back end for one tile: coverage of 8-pixel packets from
-// exact integer edge functions, window depth and the early depth test,
+// rasterize.h — the back end for one tile: hierarchical coverage from exact
+// integer edge functions, window depth and the early depth test,
 // perspective-correct interpolation of the declared varyings, the fragment
 // shader, and the framebuffer write (colour clamped to [0, 1], NaN -> 0).
+//
+// Coverage. A tile is walked in blocks of 8x8 pixels aligned to multiples of
+// 8 in window coordinates (tiles are multiples of 8, so a block never
+// straddles two tiles). Per block and edge, the edge value at the block's
+// first pixel centre is computed exactly in int64; its minimum and maximum
+// over the block's 64 centres follow from the signs of the steps. A block
+// outside some edge is rejected; a block inside all three is fully covered
+// and runs no per-pixel edge test; otherwise only the edges that cross the
+// block are tested per pixel, one block row (8 lanes) at a time.
+// Bit budget of the per-pixel test (the llvmpipe idea of block-relative
+// values): an edge crosses a block only when its value v at the block origin
+// satisfies |v - threshold| <= 7 (|a| + |b|) * 256, and a pixel of the block
+// adds at most the same again. When |a| + |b| < 2^19 for every edge
+// (SetupTriangle::blockEdges32: edges shorter than 2048 pixels in |dx|+|dy|)
+// both are below 7 * 2^27 < 2^30, so v - threshold and every pixel's value
+// fit in int32 with a factor 2 to spare; larger triangles take the same code
+// in int64 (setup.h bounds every edge value below 2^49). The covered set is
+// exactly the pixels with E > threshold for all three edges, as before.
+//
+// Screen weights. A covered pixel's weight of vertex k is float(E_k) / (2
+// area) with E_k its exact edge value; E_k is evaluated in double, where it
+// is exact (an integer below 2^49 < 2^53), so float(E_k) is the one correct
+// rounding on every target. Depth and the varyings use these weights.
 //
 // Two shading orders, chosen per fragment shader (shader_api.h):
 // - deferred (default): the tile's triangles are first all rasterized for
 //   coverage and depth in submission order, recording for each pixel the last
-//   triangle that wrote it; then every visible pixel is shaded exactly once,
-//   in packets filled with pixels of one triangle. Because shading has no side
-//   effects and nothing blends, a pixel's colour is the shader's function of
-//   the last fragment written there either way, so this equals shading every
-//   fragment bit for bit, while it shades no hidden fragment and fills packets
-//   even for triangles a few pixels wide.
+//   triangle that wrote it and its screen weights there; then every visible
+//   pixel is shaded exactly once, in packets filled with pixels of one
+//   triangle. Because shading has no side effects and nothing blends, a
+//   pixel's colour is the shader's function of the last fragment written
+//   there either way, so this equals shading every fragment bit for bit,
+//   while it shades no hidden fragment and fills packets even for triangles a
+//   few pixels wide. The first pass does not depend on the shader
+//   (coverDeferred, compiled once per instruction set in tile_kernels); the
+//   second (shadeDeferred) is compiled per shader.
 // - immediate: every fragment that passes the depth test is shaded at once,
-//   packets being runs of 8 adjacent pixels of one row.
+//   packets being the covered pixels of one 8-pixel block row.
 // Every value of a pixel is computed from that pixel's exact edge values, so
 // it depends neither on the tile size, nor on the packet the pixel lands in,
 // nor on the order tiles run in: the output is bit-identical for any thread
-// count and tile size.
-// Does not: blend, or evaluate coverage hierarchically (a later SIMD issue).
+// count and tile size, and (isa.h) for every instruction set.
+// Does not: blend, or choose the instruction set (tile_kernels.h does).
 #pragma once
 
 #include <bit>
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "raster/bin.h"
@@ -35,123 +62,29 @@
 
 namespace tessera::raster {
 
+// Edge of a coverage block in pixels: one block row is one packet.
+inline constexpr int kBlockSize = kLanes;
+
 // Clamp to [0, 1] for the framebuffer write; NaN maps to 0 (both comparisons
 // are false), so nothing in the framebuffer is ever NaN.
 inline float clampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
-
-// Exact edge values of pixel (x, y)'s centre.
-inline void edgeValuesAt(const SetupTriangle& t, int x, int y, std::int64_t e[3]) {
-  const std::int64_t xFixed = std::int64_t(x) * kSubpixelOne + kSubpixelHalf;
-  const std::int64_t yFixed = std::int64_t(y) * kSubpixelOne + kSubpixelHalf;
-  for (int k = 0; k < 3; ++k) e[k] = t.edge[k].at(xFixed, yFixed);
+inline FloatLanes clampUnit(const FloatLanes& v) {
+  return lanesSelect(v > FloatLanes(0.0f), lanesSelect(v < FloatLanes(1.0f), v, FloatLanes(1.0f)), FloatLanes(0.0f));
 }
 
-// Screen-space barycentric weight of vertex k from its edge value. The same
-// expression serves depth and varyings in both shading orders, so a pixel's
-// values never depend on which path computed them.
-inline float screenWeight(const SetupTriangle& t, std::int64_t edgeValue) {
-  return float(edgeValue) * t.invDoubleArea;
+// Exact edge value of pixel (x, y)'s centre.
+inline std::int64_t edgeValueAt(const EdgeFunction& e, int x, int y) {
+  return e.at(std::int64_t(x) * kSubpixelOne + kSubpixelHalf, std::int64_t(y) * kSubpixelOne + kSubpixelHalf);
 }
 
-// Interpolates the triangle's varyings at the packet's lanes (screen weights
-// in `bary`), runs the fragment shader and writes the masked lanes.
-template <int kVaryings, class FS>
-void shadePacket(const SetupChunk& chunk, std::size_t triangle, const float (&bary)[3][kLanes],
-                 const FragmentContext& ctx, const FS& fs, Framebuffer& fb) {
-  const SetupTriangle& t = chunk.triangles[triangle];
-  typename FS::template Varyings<FloatLanes> packet;
-  if constexpr (kVaryings > 0) {
-    const float* vary[3] = {chunk.vertexVaryings(triangle, 0), chunk.vertexVaryings(triangle, 1),
-                            chunk.vertexVaryings(triangle, 2)};
-    // Perspective-correct weights: b_k = (l_k / w_k) / sum_j (l_j / w_j).
-    float weight[3][kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      const float f0 = bary[0][l] * t.invW[0], f1 = bary[1][l] * t.invW[1], f2 = bary[2][l] * t.invW[2];
-      const float inv = 1.0f / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
-      weight[0][l] = f0 * inv;
-      weight[1][l] = f1 * inv;
-      weight[2][l] = f2 * inv;
-    }
-    float soa[kVaryings * kLanes];
-    for (int j = 0; j < kVaryings; ++j) {
-      for (int l = 0; l < kLanes; ++l) {
-        soa[j * kLanes + l] = weight[0][l] * vary[0][j] + weight[1][l] * vary[1][j] + weight[2][l] * vary[2][j];
-      }
-    }
-    static_assert(sizeof(packet) == sizeof(soa));
-    std::memcpy(&packet, soa, sizeof(soa));
-  }
-  const LaneVec4<FloatLanes> color = fs.shadeFragments(packet, ctx);
-  for (int l = 0; l < kLanes; ++l) {
-    if (!((ctx.mask >> l) & 1u)) continue;
-    fb.color(ctx.x[l], ctx.y[l]) =
-        glm::vec4(clampUnit(color.x[l]), clampUnit(color.y[l]), clampUnit(color.z[l]), clampUnit(color.w[l]));
-    fb.primitiveId(ctx.x[l], ctx.y[l]) = t.primitiveId;
-  }
-}
-
-// Calls visit(xs, y, mask, bary) for every packet of 8 adjacent pixels of a
-// row (xs a multiple of kLanes) in which some pixel of the triangle, inside
-// `rect`, is covered and passes the depth test; writes depth where enabled.
-// bary holds screen weights for the masked lanes and the centroid elsewhere,
-// so nothing downstream sees an infinity or NaN from outside the triangle.
-template <class Visit>
-void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
-                   Visit&& visit) {
-  const int x0 = t.minX > rect.x0 ? t.minX : rect.x0;
-  const int x1 = t.maxX < rect.x1 - 1 ? t.maxX : rect.x1 - 1;  // inclusive
-  const int y0 = t.minY > rect.y0 ? t.minY : rect.y0;
-  const int y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
-  if (x0 > x1 || y0 > y1) return;
-  const bool writeDepth = depth.test && depth.write;
-  // Tiles are kLanes-aligned, so a packet never straddles two tiles.
-  const int packetStart = x0 - (x0 % kLanes);
-
-  for (int y = y0; y <= y1; ++y) {
-    float* depthRow = &fb.depth(0, y);
-    for (int xs = packetStart; xs <= x1; xs += kLanes) {
-      // Exact edge values of the 8 centres, in integer steps of a * 256.
-      std::int64_t e[3];
-      edgeValuesAt(t, xs, y, e);
-      std::int64_t lane[3][kLanes];
-      for (int k = 0; k < 3; ++k) {
-        const std::int64_t step = t.edge[k].a * kSubpixelOne;
-        for (int l = 0; l < kLanes; ++l) lane[k][l] = e[k] + step * l;
-      }
-      LaneMask mask = 0;
-      for (int l = 0; l < kLanes; ++l) {
-        const int x = xs + l;
-        const bool inside = x >= x0 && x <= x1 && lane[0][l] > t.edge[0].threshold &&
-                            lane[1][l] > t.edge[1].threshold && lane[2][l] > t.edge[2].threshold;
-        mask |= LaneMask(inside) << l;
-      }
-      if (mask == 0) continue;
-
-      float bary[3][kLanes];
-      for (int l = 0; l < kLanes; ++l) {
-        const bool on = (mask >> l) & 1u;
-        for (int k = 0; k < 3; ++k) bary[k][l] = on ? screenWeight(t, lane[k][l]) : 1.0f / 3.0f;
-      }
-      if (depth.test) {
-        // Depth, linear in screen space (D3D/Vulkan; OpenGL's window z is too).
-        float z[kLanes];
-        for (int l = 0; l < kLanes; ++l) {
-          z[l] = bary[0][l] * t.zWindow[0] + bary[1][l] * t.zWindow[1] + bary[2][l] * t.zWindow[2];
-        }
-        for (int l = 0; l < kLanes; ++l) {
-          if (((mask >> l) & 1u) && !depthPasses(depth.func, z[l], depthRow[xs + l])) mask &= ~(LaneMask(1) << l);
-        }
-        if (mask == 0) continue;
-        if (writeDepth) {
-          for (int l = 0; l < kLanes; ++l) {
-            if ((mask >> l) & 1u) depthRow[xs + l] = z[l];
-          }
-        }
-      }
-      visit(xs, y, mask, bary);
-    }
-  }
-}
+// What the back end of one tile works on.
+struct TileJob {
+  TileRect rect;
+  std::size_t tile;
+  std::span<const SetupChunk> chunks;
+  DepthState depth;
+  bool writePrimitiveIds;  // the framebuffer has an ID plane and the draw fills it
+};
 
 // Per-task working memory of the deferred order, reused across tiles.
 struct TileScratch {
@@ -160,101 +93,352 @@ struct TileScratch {
     std::uint32_t triangle;
   };
   std::vector<Slot> slots;            // the tile's triangles in submission order
-  std::vector<std::uint32_t> owner;   // per tile pixel: slot of the last fragment written, or kNone
+  std::vector<std::uint32_t> owner;   // per tile pixel (rows of scratchStride): slot of the last fragment written, or kNone
+  std::vector<float> weight[3];       // per tile pixel: the owner's screen weights there
   std::vector<std::uint32_t> start;   // per slot: first entry in `pixels`
   std::vector<std::uint32_t> pixels;  // tile pixel indices grouped by slot, row-major within a slot
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 };
 
-// Rasterizes and shades every triangle binned to `tile`, in submission
-// order. Returns the number of fragments shaded.
-template <int kVaryings, class FS>
-std::uint64_t rasterizeTile(const TileRect& rect, std::size_t tile, std::span<const SetupChunk> chunks,
-                            const DepthState& depth, const FS& fs, Framebuffer& fb, TileScratch& scratch) {
-  std::uint64_t shaded = 0;
-  if constexpr (kShadesEveryFragment<FS>) {
-    (void)scratch;
-    for (const SetupChunk& chunk : chunks) {
-      for (std::uint32_t triangle : chunk.bin(tile)) {
-        const SetupTriangle& t = chunk.triangles[triangle];
-        coverTriangle(t, rect, depth, fb, [&](int xs, int y, LaneMask mask, const float (&bary)[3][kLanes]) {
-          FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
-          for (int l = 0; l < kLanes; ++l) {
-            ctx.x[l] = xs + l;
-            ctx.y[l] = y;
+// Row stride of the per-tile arrays, as a shift: the tile width rounded up
+// to a power of two (at least one block row), so a block row at the
+// framebuffer's right edge stays inside its own row of the scratch arrays and
+// a pixel index splits into column and row with a mask and a shift.
+inline int scratchStrideShift(const TileRect& rect) {
+  int shift = 3;  // 8 = kLanes
+  while ((1 << shift) < rect.x1 - rect.x0) ++shift;
+  return shift;
+}
+
+// 8 lanes of int32 / int64 / double, as generic vectors (lanes.h explains why).
+using Int64Vector = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
+using DoubleVector = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+template <class Int>
+using EdgeVector = std::conditional_t<std::is_same_v<Int, std::int32_t>, MaskVector, Int64Vector>;
+
+// Per-edge constants of one triangle for the block walk.
+template <class Int>
+struct BlockEdge {
+  std::int64_t stepX, stepY;     // edge value change per pixel to the right / down (a * 256, b * 256)
+  std::int64_t lowest, highest;  // min / max over a block of (value - value at the block origin)
+  std::int64_t threshold;
+  EdgeVector<Int> laneStep;      // stepX * l
+  DoubleVector laneStepDouble;   // the same, exactly, in double
+};
+
+inline constexpr MaskVector kLaneBits = {1, 2, 4, 8, 16, 32, 64, 128};
+
+// Lanes whose bit is set in `bits`.
+inline BoolLanes lanesFromBits(LaneMask bits) { return BoolLanes{(kLaneBits & std::int32_t(bits)) != 0}; }
+
+// The bits of the set lanes.
+inline LaneMask bitsFromLanes(const BoolLanes& on) {
+  LaneMask bits = 0;
+  for (int l = 0; l < kLanes; ++l) bits |= LaneMask(on.v[l] & 1) << l;
+  return bits;
+}
+
+inline bool anyLane(const BoolLanes& on) {
+  std::int32_t any = 0;
+  for (int l = 0; l < kLanes; ++l) any |= on.v[l];
+  return any != 0;
+}
+
+// depthPasses for 8 lanes without a branch: the function as the set of
+// orderings (less, equal, greater, unordered) it accepts. Unordered (a NaN
+// stored depth) passes exactly where depthPasses does: NotEqual and Always.
+struct DepthOrderings {
+  std::int32_t less, equal, greater, unordered;  // -1 accepted, 0 not
+  explicit DepthOrderings(DepthFunc f)
+      : less(depthPasses(f, 0.0f, 1.0f) ? -1 : 0),
+        equal(depthPasses(f, 1.0f, 1.0f) ? -1 : 0),
+        greater(depthPasses(f, 1.0f, 0.0f) ? -1 : 0),
+        unordered(f == DepthFunc::NotEqual || f == DepthFunc::Always ? -1 : 0) {}
+  BoolLanes passes(const FloatLanes& z, const FloatLanes& stored) const {
+    const MaskVector lt = z.v < stored.v, eq = z.v == stored.v, gt = z.v > stored.v;
+    return BoolLanes{(lt & less) | (eq & equal) | (gt & greater) | (~(lt | eq | gt) & unordered)};
+  }
+};
+
+// Calls visit(xs, y, on, weights) for every block row (xs a multiple of
+// kLanes) in which some pixel of the triangle inside `rect` is covered and
+// passes the depth test; writes depth where enabled. weights[k] holds vertex
+// k's screen weight at the lanes that are on and 1/3 elsewhere, so nothing
+// downstream sees an infinity or NaN from outside the triangle.
+template <class Int, class Visit>
+void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
+                         Visit&& visit) {
+  const int x0 = t.minX > rect.x0 ? t.minX : rect.x0;
+  const int x1 = t.maxX < rect.x1 - 1 ? t.maxX : rect.x1 - 1;  // inclusive
+  const int y0 = t.minY > rect.y0 ? t.minY : rect.y0;
+  const int y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
+  if (x0 > x1 || y0 > y1) return;
+  const bool writeDepth = depth.test && depth.write;
+  const DepthOrderings orderings(depth.func);
+  const int bx0 = x0 - x0 % kBlockSize, by0 = y0 - y0 % kBlockSize;
+
+  BlockEdge<Int> edge[3];
+  for (int k = 0; k < 3; ++k) {
+    BlockEdge<Int>& e = edge[k];
+    e.stepX = t.edge[k].a * kSubpixelOne;
+    e.stepY = t.edge[k].b * kSubpixelOne;
+    const std::int64_t spanX = e.stepX * (kBlockSize - 1), spanY = e.stepY * (kBlockSize - 1);
+    e.lowest = (spanX < 0 ? spanX : 0) + (spanY < 0 ? spanY : 0);
+    e.highest = (spanX > 0 ? spanX : 0) + (spanY > 0 ? spanY : 0);
+    e.threshold = t.edge[k].threshold;
+    for (int l = 0; l < kLanes; ++l) {
+      e.laneStep[l] = Int(e.stepX * l);
+      e.laneStepDouble[l] = double(e.stepX * l);
+    }
+  }
+
+  for (int by = by0; by <= y1; by += kBlockSize) {
+    const int rowFirst = by > y0 ? by : y0, rowLast = by + kBlockSize - 1 < y1 ? by + kBlockSize - 1 : y1;
+    std::int64_t origin[3];
+    for (int k = 0; k < 3; ++k) origin[k] = edgeValueAt(t.edge[k], bx0, by);
+    for (int bx = bx0; bx <= x1; bx += kBlockSize) {
+      // Classify the block against each edge: outside, inside, or crossing.
+      bool rejected = false;
+      int crossing[3], crossingCount = 0;
+      for (int k = 0; k < 3; ++k) {
+        const std::int64_t v = origin[k] + std::int64_t(bx - bx0) * edge[k].stepX;
+        if (v + edge[k].highest <= edge[k].threshold) rejected = true;
+        if (v + edge[k].lowest <= edge[k].threshold) crossing[crossingCount++] = k;
+      }
+      if (rejected) continue;
+      // Columns of the block inside the triangle's box and the tile.
+      const int colFirst = bx > x0 ? bx : x0, colLast = bx + kBlockSize - 1 < x1 ? bx + kBlockSize - 1 : x1;
+      const BoolLanes columns = lanesFromBits(((LaneMask(2) << (colLast - bx)) - 1u) & ~((LaneMask(1) << (colFirst - bx)) - 1u));
+
+      for (int y = rowFirst; y <= rowLast; ++y) {
+        std::int64_t rowValue[3];
+        for (int k = 0; k < 3; ++k) {
+          rowValue[k] = origin[k] + std::int64_t(bx - bx0) * edge[k].stepX + std::int64_t(y - by) * edge[k].stepY;
+        }
+        BoolLanes on = columns;
+        for (int c = 0; c < crossingCount; ++c) {
+          const BlockEdge<Int>& e = edge[crossing[c]];
+          // value - threshold > 0 <=> inside; fits Int by the bit budget above.
+          const EdgeVector<Int> inside = (Int(rowValue[crossing[c]] - e.threshold) + e.laneStep) > 0;
+          if constexpr (std::is_same_v<Int, std::int32_t>) {
+            on.v &= inside;
+          } else {
+            on.v &= __builtin_convertvector(inside, MaskVector);
           }
-          shadePacket<kVaryings, FS>(chunk, triangle, bary, ctx, fs, fb);
-          shaded += std::uint64_t(std::popcount(mask));
-        });
+        }
+        if (!anyLane(on)) continue;
+
+        FloatLanes weights[3];
+        for (int k = 0; k < 3; ++k) {
+          // Exact in double (|E| < 2^49), then rounded once to float.
+          const DoubleVector value = double(rowValue[k]) + edge[k].laneStepDouble;
+          const FloatLanes w = FloatLanes(__builtin_convertvector(value, FloatVector)) * t.invDoubleArea;
+          weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+        }
+        if (depth.test) {
+          // Depth, linear in screen space (D3D/Vulkan; OpenGL's window z is too).
+          float* depthRow = &fb.depth(bx, y);
+          // A block row that runs past the framebuffer's right edge goes
+          // through a copy (the lanes outside stay unused).
+          const int inImage = fb.width() - bx < kLanes ? fb.width() - bx : kLanes;
+          FloatLanes stored(0.0f);
+          if (inImage == kLanes) {
+            std::memcpy(&stored.v, depthRow, sizeof stored.v);
+          } else {
+            for (int l = 0; l < inImage; ++l) stored[l] = depthRow[l];
+          }
+          const FloatLanes z = weights[0] * t.zWindow[0] + weights[1] * t.zWindow[1] + weights[2] * t.zWindow[2];
+          on = on && orderings.passes(z, stored);
+          if (!anyLane(on)) continue;
+          if (writeDepth) {
+            const FloatLanes updated = lanesSelect(on, z, stored);
+            if (inImage == kLanes) {
+              std::memcpy(depthRow, &updated.v, sizeof updated.v);
+            } else {
+              for (int l = 0; l < inImage; ++l) depthRow[l] = updated[l];
+            }
+          }
+        }
+        visit(bx, y, on, weights);
       }
     }
-    return shaded;
+  }
+}
+
+// coverTriangleBlocks with the narrowest edge arithmetic the triangle allows.
+template <class Visit>
+void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
+                   Visit&& visit) {
+  if (t.blockEdges32) {
+    coverTriangleBlocks<std::int32_t>(t, rect, depth, fb, visit);
   } else {
-    // Pass 1: coverage and depth, remembering the last writer of each pixel.
-    const int tileWidth = rect.x1 - rect.x0;
-    const std::size_t pixelCount = std::size_t(tileWidth) * std::size_t(rect.y1 - rect.y0);
-    scratch.slots.clear();
-    scratch.owner.assign(pixelCount, TileScratch::kNone);
-    for (const SetupChunk& chunk : chunks) {
-      for (std::uint32_t triangle : chunk.bin(tile)) {
-        const std::uint32_t slot = std::uint32_t(scratch.slots.size());
-        scratch.slots.push_back({&chunk, triangle});
-        coverTriangle(chunk.triangles[triangle], rect, depth, fb,
-                      [&](int xs, int y, LaneMask mask, const float (&)[3][kLanes]) {
-                        std::uint32_t* row = scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(tileWidth);
-                        for (int l = 0; l < kLanes; ++l) {
-                          if ((mask >> l) & 1u) row[xs + l - rect.x0] = slot;
-                        }
-                      });
-      }
-    }
-    if (scratch.slots.empty()) return 0;
+    coverTriangleBlocks<std::int64_t>(t, rect, depth, fb, visit);
+  }
+}
 
-    // Group visible pixels by slot (counting sort, row-major within a slot).
-    const std::size_t slotCount = scratch.slots.size();
-    scratch.start.assign(slotCount + 1, 0);
-    for (std::uint32_t s : scratch.owner) {
-      if (s != TileScratch::kNone) ++scratch.start[s + 1];
+// Deferred order, pass 1 (shader-independent): coverage and depth of every
+// triangle binned to the tile, in submission order, remembering the last
+// writer of each pixel and its weights there; then the visible pixels
+// grouped by triangle (counting sort, row-major within a triangle).
+inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
+  const TileRect& rect = job.rect;
+  const int stride = 1 << scratchStrideShift(rect);
+  const std::size_t pixelCount = std::size_t(stride) * std::size_t(rect.y1 - rect.y0);
+  scratch.slots.clear();
+  scratch.owner.assign(pixelCount, TileScratch::kNone);
+  for (std::vector<float>& w : scratch.weight) w.resize(pixelCount);
+  for (const SetupChunk& chunk : job.chunks) {
+    for (std::uint32_t triangle : chunk.bin(job.tile)) {
+      const std::uint32_t slot = std::uint32_t(scratch.slots.size());
+      scratch.slots.push_back({&chunk, triangle});
+      const BoolLanes slotLanes{MaskVector{} + std::int32_t(slot)};
+      coverTriangle(chunk.triangles[triangle], rect, job.depth, fb,
+                    [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
+                      const std::size_t first = std::size_t(y - rect.y0) * std::size_t(stride) + std::size_t(xs - rect.x0);
+                      BoolLanes owner;
+                      std::memcpy(&owner.v, scratch.owner.data() + first, sizeof owner.v);
+                      owner.v = (on.v & slotLanes.v) | (~on.v & owner.v);
+                      std::memcpy(scratch.owner.data() + first, &owner.v, sizeof owner.v);
+                      for (int k = 0; k < 3; ++k) {
+                        FloatLanes w;
+                        std::memcpy(&w.v, scratch.weight[k].data() + first, sizeof w.v);
+                        w = lanesSelect(on, weights[k], w);
+                        std::memcpy(scratch.weight[k].data() + first, &w.v, sizeof w.v);
+                      }
+                    });
     }
-    for (std::size_t s = 0; s < slotCount; ++s) scratch.start[s + 1] += scratch.start[s];
-    scratch.pixels.resize(scratch.start[slotCount]);
-    {
-      std::vector<std::uint32_t>& cursor = scratch.start;  // advanced while filling, restored below
-      for (std::size_t p = 0; p < pixelCount; ++p) {
-        const std::uint32_t s = scratch.owner[p];
-        if (s != TileScratch::kNone) scratch.pixels[cursor[s]++] = std::uint32_t(p);
-      }
-      // cursor[s] now equals the old start[s + 1]: shift back by one slot.
-      for (std::size_t s = slotCount; s > 0; --s) scratch.start[s] = scratch.start[s - 1];
-      scratch.start[0] = 0;
-    }
+  }
+  const std::size_t slotCount = scratch.slots.size();
+  scratch.start.assign(slotCount + 1, 0);
+  if (slotCount == 0) return;
+  for (std::uint32_t s : scratch.owner) {
+    if (s != TileScratch::kNone) ++scratch.start[s + 1];
+  }
+  for (std::size_t s = 0; s < slotCount; ++s) scratch.start[s + 1] += scratch.start[s];
+  scratch.pixels.resize(scratch.start[slotCount]);
+  std::vector<std::uint32_t>& cursor = scratch.start;  // advanced while filling, restored below
+  for (std::size_t p = 0; p < pixelCount; ++p) {
+    const std::uint32_t s = scratch.owner[p];
+    if (s != TileScratch::kNone) scratch.pixels[cursor[s]++] = std::uint32_t(p);
+  }
+  // cursor[s] now equals the old start[s + 1]: shift back by one slot.
+  for (std::size_t s = slotCount; s > 0; --s) scratch.start[s] = scratch.start[s - 1];
+  scratch.start[0] = 0;
+}
 
-    // Pass 2: shade each visible pixel once, 8 pixels of one triangle at a time.
-    for (std::size_t s = 0; s < slotCount; ++s) {
-      const std::uint32_t begin = scratch.start[s], end = scratch.start[s + 1];
-      if (begin == end) continue;
-      const SetupChunk& chunk = *scratch.slots[s].chunk;
-      const std::uint32_t triangle = scratch.slots[s].triangle;
-      const SetupTriangle& t = chunk.triangles[triangle];
-      for (std::uint32_t i = begin; i < end; i += kLanes) {
-        const int lanes = int(end - i < std::uint32_t(kLanes) ? end - i : std::uint32_t(kLanes));
-        FragmentContext ctx{t.primitiveId, t.frontFacing, LaneMask((1u << lanes) - 1u), {}, {}};
-        float bary[3][kLanes];
+// Interpolates the triangle's varyings at the packet's lanes (screen weights
+// in `weights`), runs the fragment shader and writes the masked lanes.
+template <int kVaryings, class FS>
+void shadePacket(const SetupChunk& chunk, std::size_t triangle, const float (&weights)[3][kLanes],
+                 const FragmentContext& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
+  const SetupTriangle& t = chunk.triangles[triangle];
+  typename FS::template Varyings<FloatLanes> packet;
+  if constexpr (kVaryings > 0) {
+    const float* vary[3] = {chunk.vertexVaryings(triangle, 0), chunk.vertexVaryings(triangle, 1),
+                            chunk.vertexVaryings(triangle, 2)};
+    // Perspective-correct weights: b_k = (l_k / w_k) / sum_j (l_j / w_j).
+    FloatLanes screen[3];
+    for (int k = 0; k < 3; ++k) std::memcpy(&screen[k].v, weights[k], sizeof weights[k]);
+    const FloatLanes f0 = screen[0] * t.invW[0], f1 = screen[1] * t.invW[1], f2 = screen[2] * t.invW[2];
+    const FloatLanes inv = FloatLanes(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
+    const FloatLanes b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
+    FloatLanes soa[kVaryings];
+    for (int j = 0; j < kVaryings; ++j) soa[j] = b0 * vary[0][j] + b1 * vary[1][j] + b2 * vary[2][j];
+    static_assert(sizeof(packet) == sizeof(soa));
+    std::memcpy(&packet, soa, sizeof(soa));
+  } else {
+    (void)weights;
+  }
+  const LaneVec4<FloatLanes> shaded = fs.shadeFragments(packet, ctx);
+  const FloatLanes rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
+  if (ctx.mask == kAllLanes && ctx.y[0] == ctx.y[kLanes - 1] && ctx.x[kLanes - 1] - ctx.x[0] == kLanes - 1) {
+    // A whole run of one row: one contiguous store of 8 RGBA pixels.
+    float* out = &fb.color(ctx.x[0], ctx.y[0]).r;
+    for (int l = 0; l < kLanes; ++l) {
+      for (int c = 0; c < 4; ++c) out[4 * l + c] = rgba[c][l];
+    }
+    if (writePrimitiveIds) {
+      std::uint32_t* ids = &fb.primitiveId(ctx.x[0], ctx.y[0]);
+      for (int l = 0; l < kLanes; ++l) ids[l] = t.primitiveId;
+    }
+    return;
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    if (!((ctx.mask >> l) & 1u)) continue;
+    fb.color(ctx.x[l], ctx.y[l]) = glm::vec4(rgba[0][l], rgba[1][l], rgba[2][l], rgba[3][l]);
+    if (writePrimitiveIds) fb.primitiveId(ctx.x[l], ctx.y[l]) = t.primitiveId;
+  }
+}
+
+// Deferred order, pass 2: shades each visible pixel once, 8 pixels of one
+// triangle at a time, from the weights pass 1 recorded. Returns the number
+// of fragments shaded.
+template <class FS>
+std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb) {
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  const int shift = scratchStrideShift(job.rect);
+  const std::uint32_t columnMask = (1u << shift) - 1u;
+  std::uint64_t shaded = 0;
+  const std::size_t slotCount = scratch.slots.size();
+  for (std::size_t s = 0; s < slotCount; ++s) {
+    const std::uint32_t begin = scratch.start[s], end = scratch.start[s + 1];
+    if (begin == end) continue;
+    const SetupChunk& chunk = *scratch.slots[s].chunk;
+    const std::uint32_t triangle = scratch.slots[s].triangle;
+    const SetupTriangle& t = chunk.triangles[triangle];
+    for (std::uint32_t i = begin; i < end; i += kLanes) {
+      const int lanes = int(end - i < std::uint32_t(kLanes) ? end - i : std::uint32_t(kLanes));
+      FragmentContext ctx{t.primitiveId, t.frontFacing, LaneMask((1u << lanes) - 1u), {}, {}};
+      float weights[3][kLanes];
+      const std::uint32_t* p = scratch.pixels.data() + i;
+      if (lanes == kLanes && p[kLanes - 1] - p[0] == kLanes - 1 && (p[0] & columnMask) + (kLanes - 1) <= columnMask) {
+        // Eight consecutive pixels of one row: contiguous loads.
+        for (int l = 0; l < kLanes; ++l) {
+          ctx.x[l] = job.rect.x0 + int(p[0] & columnMask) + l;
+          ctx.y[l] = job.rect.y0 + int(p[0] >> shift);
+        }
+        for (int k = 0; k < 3; ++k) std::memcpy(weights[k], scratch.weight[k].data() + p[0], sizeof weights[k]);
+      } else {
         for (int l = 0; l < kLanes; ++l) {
           // Unused lanes repeat the first pixel: finite values, never written.
-          const std::uint32_t p = scratch.pixels[i + std::uint32_t(l < lanes ? l : 0)];
-          ctx.x[l] = rect.x0 + int(p % std::uint32_t(tileWidth));
-          ctx.y[l] = rect.y0 + int(p / std::uint32_t(tileWidth));
-          std::int64_t e[3];
-          edgeValuesAt(t, ctx.x[l], ctx.y[l], e);
-          for (int k = 0; k < 3; ++k) bary[k][l] = screenWeight(t, e[k]);
+          const std::uint32_t q = p[l < lanes ? l : 0];
+          ctx.x[l] = job.rect.x0 + int(q & columnMask);
+          ctx.y[l] = job.rect.y0 + int(q >> shift);
+          for (int k = 0; k < 3; ++k) weights[k][l] = scratch.weight[k][q];
         }
-        shadePacket<kVaryings, FS>(chunk, triangle, bary, ctx, fs, fb);
-        shaded += std::uint64_t(lanes);
       }
+      shadePacket<kVaryings, FS>(chunk, triangle, weights, ctx, fs, fb, job.writePrimitiveIds);
+      shaded += std::uint64_t(lanes);
     }
-    return shaded;
   }
+  return shaded;
+}
+
+// Immediate order: every depth-passing fragment of every triangle binned to
+// the tile is shaded as it is rasterized, in submission order.
+template <class FS>
+std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuffer& fb) {
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  std::uint64_t shaded = 0;
+  for (const SetupChunk& chunk : job.chunks) {
+    for (std::uint32_t triangle : chunk.bin(job.tile)) {
+      const SetupTriangle& t = chunk.triangles[triangle];
+      coverTriangle(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&lanes)[3]) {
+        const LaneMask mask = bitsFromLanes(on);
+        float weights[3][kLanes];
+        for (int k = 0; k < 3; ++k) std::memcpy(weights[k], &lanes[k].v, sizeof weights[k]);
+        FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
+        for (int l = 0; l < kLanes; ++l) {
+          ctx.x[l] = xs + l;
+          ctx.y[l] = y;
+        }
+        shadePacket<kVaryings, FS>(chunk, triangle, weights, ctx, fs, fb, job.writePrimitiveIds);
+        shaded += std::uint64_t(std::popcount(mask));
+      });
+    }
+  }
+  return shaded;
 }
 
 }  // namespace tessera::raster

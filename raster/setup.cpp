@@ -82,6 +82,10 @@ void setupTriangle(const float* v0, const float* v1, const float* v2, int varyin
   t.maxY = int(maxY);
   t.primitiveId = primitiveId;
   t.frontFacing = frontFacing;
+  t.blockEdges32 = true;
+  for (const EdgeFunction& e : t.edge) {
+    if (std::abs(e.a) + std::abs(e.b) >= kBlockEdgeLimit32) t.blockEdges32 = false;
+  }
   out.triangles.push_back(t);
   for (int k = 0; k < 3; ++k) out.varyings.insert(out.varyings.end(), p[k].varyings, p[k].varyings + varyingFloats);
 }

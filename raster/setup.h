@@ -53,7 +53,14 @@ struct SetupTriangle {
   int minX, minY, maxX, maxY;  // pixels whose centres may be covered, inclusive, inside the framebuffer
   std::uint32_t primitiveId;
   bool frontFacing;  // counter-clockwise in NDC
+  // Every edge has |a| + |b| < kBlockEdgeLimit32, so block-relative edge
+  // values fit in 32 bits (bit budget in rasterize.h, "Coverage").
+  bool blockEdges32;
 };
+
+// Bound on |a| + |b| (fixed-point units) for the 32-bit block path: edges
+// spanning fewer than 2^19 / 256 = 2048 pixels in |dx| + |dy|.
+inline constexpr std::int64_t kBlockEdgeLimit32 = std::int64_t(1) << 19;
 
 // The front end's output for one fixed range of input triangles: setup
 // triangles in submission order, their vertices' varyings, and their bins.

@@ -1,7 +1,14 @@
 # tessera_shading: the lecture's lighting model and the shader functors.
 add_library(tessera_shading
+  fragment_kernels.cpp
+  fragment_kernels_scalar.cpp
+  fragment_kernels_sse4.cpp
+  fragment_kernels_avx2.cpp
+  fragment_kernels_avx512.cpp
   lighting.cpp
   lit_draw.cpp
   normals.cpp
 )
 target_link_libraries(tessera_shading PUBLIC tessera_raster PRIVATE tessera_warnings)
+# The scalar kernels: the portable reference path, without auto-vectorization.
+set_source_files_properties(fragment_kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")

@@ -10,6 +10,7 @@
 #include "raster/lane_vec.h"
 #include "raster/lanes.h"
 #include "raster/shader_api.h"
+#include "shading/fragment_kernels.h"
 
 namespace tessera::shading {
 
@@ -34,6 +35,11 @@ template <bool kTwoSided>
 struct ColorFragmentShader {
   template <class F>
   using Varyings = ColorVaryingsFor<kTwoSided, F>;
+
+  // Compiled once per instruction set (shading/fragment_kernels.h).
+  static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) { return builtinShadeKernel<ColorFragmentShader>(isa); }
+
+
 
   raster::LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>& in,
                                                       const raster::FragmentContext& ctx) const {

@@ -17,6 +17,7 @@
 #include "raster/lane_vec.h"
 #include "raster/lanes.h"
 #include "raster/shader_api.h"
+#include "shading/fragment_kernels.h"
 #include "shading/draw_transforms.h"
 #include "shading/lane_math.h"
 #include "shading/lighting.h"
@@ -75,6 +76,11 @@ struct FlatConstantFragmentShader {
   const glm::vec4* frontColors;  // one per triangle of the draw
   const glm::vec4* backColors;   // set iff kTwoSided
   std::uint32_t firstPrimitiveId;
+
+  // Compiled once per instruction set (shading/fragment_kernels.h).
+  static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) { return builtinShadeKernel<FlatConstantFragmentShader>(isa); }
+
+
 
   LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>&,
                                               const raster::FragmentContext& ctx) const {

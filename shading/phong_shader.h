@@ -14,6 +14,7 @@
 #include "raster/lanes.h"
 #include "raster/shader_api.h"
 #include "shading/draw_transforms.h"
+#include "shading/fragment_kernels.h"
 #include "shading/lane_math.h"
 #include "shading/lighting.h"
 
@@ -56,6 +57,11 @@ struct PhongFragmentShader {
   using Varyings = PhongVaryings<F>;
 
   const PreparedLighting* lighting;  // lighting->back is set iff kTwoSided
+
+  // Compiled once per instruction set (shading/fragment_kernels.h).
+  static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) { return builtinShadeKernel<PhongFragmentShader>(isa); }
+
+
 
   LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>& in,
                                               const raster::FragmentContext& ctx) const {

@@ -253,10 +253,10 @@ template <int kN>
 }
 void powDefault(const float* x, const float* e, float* r) {
   FloatLanes a, b;
-  std::memcpy(a.v, x, sizeof a.v);
-  std::memcpy(b.v, e, sizeof b.v);
+  std::memcpy(&a.v, x, sizeof a.v);
+  std::memcpy(&b.v, e, sizeof b.v);
   const FloatLanes p = lanesPow(a, b);
-  std::memcpy(r, p.v, sizeof p.v);
+  std::memcpy(r, &p.v, sizeof p.v);
 }
 [[gnu::target("sse4.2")]] void powSse42(const float* x, const float* e, float* r) { powLoop<kLanes>(x, e, r); }
 [[gnu::target("avx2")]] void powAvx2(const float* x, const float* e, float* r) { powLoop<kLanes>(x, e, r); }
