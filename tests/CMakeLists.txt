@@ -1,21 +1,11 @@
-# One GoogleTest binary; test files mirror the source tree (tests/raster/…).
-file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-add_executable(tessera_tests ${TESSERA_TEST_SOURCES})
-target_include_directories(tessera_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_tests PRIVATE tessera_scenes PkgConfig::OpenImageIO nlohmann_json::nlohmann_json TBB::tbb GTest::gtest_main tessera_warnings)
-target_compile_definitions(tessera_tests PRIVATE
-  TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TESSERA_CLI="$<TARGET_FILE:tessera>")
-add_dependencies(tessera_tests tessera)
-
-# OSMesa (Mesa's llvmpipe) for coverage comparison, when installed.
-pkg_check_modules(OSMesa IMPORTED_TARGET osmesa)
-if(OSMesa_FOUND)
-  target_link_libraries(tessera_tests PRIVATE PkgConfig::OSMesa)
-  target_compile_definitions(tessera_tests PRIVATE TESSERA_HAVE_OSMESA=1)
-endif()
-
+# Test binaries per layer, so that a layer's tests link only what the layer
+# needs (raster and shading tests link neither OpenImageIO, assimp, JSON nor
+# OSMesa). Each directory has its own CMakeLists.txt; add a new test binary
+# with add_subdirectory below. Test files mirror the source tree
+# (tests/raster/setup_test.cpp pins raster/setup.cpp).
 include(GoogleTest)
-gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(support)
+add_subdirectory(raster)
+add_subdirectory(shading)
+add_subdirectory(scenes)
