@@ -4,6 +4,7 @@ add_library(tessera_scenes
   default_scene.cpp
   image_io.cpp
   mesh_loader.cpp
+  output_file.cpp
   render.cpp
   scene_file.cpp
   shapes.cpp

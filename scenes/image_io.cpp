@@ -1,14 +1,12 @@
 #include "scenes/image_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <memory>
 #include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 namespace tessera::scenes {
@@ -53,55 +51,52 @@ std::uint8_t quantize8(float c, bool srgb) {
   return std::uint8_t(std::lround(v * 255.0));
 }
 
-// A name beside `file` that no other writer uses: same directory (so the
-// rename is atomic and never crosses file systems), hidden, and ending in the
-// same extension (OpenImageIO picks its writer by extension).
-fs::path temporaryPathFor(const fs::path& file) {
-  static std::atomic<unsigned> counter{0};
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string.
-  std::string name(".");
-  name += file.stem().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += '-';
-  name += std::to_string(counter.fetch_add(1));
-  name += file.extension().string();
-  return file.parent_path() / name;
-}
-
-// Checks what can be checked before any file is created.
-void checkDestination(const fs::path& file) {
-  std::error_code ec;
-  const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-  if (!fs::is_directory(dir, ec)) throw ImageError(file, "directory " + dir.string() + " does not exist");
-  if (fs::is_directory(file, ec)) throw ImageError(file, "is a directory");
-}
-
-// Writes `pixels` (of `type`, spec's layout) to a temporary file and renames
-// it over `file`. On any failure the temporary file is removed.
-void writeAtomically(const fs::path& file, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* pixels) {
-  checkDestination(file);
-  const fs::path tmp = temporaryPathFor(file);
-  auto fail = [&](const std::string& message) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw ImageError(file, message);
-  };
-  {
-    configureImageLibrary();
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec)) fail("cannot open for writing: " + out->geterror());
-    if (!out->write_image(type, pixels)) {
-      const std::string error = out->geterror();
-      out->close();
-      fail("write failed: " + error);
-    }
-    if (!out->close()) fail("write failed on close: " + out->geterror());
+// Encodes `pixels` (of `type`, in spec's layout) with the writer for the
+// destination's extension into `out`'s temporary file.
+//
+// PNG is encoded into memory and the bytes written by StagedFile::write,
+// which checks every write(), fsync() and close(). OpenImageIO 2.4.7's PNG
+// writer does not: under a file-size limit strace shows its write() calls
+// failing with EFBIG while open(), write_image() and close() all return true,
+// so a full disk left a truncated PNG behind an exit status of 0. (An 8-bit
+// image is at most 1 GiB here, so the copy in memory is affordable.)
+// The EXR and TIFF writers report such failures themselves; they write the
+// temporary directly (a float image can be 4 GiB, too large to double), and
+// StagedFile::sync then fsyncs it so that a write-back error counts too.
+void encodeInto(StagedFile& out, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* pixels) {
+  const std::string destination = out.destination().string();
+  auto fail = [&](const std::string& message) { throw ImageError(out.destination(), message); };
+  configureImageLibrary();
+  std::unique_ptr<OIIO::ImageOutput> writer = OIIO::ImageOutput::create(destination);
+  if (!writer) fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
+  const bool inMemory = imageFormatFor(out.destination()) == ImageFormat::Png;
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  if (inMemory && !(writer->supports("ioproxy") && writer->set_ioproxy(&memory))) {
+    fail("OpenImageIO's PNG writer cannot write to memory");
   }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) fail("cannot rename " + tmp.string() + " into place: " + ec.message());
+  const std::string target = inMemory ? destination : out.temporary().string();
+  if (!writer->open(target, spec)) fail("cannot open for writing: " + writer->geterror());
+  if (!writer->write_image(type, pixels)) {
+    const std::string error = writer->geterror();
+    writer->close();
+    fail("write failed: " + error);
+  }
+  if (!writer->close()) fail("write failed on close: " + writer->geterror());
+  writer.reset();
+  if (inMemory) {
+    out.write(encoded);
+  } else {
+    out.sync();
+  }
+}
+
+// Stages and commits one output on its own.
+template <class Stage>
+void writeAlone(const fs::path& file, Stage stage) {
+  StagedFile out(file);
+  stage(out);
+  out.commit();
 }
 
 std::unique_ptr<OIIO::ImageInput> openForReading(const fs::path& file) {
@@ -113,6 +108,14 @@ std::unique_ptr<OIIO::ImageInput> openForReading(const fs::path& file) {
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
   if (!in) throw ImageError(file, "cannot read image: " + OIIO::geterror());
   return in;
+}
+
+void checkPrimitiveIdExtension(const fs::path& file) {
+  const std::string ext = lowerExtension(file);
+  if (ext != ".tif" && ext != ".tiff" && ext != ".exr") {
+    throw ImageError(file, "unsupported primitive-ID extension '" + file.extension().string() +
+                               "' (use .tif, .tiff or .exr: they store 32-bit unsigned integers)");
+  }
 }
 
 }  // namespace
@@ -131,7 +134,12 @@ bool isEightBit(ImageFormat format) { return format == ImageFormat::Png; }
 float srgbEncode(float c) { return float(srgbEncodeExact(c)); }
 
 void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncoding encoding) {
-  const ImageFormat format = imageFormatFor(file);
+  imageFormatFor(file);  // an unknown extension fails before any check of the directory
+  writeAlone(file, [&](StagedFile& out) { stageImage(fb, out, encoding); });
+}
+
+void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding) {
+  const ImageFormat format = imageFormatFor(out.destination());
   const int w = fb.width(), h = fb.height();
   const std::vector<glm::vec4>& colors = fb.colors();
   if (isEightBit(format)) {
@@ -148,7 +156,7 @@ void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncodi
     // assuming our buffer is premultiplied (it is not: nothing blends).
     spec.attribute("oiio:UnassociatedAlpha", 1);
     spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-    writeAtomically(file, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    encodeInto(out, spec, OIIO::TypeDesc::UINT8, bytes.data());
     return;
   }
   // Float formats: the framebuffer's values, bit for bit (glm::vec4 is four
@@ -157,19 +165,22 @@ void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncodi
   OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::FLOAT);
   spec.attribute("oiio:ColorSpace", "Linear");
   if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
-  writeAtomically(file, spec, OIIO::TypeDesc::FLOAT, colors.data());
+  encodeInto(out, spec, OIIO::TypeDesc::FLOAT, colors.data());
 }
 
 void writePrimitiveIds(const raster::Framebuffer& fb, const fs::path& file) {
+  checkPrimitiveIdExtension(file);
+  writeAlone(file, [&](StagedFile& out) { stagePrimitiveIds(fb, out); });
+}
+
+void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out) {
+  const fs::path& file = out.destination();
+  checkPrimitiveIdExtension(file);
   const std::string ext = lowerExtension(file);
-  if (ext != ".tif" && ext != ".tiff" && ext != ".exr") {
-    throw ImageError(file, "unsupported primitive-ID extension '" + file.extension().string() +
-                               "' (use .tif, .tiff or .exr: they store 32-bit unsigned integers)");
-  }
   OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::UINT32);
   spec.channelnames = {"id"};
   if (ext == ".exr") spec.attribute("compression", "zip");
-  writeAtomically(file, spec, OIIO::TypeDesc::UINT32, fb.primitiveIds().data());
+  encodeInto(out, spec, OIIO::TypeDesc::UINT32, fb.primitiveIds().data());
 }
 
 Image readImage(const fs::path& file) {

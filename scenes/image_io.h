@@ -1,9 +1,10 @@
 // image_io.h — writes the framebuffer's colour and primitive-ID buffers to
 // image files through OpenImageIO, and reads such files back (for tests and
 // image comparison). The format follows the file extension.
-// Every write goes to a temporary file in the destination's directory that is
-// renamed over the destination only once complete, so a failure never leaves
-// a half-written image (and the temporary file is removed).
+// Every write goes through a StagedFile (output_file.h): a temporary file in
+// the destination's directory, written, fsync'd and closed with every error
+// checked, renamed over the destination only once complete, so a failure
+// never leaves a half-written image (and the temporary file is removed).
 // Does not: tone-map, dither, or resample.
 #pragma once
 
@@ -14,15 +15,12 @@
 #include <vector>
 
 #include "raster/framebuffer.h"
+#include "scenes/output_file.h"
 
 namespace tessera::scenes {
 
 // Any failure to write or read an image: the message starts with the file.
-struct ImageError : std::runtime_error {
-  ImageError(const std::filesystem::path& file, const std::string& message)
-      : std::runtime_error(file.string() + ": " + message), file(file) {}
-  std::filesystem::path file;
-};
+using ImageError = FileError;
 
 // How 8-bit colour values are encoded. The framebuffer holds linear light.
 //   Linear: byte = round(clamp(c, 0, 1) * 255)            (the default)
@@ -57,11 +55,19 @@ float srgbEncode(float c);
 void writeImage(const raster::Framebuffer& fb, const std::filesystem::path& file,
                 ColorEncoding encoding = ColorEncoding::Linear);
 
+// Writes the colour buffer into `out`'s temporary file (format by the
+// destination's extension) without renaming it into place: the caller
+// commits it, possibly together with other outputs. Throws ImageError.
+void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding = ColorEncoding::Linear);
+
 // Writes the primitive-ID buffer: one uint32 channel per pixel, the input
 // triangle index, raster::kNoPrimitive (0xFFFFFFFF) where none. Only .tif /
 // .tiff (32-bit unsigned samples) and .exr (a UINT channel named "id").
 // Throws ImageError naming `file` on failure or another extension.
 void writePrimitiveIds(const raster::Framebuffer& fb, const std::filesystem::path& file);
+
+// As writePrimitiveIds, into `out`'s temporary file, not yet committed.
+void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out);
 
 // A decoded image: channels interleaved, rows top to bottom.
 struct Image {

@@ -5,14 +5,11 @@
 // image file); 2 a usage error (bad option or value). Every error prints one
 // line "tessera: <message>" on stderr.
 // Does not: parse scene files or shade anything itself.
-#include <unistd.h>
-
 #include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -24,6 +21,7 @@
 #include "raster/pipeline.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
+#include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"
@@ -116,6 +114,15 @@ std::pair<int, int> parseSize(std::string_view text) {
           parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
 }
 
+// The files `args` asks to write, each with the option that names it.
+std::vector<scenes::PathRole> outputPaths(const RenderArgs& args) {
+  std::vector<scenes::PathRole> outputs;
+  if (args.output) outputs.push_back({"-o", *args.output});
+  if (args.primitiveIds) outputs.push_back({"--primitive-ids", *args.primitiveIds});
+  if (args.stats && *args.stats != "-") outputs.push_back({"--stats", fs::path(*args.stats)});
+  return outputs;
+}
+
 RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
   RenderArgs r;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -186,42 +193,36 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
         throw UsageError("--primitive-ids: " + r.primitiveIds->string() +
                          ": use .tif, .tiff or .exr (PNG cannot hold 32-bit IDs)");
       }
-      if (fs::absolute(*r.primitiveIds).lexically_normal() == fs::absolute(*r.output).lexically_normal()) {
-        throw UsageError("--primitive-ids and -o name the same file " + r.output->string());
-      }
     }
   } catch (const scenes::ImageError& e) {
     throw UsageError(e.what());
   }
+  // No output may overwrite the scene file or another output (the meshes are
+  // checked once the scene names them, still before anything is written).
+  std::vector<scenes::PathRole> inputs;
+  if (r.scene) inputs.push_back({"the scene file", *r.scene});
+  if (auto conflict = scenes::findPathConflict(outputPaths(r), inputs)) throw UsageError(*conflict);
   return r;
-}
-
-// Writes `text` to `path` through a temporary file and a rename (as images
-// are), so a failed write leaves no truncated statistics file.
-void writeTextFile(const fs::path& path, const std::string& text) {
-  const fs::path tmp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw scenes::ImageError(path, "cannot write statistics file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw scenes::ImageError(path, "cannot write statistics file: " + ec.message());
-  }
 }
 
 int runRender(const RenderArgs& args) {
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+  std::vector<scenes::PathRole> meshes;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const fs::path& mesh = scene.objects[i].meshFile;
+    if (!mesh.empty()) meshes.push_back({"the mesh of objects[" + std::to_string(i) + "]", mesh});
+  }
+  if (auto conflict = scenes::findPathConflict(outputPaths(args), meshes)) throw UsageError(*conflict);
+
+  // Every output goes to its temporary file first; all are renamed into
+  // place only once all are written, so when one fails no existing file is
+  // replaced. Staging checks the directories now, before the render.
+  scenes::StagedFile image(*args.output);
+  std::optional<scenes::StagedFile> ids;
+  if (args.primitiveIds) ids.emplace(*args.primitiveIds);
+  std::optional<scenes::StagedFile> statsFile;
+  if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
 
   raster::Renderer renderer(raster::RenderOptions{args.threads, args.tileSize});
   raster::Framebuffer fb(scene.image.width, scene.image.height);
@@ -230,8 +231,8 @@ int runRender(const RenderArgs& args) {
   for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, fb));
 
   const auto outputStart = std::chrono::steady_clock::now();
-  scenes::writeImage(fb, *args.output, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
-  if (args.primitiveIds) scenes::writePrimitiveIds(fb, *args.primitiveIds);
+  scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
+  if (ids) scenes::stagePrimitiveIds(fb, *ids);
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
 
@@ -247,14 +248,14 @@ int runRender(const RenderArgs& args) {
   report.output = *args.output;
   report.primitiveIds = args.primitiveIds.value_or(fs::path());
   report.srgb = args.srgb;
-  if (args.stats) {
-    const std::string json = scenes::statsJson(report) + "\n";
-    if (*args.stats == "-") {
-      std::fwrite(json.data(), 1, json.size(), stdout);
-      std::fflush(stdout);
-    } else {
-      writeTextFile(*args.stats, json);
-    }
+  const std::string json = args.stats ? scenes::statsJson(report) + "\n" : std::string();
+  if (statsFile) statsFile->write(json);
+  image.commit();
+  if (ids) ids->commit();
+  if (statsFile) statsFile->commit();
+  if (args.stats && *args.stats == "-") {
+    std::fwrite(json.data(), 1, json.size(), stdout);
+    std::fflush(stdout);
   }
 
   const raster::FrameStats& s = report.frames.stats;

@@ -55,6 +55,7 @@ struct CameraSettings {
 
 struct SceneObject {
   std::string name;              // for messages and stats: the mesh path or the shape name
+  std::filesystem::path meshFile;  // the mesh file as resolved against the scene's folder; empty for a shape
   shading::Mesh mesh;            // in the model frame
   glm::mat4 worldFromModel{1.0f};
   shading::Surface surface;

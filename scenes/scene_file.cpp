@@ -574,6 +574,7 @@ Scene loadSceneFile(const std::filesystem::path& file) {
         const std::filesystem::path meshPath = std::filesystem::path(path).is_absolute() ? std::filesystem::path(path)
                                                                                          : file.parent_path() / path;
         object.mesh = loadMesh(meshPath, fileName, mesh.path());
+        object.meshFile = meshPath;
         // Smooth normals once at load, not per frame inside the draw.
         if (object.mesh.normals.empty()) {
           object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);

@@ -2,8 +2,12 @@
 // a temporary directory and its exit status, messages, output files and
 // statistics are checked — primitive IDs against pixels computed by hand from
 // an orthographic scene whose units are pixels.
+#include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cmath>
 #include <cstdint>
@@ -72,6 +76,49 @@ CliResult runCli(const TempDir& dir, const std::vector<std::string>& args) {
   fs::remove(dir / "cli.stdout");
   fs::remove(dir / "cli.stderr");
   return r;
+}
+
+// Runs `tessera ARGS...` in `dir` with its file-size limit (RLIMIT_FSIZE)
+// at `maxFileBytes` and SIGXFSZ ignored, so that a write past the limit
+// fails with EFBIG as on a full disk (fork and exec directly: only
+// async-signal-safe calls between the two).
+CliResult runCliWithFileSizeLimit(const TempDir& dir, const std::vector<std::string>& args, rlim_t maxFileBytes) {
+  std::vector<std::string> argvStrings = {TESSERA_CLI};
+  argvStrings.insert(argvStrings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argvStrings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string dirName = dir.path().string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dirName.c_str()) != 0) ::_exit(126);
+    const int o = ::open("cli.stdout", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open("cli.stderr", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
+    const struct rlimit limit = {maxFileBytes, maxFileBytes};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(126);
+    ::signal(SIGXFSZ, SIG_IGN);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CliResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = readFile(dir / "cli.stdout");
+  r.err = readFile(dir / "cli.stderr");
+  fs::remove(dir / "cli.stdout");
+  fs::remove(dir / "cli.stderr");
+  return r;
+}
+
+// Whether `file` holds exactly `text`; on a mismatch only the sizes are
+// shown (the file may be a binary image).
+::testing::AssertionResult sameText(const fs::path& file, const std::string& text) {
+  const std::string bytes = readFile(file);
+  if (bytes == text) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << file << " holds " << bytes.size() << " bytes, not the " << text.size()
+                                       << " of \"" << text << "\"";
 }
 
 bool contains(const std::string& haystack, const std::string& needle) {
@@ -333,6 +380,105 @@ TEST(Cli, StatsFileAndDefaultScene) {
   EXPECT_GT(j.at("triangles_in").get<int>(), 0);
   EXPECT_GT(j.at("fragments_shaded").get<int>(), 0);
   EXPECT_TRUE(fs::exists(dir / "sphere.png"));
+}
+
+// --- Never losing data -------------------------------------------------------
+
+// A full disk, simulated by a 4 KiB file-size limit: each format's write must
+// fail with exit 1, name the file, keep the previous file and leave no
+// temporary. (OpenImageIO's PNG writer ignores its write errors; the PNG is
+// encoded in memory and written by Tessera, which checks them.)
+TEST(Cli, FullDiskKeepsPreviousImageInEveryFormat) {
+  TempDir dir("cli_full_disk");
+  for (const char* name : {"out.png", "out.exr", "out.tif"}) {
+    writeFile(dir / name, "previous");
+    const CliResult r = runCliWithFileSizeLimit(dir, {"render", "-o", name, "--size", "256x256"}, 4096);
+    EXPECT_EQ(r.exitCode, 1) << name << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, name)) << r.err;
+    EXPECT_TRUE(sameText(dir / name, "previous")) << name;
+  }
+  EXPECT_EQ(dir.entryCount(), 3u);  // no temporary left behind
+  // The limit is what fails: without it, the same command writes the image.
+  const CliResult ok = runCliWithFileSizeLimit(dir, {"render", "-o", "out.png", "--size", "256x256"}, RLIM_INFINITY);
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
+  EXPECT_EQ(readImage(dir / "out.png").width, 256);
+}
+
+// An output naming an input or another output, however spelt, is a usage
+// error before anything is written: every file keeps its bytes.
+TEST(Cli, OutputNamingAnInputOrAnotherOutputIsUsageError) {
+  TempDir dir("cli_output_is_input");
+  writeQuadScene(dir);
+  fs::create_directory(dir / "sub");
+  fs::create_symlink("quads.json", dir / "link.json");
+  fs::create_hard_link(dir / "quads.json", dir / "hard.json");
+  fs::copy_file(dir / "quads.json", dir / "scene.tif");
+  writeFile(dir / "ids.tif", "previous ids");
+  fs::create_symlink("ids.tif", dir / "ids-link.tif");
+  const std::string scene = readFile(dir / "quads.json");
+  const std::string mesh = readFile(dir / "a.obj");
+  struct Case {
+    std::vector<std::string> args;
+    std::string mentions;
+  };
+  const std::vector<Case> cases = {
+      {{"render", "quads.json", "-o", "out.png", "--stats", "quads.json"}, "scene file"},
+      {{"render", "quads.json", "-o", "out.png", "--stats", "sub/../link.json"}, "scene file"},
+      {{"render", "quads.json", "-o", "out.png", "--stats", "hard.json"}, "scene file"},
+      {{"render", "scene.tif", "-o", "./scene.tif"}, "scene file"},
+      {{"render", "quads.json", "-o", "out.png", "--primitive-ids", "scene.tif", "--stats", "a.obj"}, "objects[0]"},
+      {{"render", "quads.json", "-o", "out.png", "--stats", "./out.png"}, "--stats"},
+      {{"render", "quads.json", "-o", "ids-link.tif", "--primitive-ids", "ids.tif"}, "--primitive-ids"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = runCli(dir, c.args);
+    EXPECT_EQ(r.exitCode, 2) << c.args.back() << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, c.mentions)) << r.err;
+  }
+  EXPECT_EQ(readFile(dir / "quads.json"), scene);
+  EXPECT_EQ(readFile(dir / "scene.tif"), scene);
+  EXPECT_EQ(readFile(dir / "a.obj"), mesh);
+  EXPECT_TRUE(sameText(dir / "ids.tif", "previous ids"));
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+  EXPECT_EQ(dir.entryCount(), 9u);  // the files made above, nothing else
+}
+
+// Several outputs: when any cannot be written, none replaces its file.
+TEST(Cli, FailingOutputReplacesNoOtherOutput) {
+  TempDir dir("cli_all_or_nothing");
+  writeQuadScene(dir);
+  writeFile(dir / "out.png", "previous image");
+  writeFile(dir / "ids.tif", "previous ids");
+  for (const std::vector<std::string>& failing :
+       {std::vector<std::string>{"--primitive-ids", "ids.tif", "--stats", "no_dir/s.json"},
+        std::vector<std::string>{"--primitive-ids", "no_dir/ids.tif", "--stats", "s.json"}}) {
+    std::vector<std::string> args = {"render", "quads.json", "-o", "out.png"};
+    args.insert(args.end(), failing.begin(), failing.end());
+    const CliResult r = runCli(dir, args);
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_TRUE(contains(r.err, "no_dir")) << r.err;
+    EXPECT_TRUE(sameText(dir / "out.png", "previous image"));
+    EXPECT_TRUE(sameText(dir / "ids.tif", "previous ids"));
+    EXPECT_FALSE(fs::exists(dir / "s.json"));
+  }
+  // A write that fails part-way: under a 16 KiB file-size limit the image
+  // (one flat colour, under 1 KiB as PNG) is staged, then the primitive IDs
+  // (a different triangle at nearly every pixel, about 75 KiB) fail. The
+  // staged image must not replace out.png.
+  writeFile(dir / "flat.json", R"({
+  "image": {"width": 256, "height": 256},
+  "camera": {"type": "orthographic", "left": -1, "right": 1, "bottom": -1, "top": 1},
+  "global_ambient": [0, 0, 0],
+  "materials": {"glow": {"emission": [1, 0.5, 0], "ambient": [0, 0, 0], "diffuse": [0, 0, 0]}},
+  "objects": [{"mesh": {"plane": {"size": 2, "subdivisions": 128}}, "material": "glow"}]
+})");
+  const CliResult r = runCliWithFileSizeLimit(
+      dir, {"render", "flat.json", "-o", "out.png", "--primitive-ids", "ids.tif"}, 16384);
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "ids.tif")) << r.err;
+  EXPECT_TRUE(sameText(dir / "out.png", "previous image"));
+  EXPECT_TRUE(sameText(dir / "ids.tif", "previous ids"));
+  EXPECT_EQ(dir.entryCount(), 6u);  // quads.json, a.obj, b.obj, flat.json, out.png, ids.tif
 }
 
 }  // namespace
