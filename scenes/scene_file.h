@@ -5,7 +5,9 @@
 // Does not: render, or write anything.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <string_view>
 
 #include "scenes/scene.h"
 #include "shading/lit_draw.h"
@@ -16,11 +18,26 @@ namespace tessera::scenes {
 inline constexpr int kMaxLights = 8;
 inline constexpr int kMaxImageSize = 16384;  // pixels per side
 
+// Bounds on what a scene file may make the parser hold (scenes/FORMAT.md,
+// "Limits"): its size, the members of any one array or object (so at most
+// this many objects or materials), all JSON values together, and nesting.
+// A legitimate scene is far inside each (1e6 objects with a transform each
+// are about 90 MB and 9e6 values); each refusal names the file, the field
+// and the limit.
+inline constexpr std::size_t kMaxSceneFileBytes = std::size_t(256) << 20;  // 256 MiB
+inline constexpr std::size_t kMaxJsonMembers = 1'000'000;
+inline constexpr std::size_t kMaxJsonValues = std::size_t(1) << 25;  // 33,554,432
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 // Parses, validates and loads everything the file names. Mesh paths are
 // relative to the scene file's folder (absolute paths allowed). Throws
 // InputError{file.string(), field, message} for every problem, including
 // JSON syntax errors (field empty, message with line and column).
 Scene loadSceneFile(const std::filesystem::path& file);
+
+// As loadSceneFile, for scene text already in memory: `file` names it in
+// messages, and mesh paths are relative to its folder.
+Scene parseScene(std::string_view text, const std::filesystem::path& file);
 
 // View and projection from the camera settings (OpenGL conventions through
 // GLM: glm::lookAt, glm::perspective with aspect width / height, glm::ortho).

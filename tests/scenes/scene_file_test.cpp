@@ -93,6 +93,32 @@ TEST(SceneFile, DuplicateKeysAreNamed) {
               "objects[1].name");
 }
 
+TEST(SceneFile, DuplicateKeyFoundAmongManyMembers) {
+  std::string materials = "\"materials\": {";
+  for (int i = 0; i < 20000; ++i) materials += "\"m" + std::to_string(i) + "\": {}, ";
+  expectError(sceneWith(materials + "\"m4321\": {}}"), "materials.m4321", "duplicate key 'm4321'");
+}
+
+// The parser's bounds (scene_file.h): each refusal names the field and the limit.
+TEST(SceneFileLimits, MembersValuesAndDepth) {
+  std::string lights = "\"lights\": [0";
+  for (std::size_t i = 0; i < kMaxJsonMembers; ++i) lights += ",0";
+  expectError(sceneWith(lights + "]"), "lights", std::to_string(kMaxJsonMembers));
+  // Exactly at the limit the parse goes on, to the 8-light check.
+  lights = "\"lights\": [0";
+  for (std::size_t i = 1; i < kMaxJsonMembers; ++i) lights += ",0";
+  expectError(sceneWith(lights + "]"), "lights", "at most 8 lights");
+
+  std::string nested(kMaxJsonDepth, '[');
+  nested += std::string(kMaxJsonDepth, ']');
+  std::string field = "description";
+  for (std::size_t i = 0; i + 1 < kMaxJsonDepth; ++i) field += "[0]";  // the 63 open arrays
+  // The root object is one level: kMaxJsonDepth - 1 arrays fit.
+  expectError(sceneWith("\"description\": " + nested), field, std::to_string(kMaxJsonDepth));
+  expectError(sceneWith("\"description\": " + nested.substr(1, nested.size() - 2)), "description",
+              "expected a string");
+}
+
 TEST(SceneFile, MissingRequiredKeys) {
   expectError("{}", "camera", "missing");
   expectError(R"({"camera": {"eye": [0, 0, 1]}})", "camera.type");
