@@ -3,6 +3,7 @@
 add_library(tessera_scenes
   default_scene.cpp
   image_io.cpp
+  input_file.cpp
   mesh_loader.cpp
   output_file.cpp
   render.cpp

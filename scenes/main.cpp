@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <new>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -125,6 +127,7 @@ std::vector<scenes::PathRole> outputPaths(const RenderArgs& args) {
 
 RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
   RenderArgs r;
+  std::set<std::string_view> seen;  // options given so far, by their long name
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string_view arg = args[i];
     // "--name=value" and "--name value" are both accepted.
@@ -133,6 +136,14 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
         inlineValue = arg.substr(eq + 1);
         arg = arg.substr(0, eq);
+      }
+    }
+    // A repeated option is a mistake (which value was meant?), never "the last one wins".
+    if (arg.starts_with("-") && arg != "-") {
+      const std::string_view name = arg == "-o" ? "--output" : arg == "-h" ? "--help" : arg;
+      if (!seen.insert(name).second) {
+        const std::string both = name == "--output" ? "-o/--output" : name == "--help" ? "-h/--help" : std::string(name);
+        throw UsageError(both + " is given more than once");
       }
     }
     auto value = [&]() -> std::string_view {
@@ -225,10 +236,24 @@ int runRender(const RenderArgs& args) {
   if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
 
   raster::Renderer renderer(raster::RenderOptions{args.threads, args.tileSize});
-  raster::Framebuffer fb(scene.image.width, scene.image.height);
+  // Out of memory for the framebuffer or the render is reported with the
+  // scene and the image size, not as a bare std::bad_alloc.
+  auto outOfMemory = [&] {
+    return scenes::InputError(scene.file.empty() ? "(built-in scene)" : scene.file.string(), "image",
+                              "out of memory rendering " + std::to_string(scene.image.width) + "x" +
+                                  std::to_string(scene.image.height) + " pixels of " +
+                                  std::to_string(scenes::triangleCount(scene)) + " triangles");
+  };
+  std::optional<raster::Framebuffer> framebuffer;
   std::vector<scenes::RenderResult> frames;
-  frames.reserve(std::size_t(args.repeat));
-  for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, fb));
+  try {
+    framebuffer.emplace(scene.image.width, scene.image.height);
+    frames.reserve(std::size_t(args.repeat));
+    for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, *framebuffer));
+  } catch (const std::bad_alloc&) {
+    throw outOfMemory();
+  }
+  const raster::Framebuffer& fb = *framebuffer;
 
   const auto outputStart = std::chrono::steady_clock::now();
   scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);

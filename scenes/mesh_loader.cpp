@@ -7,7 +7,7 @@
 #include <exception>
 #include <fstream>
 #include <limits>
-#include <system_error>
+#include <new>
 #include <utility>
 #include <vector>
 
@@ -19,6 +19,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
 
+#include "scenes/input_file.h"
 #include "scenes/scene.h"
 
 namespace tessera::scenes {
@@ -60,18 +61,17 @@ std::string checkOffHeader(const std::filesystem::path& file, std::uintmax_t fil
 
 bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-}  // namespace
-
-shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
-                       const std::string& field) {
+shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                         const std::string& field) {
   const std::string where = "mesh file '" + meshFile.string() + "': ";
   auto fail = [&](const std::string& message) { throw InputError(sceneFile, field, where + message); };
 
-  std::error_code ec;
-  if (!std::filesystem::exists(meshFile, ec)) fail("not found");
-  if (!std::filesystem::is_regular_file(meshFile, ec)) fail("not a regular file");
-  const std::uintmax_t fileSize = std::filesystem::file_size(meshFile, ec);
-  if (ec) fail("cannot read its size: " + ec.message());
+  // Checked before assimp opens it: a FIFO would block its fopen, a device
+  // or a huge (possibly sparse) file would be read for minutes.
+  std::uintmax_t fileSize = 0;
+  if (std::string problem = inputFileProblem(meshFile, kMaxMeshFileBytes, &fileSize); !problem.empty()) {
+    fail(problem);
+  }
   if (const std::string offError = checkOffHeader(meshFile, fileSize); !offError.empty()) fail(offError);
 
   Assimp::Importer importer;
@@ -169,6 +169,17 @@ shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string&
   if (out.indices.empty()) fail("no triangles");
   if (allHaveNormals && normals.size() == out.positions.size()) out.normals = std::move(normals);
   return out;
+}
+
+}  // namespace
+
+shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                       const std::string& field) {
+  try {
+    return importMesh(meshFile, sceneFile, field);
+  } catch (const std::bad_alloc&) {
+    throw InputError(sceneFile, field, "mesh file '" + meshFile.string() + "': out of memory while loading it");
+  }
 }
 
 }  // namespace tessera::scenes

@@ -5,12 +5,18 @@
 // Does not: read materials, textures, UVs, animations or cameras of the file.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
 #include "shading/lit_draw.h"
 
 namespace tessera::scenes {
+
+// The largest mesh file read (1 GiB): far above any mesh the pipeline's
+// 32-bit indices can draw at a useful speed, small enough that a mistaken
+// path (a disk image, a sparse file) is refused at once instead of read.
+inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 
 // All meshes of the file are merged into one, walking the node tree depth
 // first from the root (a node's own meshes in their listed order, then its
@@ -21,9 +27,11 @@ namespace tessera::scenes {
 // mesh, so primitive IDs follow the file. Point and line primitives are
 // skipped. Normals are kept when every merged mesh has them and all are
 // finite and non-zero; otherwise the result has none (shading computes smooth
-// normals). Errors (InputError{sceneFile, field, ...}): file missing or
-// unreadable, not a format assimp reads, an import failure, no triangles,
-// an out-of-range index, a non-finite position, more than 2^32 - 1 vertices.
+// normals). Errors (InputError{sceneFile, field, ...}): file missing, a
+// symlink loop, not a regular file (a directory, FIFO or device), larger
+// than kMaxMeshFileBytes, unreadable, not a format assimp reads, an import failure, no triangles,
+// an out-of-range index, a non-finite position, more than 2^32 - 1 vertices,
+// running out of memory (std::bad_alloc, rethrown with the file and field).
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
                        const std::string& field);
 

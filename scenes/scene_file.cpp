@@ -6,10 +6,14 @@
 // than silently becoming a default.
 #include "scenes/scene_file.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <algorithm>
+#include <new>
 #include <initializer_list>
 #include <map>
 #include <sstream>
@@ -23,6 +27,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "scenes/input_file.h"
 #include "scenes/mesh_loader.h"
 #include "scenes/shapes.h"
 #include "shading/normals.h"
@@ -316,13 +321,49 @@ class DomBuilder {
   std::size_t values_ = 0;
 };
 
+// Reads the whole scene file, bounded: the path is stat'ed before it is
+// opened, so a FIFO, a device (/dev/zero) or a directory is refused without
+// a read that could block or never end, and a file over kMaxSceneFileBytes
+// without reading it. O_NONBLOCK: should the path become a FIFO between the
+// stat and the open, open() returns at once instead of waiting for a writer
+// (the fstat after it then refuses it). The read stops one byte past the
+// limit, in case the file grows meanwhile.
 std::string readSceneText(const std::filesystem::path& file, const std::string& fileName) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fileName, "", std::string("cannot open scene file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(fileName, "", "cannot read scene file");
-  return std::move(text).str();
+  auto fail = [&](const std::string& message) { throw InputError(fileName, "", message); };
+  if (std::string problem = inputFileProblem(file, kMaxSceneFileBytes); !problem.empty()) {
+    fail("cannot read scene file: " + problem);
+  }
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(std::string("cannot open scene file: ") + std::strerror(errno));
+  std::string text;
+  try {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) fail(std::string("cannot read scene file: ") + std::strerror(errno));
+    if (std::string problem = inputFileProblem(st, kMaxSceneFileBytes); !problem.empty()) {
+      fail("cannot read scene file: " + problem);
+    }
+    text.resize(std::size_t(st.st_size) + 1);
+    std::size_t done = 0;
+    for (;;) {
+      if (done == text.size()) {
+        if (done > kMaxSceneFileBytes) {
+          fail("scene file grew past the limit of " + std::to_string(kMaxSceneFileBytes) + " bytes while being read");
+        }
+        text.resize(std::min(kMaxSceneFileBytes + 1, 2 * text.size()));
+      }
+      const ssize_t n = ::read(fd, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) fail(std::string("cannot read scene file: ") + std::strerror(errno));
+      if (n == 0) break;
+      done += std::size_t(n);
+    }
+    text.resize(done);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  return text;
 }
 
 json parseJson(std::string_view text, const std::string& fileName) {
@@ -335,6 +376,8 @@ json parseJson(std::string_view text, const std::string& fileName) {
     json::sax_parse(text, &builder);
   } catch (const InputError&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(fileName, builder.path(), "out of memory while parsing");
   } catch (const json::exception& e) {
     throw InputError(fileName, builder.path(), std::string("invalid JSON: ") + e.what());
   }
@@ -642,34 +685,39 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file) {
   if (auto objects = top.find("objects")) {
     objects->expectArray();
     for (std::size_t i = 0; i < objects->value().size(); ++i) {
-      const Field f = objects->at(i);
-      f.expectObject({"name", "mesh", "transform", "material", "back_material", "shading"});
-      SceneObject object;
-      const Field mesh = f.require("mesh");
-      if (mesh.value().is_string()) {
-        const std::string path = mesh.string();
-        if (path.empty()) mesh.fail("mesh path is empty");
-        const std::filesystem::path meshPath = std::filesystem::path(path).is_absolute() ? std::filesystem::path(path)
-                                                                                         : file.parent_path() / path;
-        object.mesh = loadMesh(meshPath, fileName, mesh.path());
-        object.meshFile = meshPath;
-        // Smooth normals once at load, not per frame inside the draw.
-        if (object.mesh.normals.empty()) {
-          object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);
+      // A shape or mesh too large for this machine's memory is named, not a bare std::bad_alloc.
+      try {
+        const Field f = objects->at(i);
+        f.expectObject({"name", "mesh", "transform", "material", "back_material", "shading"});
+        SceneObject object;
+        const Field mesh = f.require("mesh");
+        if (mesh.value().is_string()) {
+          const std::string path = mesh.string();
+          if (path.empty()) mesh.fail("mesh path is empty");
+          const std::filesystem::path meshPath =
+              std::filesystem::path(path).is_absolute() ? std::filesystem::path(path) : file.parent_path() / path;
+          object.mesh = loadMesh(meshPath, fileName, mesh.path());
+          object.meshFile = meshPath;
+          // Smooth normals once at load, not per frame inside the draw.
+          if (object.mesh.normals.empty()) {
+            object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);
+          }
+          object.name = path;
+        } else if (mesh.value().is_object()) {
+          object.mesh = parseShape(mesh, object.name);
+        } else {
+          mesh.fail(std::string("expected a mesh file path or a shape object, got ") + typeName(mesh.value()));
         }
-        object.name = path;
-      } else if (mesh.value().is_object()) {
-        object.mesh = parseShape(mesh, object.name);
-      } else {
-        mesh.fail(std::string("expected a mesh file path or a shape object, got ") + typeName(mesh.value()));
+        if (auto n = f.find("name")) object.name = n->string();
+        if (auto t = f.find("transform")) object.worldFromModel = parseTransform(*t);
+        if (auto m = f.find("material")) object.surface.front = lookUpMaterial(*m);
+        if (auto b = f.find("back_material")) object.surface.back = lookUpMaterial(*b);
+        object.surface.path = scenePath;
+        if (auto s = f.find("shading")) object.surface.path = parseShadingPath(*s);
+        scene.objects.push_back(std::move(object));
+      } catch (const std::bad_alloc&) {
+        throw InputError(fileName, objects->at(i).path(), "out of memory building this object");
       }
-      if (auto n = f.find("name")) object.name = n->string();
-      if (auto t = f.find("transform")) object.worldFromModel = parseTransform(*t);
-      if (auto m = f.find("material")) object.surface.front = lookUpMaterial(*m);
-      if (auto b = f.find("back_material")) object.surface.back = lookUpMaterial(*b);
-      object.surface.path = scenePath;
-      if (auto s = f.find("shading")) object.surface.path = parseShadingPath(*s);
-      scene.objects.push_back(std::move(object));
     }
   }
   return scene;

@@ -56,12 +56,15 @@ std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
-// Runs `tessera ARGS...` with `dir` as the working directory.
-CliResult runCli(const TempDir& dir, const std::vector<std::string>& args) {
+// Runs `tessera ARGS...` with `dir` as the working directory, after
+// `prefix` (a command such as "timeout 60") when one is given.
+CliResult runCli(const TempDir& dir, const std::vector<std::string>& args, const std::string& prefix = "") {
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on " " + string.
   std::string command = "cd ";
   command += shellQuote(dir.path().string());
   command += " && ";
+  command += prefix;
+  command += ' ';
   command += shellQuote(TESSERA_CLI);
   for (const std::string& a : args) {
     command += ' ';
@@ -237,7 +240,9 @@ TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
   // check; the parser's other branches are the same code.
   const std::vector<std::vector<std::string>> cases = {
       {"--threads", "0"}, {"--threads", "2000"}, {"--size", "0x0"},       {"--size", "100000x1"},
-      {"--repeat", "0"},  {"--frobnicate"},      {"--srgb", "-o", "out.exr"},
+      {"--repeat", "0"},  {"--frobnicate"},
+      // A repeated option: which value was meant is unknown, so none is taken.
+      {"--output", "b.png"}, {"--threads", "2", "--threads=3"},
   };
   for (const std::vector<std::string>& extra : cases) {
     std::vector<std::string> args = {"render", "-o", "out.png"};
@@ -249,6 +254,9 @@ TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
     EXPECT_FALSE(fs::exists(dir / "out.png")) << extra[0];
     EXPECT_FALSE(fs::exists(dir / "out.exr")) << extra[0];
   }
+  const CliResult srgb = runCli(dir, {"render", "-o", "out.exr", "--srgb"});
+  EXPECT_EQ(srgb.exitCode, 2);
+  EXPECT_TRUE(contains(srgb.err, "--srgb")) << srgb.err;
   const CliResult jpg = runCli(dir, {"render", "-o", "out.jpg"});
   EXPECT_EQ(jpg.exitCode, 2);
   EXPECT_TRUE(contains(jpg.err, "out.jpg")) << jpg.err;
@@ -479,6 +487,39 @@ TEST(Cli, FailingOutputReplacesNoOtherOutput) {
   EXPECT_TRUE(sameText(dir / "out.png", "previous image"));
   EXPECT_TRUE(sameText(dir / "ids.tif", "previous ids"));
   EXPECT_EQ(dir.entryCount(), 6u);  // quads.json, a.obj, b.obj, flat.json, out.png, ids.tif
+}
+
+// Inputs that are not regular files: each gets exit 1 and a message saying
+// what the path is, promptly. `timeout` guards the FIFOs, whose open() would
+// block forever waiting for a writer: a hang shows as exit 124.
+TEST(Cli, NonRegularInputsAreRefusedNotHungOn) {
+  TempDir dir("cli_non_regular");
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir / "fifo.obj").c_str(), 0600), 0);
+  fs::create_directory(dir / "folder.json");
+  fs::create_symlink("loop-b.obj", dir / "loop-a.obj");
+  fs::create_symlink("loop-a.obj", dir / "loop-b.obj");
+  auto sceneWithMesh = [&](const std::string& name, const std::string& mesh) {
+    writeFile(dir / name, R"({"camera": {"type": "orthographic"}, "objects": [{"mesh": ")" + mesh + R"("}]})");
+    return name;
+  };
+  struct Case {
+    std::string scene, mentions;
+  };
+  const std::vector<Case> cases = {
+      {"fifo.json", "not a regular file (a FIFO)"},
+      {"/dev/zero", "not a regular file (a character device)"},
+      {"folder.json", "is a directory"},
+      {sceneWithMesh("fifo-mesh.json", "fifo.obj"), "objects[0].mesh: mesh file"},
+      {sceneWithMesh("loop-mesh.json", "loop-a.obj"), "symlink loop"},
+  };
+  for (const Case& c : cases) {
+    const CliResult r = runCli(dir, {"render", c.scene, "-o", "out.png"}, "timeout 60");
+    EXPECT_EQ(r.exitCode, 1) << c.scene << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, c.mentions)) << r.err;
+    EXPECT_FALSE(contains(r.err, "bad_alloc")) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // test models: each either loads into a valid mesh or throws InputError.
 #include "scenes/mesh_loader.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -164,9 +166,28 @@ TEST(MeshLoader, NoTrianglesMissingAndUnreadableFiles) {
   expectInputError(writeFile("garbage.xyz", "not a mesh"), "cannot import");
   expectInputError(writeFile("empty.obj", ""), "cannot import");
   expectInputError(fs::path(::testing::TempDir()) / "tessera_no_such_mesh.obj", "not found");  // never created
-  expectInputError(fs::path(::testing::TempDir()), "not a regular file");
+  expectInputError(fs::path(::testing::TempDir()), "is a directory");
   // An OFF header claiming billions of vertices (assimp would reserve them all).
   expectInputError(writeFile("huge.off", "OFF\n3000000000 1 0\n0 0 0\n"), "OFF header");
+}
+
+// Refused from a stat, before anything opens them: a FIFO (whose open would
+// wait for a writer: the test would hang, not fail, if it were opened), a
+// device, a file over the size limit (sparse: no disk used), a symlink loop.
+TEST(MeshLoader, NonRegularHugeAndLoopingPathsAreRefusedBeforeOpening) {
+  const fs::path dir = writeFile("placeholder.obj", "").parent_path();
+  const fs::path fifo = dir / "fifo.obj";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectInputError(fifo, "not a regular file (a FIFO)");
+  expectInputError("/dev/zero", "not a regular file (a character device)");
+  const fs::path huge = writeFile("huge.obj", "");
+  fs::resize_file(huge, kMaxMeshFileBytes + 1);
+  expectInputError(huge, "more than the limit of " + std::to_string(kMaxMeshFileBytes));
+  fs::create_symlink("loop-b.obj", dir / "loop-a.obj");
+  fs::create_symlink("loop-a.obj", dir / "loop-b.obj");
+  expectInputError(dir / "loop-a.obj", "symlink loop");
+  fs::create_symlink("absent-target.obj", dir / "dangling.obj");
+  expectInputError(dir / "dangling.obj", "not found");
 }
 
 TEST(MeshLoader, GlmarkBunnyHas69666Triangles) {

@@ -73,6 +73,30 @@ TEST(SceneFile, MissingFileNamesTheFile) {
   }
 }
 
+// Only regular files are read as scenes, refused from a stat before any
+// open, and at most kMaxSceneFileBytes of them. (A FIFO is tested through
+// the CLI, under `timeout`: opening one here would hang the test.)
+TEST(SceneFile, NonRegularHugeAndLoopingPathsAreRefusedBeforeReading) {
+  auto expectFileError = [](const fs::path& file, const std::string& messagePart) {
+    try {
+      loadSceneFile(file);
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, file.string());
+      EXPECT_EQ(e.field, "");
+      EXPECT_NE(std::string(e.what()).find(messagePart), std::string::npos) << e.what();
+    }
+  };
+  expectFileError("/dev/zero", "not a regular file (a character device)");
+  expectFileError(testDir(), "is a directory");
+  const fs::path huge = writeScene("huge.json", "");
+  fs::resize_file(huge, kMaxSceneFileBytes + 1);  // sparse: no disk used
+  expectFileError(huge, "more than the limit of " + std::to_string(kMaxSceneFileBytes));
+  fs::create_symlink("loop-b.json", testDir() / "loop-a.json");
+  fs::create_symlink("loop-a.json", testDir() / "loop-b.json");
+  expectFileError(testDir() / "loop-a.json", "symlink loop");
+}
+
 TEST(SceneFile, UnknownKeysAreNamed) {
   expectError(sceneWith(R"("camrea": {})"), "camrea", "unknown key 'camrea'");
   expectError(sceneWith(R"("image": {"widht": 10})"), "image.widht");
