@@ -2,7 +2,8 @@
 // (or the built-in default), renders it one or more times and writes the
 // image, the primitive-ID buffer and the statistics.
 // Exit status: 0 success; 1 an input or output error (scene file, mesh,
-// image file); 2 a usage error (bad option or value). Every error prints one
+// image file); 2 a usage error (bad option or value, a repeated option, an
+// output naming an input or another output). Every error prints one
 // line "tessera: <message>" on stderr.
 // Does not: parse scene files or shade anything itself.
 #include <charconv>
