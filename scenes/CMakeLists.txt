@@ -3,7 +3,9 @@
 add_library(tessera_scenes
   default_scene.cpp
   image_io.cpp
+  input_file.cpp
   mesh_loader.cpp
+  output_file.cpp
   render.cpp
   scene_file.cpp
   shapes.cpp

@@ -2,18 +2,18 @@
 // (or the built-in default), renders it one or more times and writes the
 // image, the primitive-ID buffer and the statistics.
 // Exit status: 0 success; 1 an input or output error (scene file, mesh,
-// image file); 2 a usage error (bad option or value). Every error prints one
+// image file); 2 a usage error (bad option or value, a repeated option, an
+// output naming an input or another output). Every error prints one
 // line "tessera: <message>" on stderr.
 // Does not: parse scene files or shade anything itself.
-#include <unistd.h>
-
 #include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
+#include <new>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -24,6 +24,7 @@
 #include "raster/pipeline.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
+#include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"
@@ -116,8 +117,18 @@ std::pair<int, int> parseSize(std::string_view text) {
           parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
 }
 
+// The files `args` asks to write, each with the option that names it.
+std::vector<scenes::PathRole> outputPaths(const RenderArgs& args) {
+  std::vector<scenes::PathRole> outputs;
+  if (args.output) outputs.push_back({"-o", *args.output});
+  if (args.primitiveIds) outputs.push_back({"--primitive-ids", *args.primitiveIds});
+  if (args.stats && *args.stats != "-") outputs.push_back({"--stats", fs::path(*args.stats)});
+  return outputs;
+}
+
 RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
   RenderArgs r;
+  std::set<std::string_view> seen;  // options given so far, by their long name
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string_view arg = args[i];
     // "--name=value" and "--name value" are both accepted.
@@ -126,6 +137,14 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
         inlineValue = arg.substr(eq + 1);
         arg = arg.substr(0, eq);
+      }
+    }
+    // A repeated option is a mistake (which value was meant?), never "the last one wins".
+    if (arg.starts_with("-") && arg != "-") {
+      const std::string_view name = arg == "-o" ? "--output" : arg == "-h" ? "--help" : arg;
+      if (!seen.insert(name).second) {
+        const std::string both = name == "--output" ? "-o/--output" : name == "--help" ? "-h/--help" : std::string(name);
+        throw UsageError(both + " is given more than once");
       }
     }
     auto value = [&]() -> std::string_view {
@@ -186,52 +205,60 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
         throw UsageError("--primitive-ids: " + r.primitiveIds->string() +
                          ": use .tif, .tiff or .exr (PNG cannot hold 32-bit IDs)");
       }
-      if (fs::absolute(*r.primitiveIds).lexically_normal() == fs::absolute(*r.output).lexically_normal()) {
-        throw UsageError("--primitive-ids and -o name the same file " + r.output->string());
-      }
     }
   } catch (const scenes::ImageError& e) {
     throw UsageError(e.what());
   }
+  // No output may overwrite the scene file or another output (the meshes are
+  // checked once the scene names them, still before anything is written).
+  std::vector<scenes::PathRole> inputs;
+  if (r.scene) inputs.push_back({"the scene file", *r.scene});
+  if (auto conflict = scenes::findPathConflict(outputPaths(r), inputs)) throw UsageError(*conflict);
   return r;
-}
-
-// Writes `text` to `path` through a temporary file and a rename (as images
-// are), so a failed write leaves no truncated statistics file.
-void writeTextFile(const fs::path& path, const std::string& text) {
-  const fs::path tmp =
-      path.parent_path() / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      throw scenes::ImageError(path, "cannot write statistics file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw scenes::ImageError(path, "cannot write statistics file: " + ec.message());
-  }
 }
 
 int runRender(const RenderArgs& args) {
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+  std::vector<scenes::PathRole> meshes;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const fs::path& mesh = scene.objects[i].meshFile;
+    if (!mesh.empty()) meshes.push_back({"the mesh of objects[" + std::to_string(i) + "]", mesh});
+  }
+  if (auto conflict = scenes::findPathConflict(outputPaths(args), meshes)) throw UsageError(*conflict);
+
+  // Every output goes to its temporary file first; all are renamed into
+  // place only once all are written, so when one fails no existing file is
+  // replaced. Staging checks the directories now, before the render.
+  scenes::StagedFile image(*args.output);
+  std::optional<scenes::StagedFile> ids;
+  if (args.primitiveIds) ids.emplace(*args.primitiveIds);
+  std::optional<scenes::StagedFile> statsFile;
+  if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
 
   raster::Renderer renderer(raster::RenderOptions{args.threads, args.tileSize});
-  raster::Framebuffer fb(scene.image.width, scene.image.height);
+  // Out of memory for the framebuffer or the render is reported with the
+  // scene and the image size, not as a bare std::bad_alloc.
+  auto outOfMemory = [&] {
+    return scenes::InputError(scene.file.empty() ? "(built-in scene)" : scene.file.string(), "image",
+                              "out of memory rendering " + std::to_string(scene.image.width) + "x" +
+                                  std::to_string(scene.image.height) + " pixels of " +
+                                  std::to_string(scenes::triangleCount(scene)) + " triangles");
+  };
+  std::optional<raster::Framebuffer> framebuffer;
   std::vector<scenes::RenderResult> frames;
-  frames.reserve(std::size_t(args.repeat));
-  for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, fb));
+  try {
+    framebuffer.emplace(scene.image.width, scene.image.height);
+    frames.reserve(std::size_t(args.repeat));
+    for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, *framebuffer));
+  } catch (const std::bad_alloc&) {
+    throw outOfMemory();
+  }
+  const raster::Framebuffer& fb = *framebuffer;
 
   const auto outputStart = std::chrono::steady_clock::now();
-  scenes::writeImage(fb, *args.output, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
-  if (args.primitiveIds) scenes::writePrimitiveIds(fb, *args.primitiveIds);
+  scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
+  if (ids) scenes::stagePrimitiveIds(fb, *ids);
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
 
@@ -247,14 +274,14 @@ int runRender(const RenderArgs& args) {
   report.output = *args.output;
   report.primitiveIds = args.primitiveIds.value_or(fs::path());
   report.srgb = args.srgb;
-  if (args.stats) {
-    const std::string json = scenes::statsJson(report) + "\n";
-    if (*args.stats == "-") {
-      std::fwrite(json.data(), 1, json.size(), stdout);
-      std::fflush(stdout);
-    } else {
-      writeTextFile(*args.stats, json);
-    }
+  const std::string json = args.stats ? scenes::statsJson(report) + "\n" : std::string();
+  if (statsFile) statsFile->write(json);
+  image.commit();
+  if (ids) ids->commit();
+  if (statsFile) statsFile->commit();
+  if (args.stats && *args.stats == "-") {
+    std::fwrite(json.data(), 1, json.size(), stdout);
+    std::fflush(stdout);
   }
 
   const raster::FrameStats& s = report.frames.stats;

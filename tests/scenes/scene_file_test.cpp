@@ -73,6 +73,30 @@ TEST(SceneFile, MissingFileNamesTheFile) {
   }
 }
 
+// Only regular files are read as scenes, refused from a stat before any
+// open, and at most kMaxSceneFileBytes of them. (A FIFO is tested through
+// the CLI, under `timeout`: opening one here would hang the test.)
+TEST(SceneFile, NonRegularHugeAndLoopingPathsAreRefusedBeforeReading) {
+  auto expectFileError = [](const fs::path& file, const std::string& messagePart) {
+    try {
+      loadSceneFile(file);
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file, file.string());
+      EXPECT_EQ(e.field, "");
+      EXPECT_NE(std::string(e.what()).find(messagePart), std::string::npos) << e.what();
+    }
+  };
+  expectFileError("/dev/zero", "not a regular file (a character device)");
+  expectFileError(testDir(), "is a directory");
+  const fs::path huge = writeScene("huge.json", "");
+  fs::resize_file(huge, kMaxSceneFileBytes + 1);  // sparse: no disk used
+  expectFileError(huge, "more than the limit of " + std::to_string(kMaxSceneFileBytes));
+  fs::create_symlink("loop-b.json", testDir() / "loop-a.json");
+  fs::create_symlink("loop-a.json", testDir() / "loop-b.json");
+  expectFileError(testDir() / "loop-a.json", "symlink loop");
+}
+
 TEST(SceneFile, UnknownKeysAreNamed) {
   expectError(sceneWith(R"("camrea": {})"), "camrea", "unknown key 'camrea'");
   expectError(sceneWith(R"("image": {"widht": 10})"), "image.widht");
@@ -91,6 +115,32 @@ TEST(SceneFile, DuplicateKeysAreNamed) {
               "duplicate key");
   expectError(sceneWith(R"("objects": [{"mesh": {"cube": {}}}, {"mesh": {"cube": {}}, "name": "a", "name": "b"}])"),
               "objects[1].name");
+}
+
+TEST(SceneFile, DuplicateKeyFoundAmongManyMembers) {
+  std::string materials = "\"materials\": {";
+  for (int i = 0; i < 20000; ++i) materials += "\"m" + std::to_string(i) + "\": {}, ";
+  expectError(sceneWith(materials + "\"m4321\": {}}"), "materials.m4321", "duplicate key 'm4321'");
+}
+
+// The parser's bounds (scene_file.h): each refusal names the field and the limit.
+TEST(SceneFileLimits, MembersValuesAndDepth) {
+  std::string lights = "\"lights\": [0";
+  for (std::size_t i = 0; i < kMaxJsonMembers; ++i) lights += ",0";
+  expectError(sceneWith(lights + "]"), "lights", std::to_string(kMaxJsonMembers));
+  // Exactly at the limit the parse goes on, to the 8-light check.
+  lights = "\"lights\": [0";
+  for (std::size_t i = 1; i < kMaxJsonMembers; ++i) lights += ",0";
+  expectError(sceneWith(lights + "]"), "lights", "at most 8 lights");
+
+  std::string nested(kMaxJsonDepth, '[');
+  nested += std::string(kMaxJsonDepth, ']');
+  std::string field = "description";
+  for (std::size_t i = 0; i + 1 < kMaxJsonDepth; ++i) field += "[0]";  // the 63 open arrays
+  // The root object is one level: kMaxJsonDepth - 1 arrays fit.
+  expectError(sceneWith("\"description\": " + nested), field, std::to_string(kMaxJsonDepth));
+  expectError(sceneWith("\"description\": " + nested.substr(1, nested.size() - 2)), "description",
+              "expected a string");
 }
 
 TEST(SceneFile, MissingRequiredKeys) {
