@@ -16,9 +16,10 @@ namespace tessera::shading {
 using raster::LaneVec3;
 using raster::LaneVec4;
 
-// A uniform (per-draw) vector broadcast to every lane.
-template <class F>
-inline LaneVec3<F> broadcast(const glm::vec3& a) {
+// A uniform (per-draw) vector broadcast to every lane (float tables into
+// float or FloatLanes, double tables into double).
+template <class F, class T, glm::qualifier Q>
+inline LaneVec3<F> broadcast(const glm::vec<3, T, Q>& a) {
   return {F(a.x), F(a.y), F(a.z)};
 }
 

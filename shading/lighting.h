@@ -1,6 +1,7 @@
 // lighting.h — the ONE implementation of the lecture's lighting equation,
 // used by every shading path (CPU application side with F = float, vertex
-// shader with F = float, fragment shader with F = FloatLanes):
+// shader with F = float, fragment shader with F = FloatLanes) and by the
+// ground truth (reference/, F = double with tables prepared in double):
 //   I = emission + globalAmbient*k_a
 //       + sum_i [ k_a*L_ia + f(d_i)*spot_i*( k_d*L_id*max(l.n,0) + k_s*L_is*max(r.v or n.h,0)^alpha ) ]
 // Inputs: a LightingEnvironment + Material (shading/light.h) and the camera,
@@ -37,43 +38,57 @@ struct LightingFeatures {
 };
 inline constexpr LightingFeatures kAllLightingFeatures{};
 
+// The per-draw tables below are templates on their scalar type T: float for
+// every rasterizer path, double for the ground-truth renderer (reference/),
+// which evaluates the same equation in double. The float instantiations are
+// the types the shaders use (EyeLight, MaterialTerms, PreparedLighting).
+
 // One light in eye space, the per-draw form of shading::Light.
-struct EyeLight {
+template <class T>
+struct BasicEyeLight {
+  using Vec3 = glm::vec<3, T>;
   // Positional (w = 1): the light's eye-space position. Directional (w = 0):
   // the unit eye-space direction towards the light (the lecture's "distance
   // light source": l is the same for every point).
-  glm::vec3 position{0.0f};
+  Vec3 position{T(0)};
   bool positional = false;
-  glm::vec3 attenuation{1.0f, 0.0f, 0.0f};  // (a, b, c) of f(d) = 1/(a + b d + c d^2)
+  Vec3 attenuation{T(1), T(0), T(0)};  // (a, b, c) of f(d) = 1/(a + b d + c d^2)
   bool hasSpot = false;
-  glm::vec3 spotAxis{0.0f, 0.0f, -1.0f};  // unit, eye space
-  float spotCosCutoff = -1.0f;            // cos(cutoff); a point is inside when cos(angle) >= this
-  float spotExponent = 0.0f;              // e of cos^e
+  Vec3 spotAxis{T(0), T(0), T(-1)};  // unit, eye space
+  T spotCosCutoff = T(-1);           // cos(cutoff); a point is inside when cos(angle) >= this
+  T spotExponent = T(0);             // e of cos^e
 };
+using EyeLight = BasicEyeLight<float>;
 
 // A material combined with every light of the draw: the lecture's
 // ambient_product, diffuse_product, specular_product ("the products ... only
 // needed to be calculated once for all vertices of the material").
-struct MaterialTerms {
+template <class T>
+struct BasicMaterialTerms {
+  using Vec3 = glm::vec<3, T>;
   // emission + globalAmbient*k_a + sum_i k_a*L_ia. Folded into one constant
   // because the lecture's per-light ambient term depends on nothing per point.
-  glm::vec3 constant{0.0f};
-  float alpha = 1.0f;      // the result's alpha: the material's diffuse alpha
-  float shininess = 0.0f;  // alpha of the specular term
-  std::vector<glm::vec3> diffuseProducts;   // k_d*L_id per light (RGB)
-  std::vector<glm::vec3> specularProducts;  // k_s*L_is per light (RGB)
+  Vec3 constant{T(0)};
+  T alpha = T(1);      // the result's alpha: the material's diffuse alpha
+  T shininess = T(0);  // alpha of the specular term
+  std::vector<Vec3> diffuseProducts;   // k_d*L_id per light (RGB)
+  std::vector<Vec3> specularProducts;  // k_s*L_is per light (RGB)
 };
+using MaterialTerms = BasicMaterialTerms<float>;
 
 // Everything the lighting equation needs for one draw.
-struct PreparedLighting {
-  std::vector<EyeLight> lights;
+template <class T>
+struct BasicPreparedLighting {
+  std::vector<BasicEyeLight<T>> lights;
   SpecularModel specularModel = SpecularModel::Blinn;
-  MaterialTerms front;
-  std::optional<MaterialTerms> back;  // set: two-sided lighting
-  LightingFeatures features;          // the smallest feature set that is exact for this draw
+  BasicMaterialTerms<T> front;
+  std::optional<BasicMaterialTerms<T>> back;  // set: two-sided lighting
+  LightingFeatures features;                  // the smallest feature set that is exact for this draw
 };
+using PreparedLighting = BasicPreparedLighting<float>;
 
-// Builds the eye-space light table and the material products for one draw.
+// Builds the eye-space light table and the material products for one draw,
+// computed in T (float or double; instantiated for both in lighting.cpp).
 // Camera-frame lights are used as given; world-frame lights are transformed
 // by eyeFromWorld (positions as points, directions and spot axes as
 // directions), as the lecture's two cases prescribe. Throws
@@ -81,8 +96,13 @@ struct PreparedLighting {
 // other than 0 or 1, zero direction or spot axis, attenuation negative, all
 // zero or non-finite, cutoff outside [0, 90] and not 180, negative exponent)
 // or a negative shininess.
-PreparedLighting prepareLighting(const LightingEnvironment& environment, const glm::mat4& eyeFromWorld,
-                                 const Material& front, const std::optional<Material>& back);
+template <class T>
+BasicPreparedLighting<T> prepareLighting(const LightingEnvironment& environment, const glm::mat<4, 4, T>& eyeFromWorld,
+                                         const Material& front, const std::optional<Material>& back);
+extern template BasicPreparedLighting<float> prepareLighting<float>(const LightingEnvironment&, const glm::mat4&,
+                                                                    const Material&, const std::optional<Material>&);
+extern template BasicPreparedLighting<double> prepareLighting<double>(const LightingEnvironment&, const glm::dmat4&,
+                                                                      const Material&, const std::optional<Material>&);
 
 // Smallest denominator a + b d + c d^2 used. Only reachable with a = 0 at
 // d = 0 (a light on the surface): there l is the zero vector, so diffuse and
@@ -92,11 +112,13 @@ inline constexpr float kMinAttenuationDenominator = 1e-30f;
 // The lighting equation at eye-space point `posEye` with unit eye-space
 // normal `normalEye`, viewer at the eye-space origin, for material `m` (one
 // of lighting.front / *lighting.back). Lane-generic: F = float or
-// raster::FloatLanes, bit-identical per lane. kF must contain every feature
-// of lighting.features (a superset gives the same bits, just slower).
-template <LightingFeatures kF, class F>
-LaneVec4<F> evaluateLighting(const PreparedLighting& lighting, const MaterialTerms& m, const LaneVec3<F>& posEye,
-                             const LaneVec3<F>& normalEye) {
+// raster::FloatLanes with float tables (T = float), bit-identical per lane;
+// F = double with double tables (T = double) for the ground truth. kF must
+// contain every feature of lighting.features (a superset gives the same
+// bits, just slower).
+template <LightingFeatures kF, class F, class T>
+LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
+                             const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
   using raster::lanesMax;
   using raster::lanesPow;
   using raster::lanesSelect;
@@ -122,7 +144,7 @@ LaneVec4<F> evaluateLighting(const PreparedLighting& lighting, const MaterialTer
 
   const std::size_t lightCount = lighting.lights.size();
   for (std::size_t i = 0; i < lightCount; ++i) {
-    const EyeLight& light = lighting.lights[i];
+    const BasicEyeLight<T>& light = lighting.lights[i];
 
     // l: unit vector from the point towards the light; d: the distance.
     LaneVec3<F> l;
@@ -158,7 +180,7 @@ LaneVec4<F> evaluateLighting(const PreparedLighting& lighting, const MaterialTer
     // Diffuse (lecture, "Diffuse Reflection"): k_d L_d max(l.n, 0).
     const F lDotN = dot(l, n);
     const F diffuse = lanesMax(lDotN, F(0.0f));
-    const glm::vec3& kdLd = m.diffuseProducts[i];
+    const glm::vec<3, T>& kdLd = m.diffuseProducts[i];
     F r = F(kdLd.r) * diffuse, g = F(kdLd.g) * diffuse, b = F(kdLd.b) * diffuse;
 
     if constexpr (kF.hasSpecular) {
@@ -177,7 +199,7 @@ LaneVec4<F> evaluateLighting(const PreparedLighting& lighting, const MaterialTer
       // n.h can be positive there, but the light does not reach the surface.
       const F specular =
           lanesSelect(lDotN > F(0.0f), lanesPow(lanesMax(cosine, F(0.0f)), F(m.shininess)), F(0.0f));
-      const glm::vec3& ksLs = m.specularProducts[i];
+      const glm::vec<3, T>& ksLs = m.specularProducts[i];
       r = r + F(ksLs.r) * specular;
       g = g + F(ksLs.g) * specular;
       b = b + F(ksLs.b) * specular;
