@@ -42,7 +42,9 @@ Scene defaultScene() {
 
   SceneObject sphere;
   sphere.name = "sphere";
-  sphere.mesh = makeSphere({.stacks = 64, .slices = 128, .radius = 1.0f});
+  const SphereParams sphereParams{.stacks = 64, .slices = 128, .radius = 1.0f};
+  sphere.mesh = makeSphere(sphereParams);
+  sphere.shape = sphereParams;
   // The parametric sphere's poles lie on z, towards the viewer; turn them to
   // +-y so the stacks run as horizontal latitude bands (matters for "flat").
   sphere.worldFromModel = glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1.0f, 0.0f, 0.0f));

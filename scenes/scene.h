@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -15,6 +16,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/raster_state.h"
+#include "scenes/shapes.h"
 #include "shading/light.h"
 #include "shading/lit_draw.h"
 
@@ -53,9 +55,14 @@ struct CameraSettings {
   float left = -1.0f, right = 1.0f, bottom = -1.0f, top = 1.0f;  // orthographic only
 };
 
+// The procedural shape (and its parameters) an object's mesh was built from,
+// for renderers of the exact surface (reference/); std::monostate for a mesh file.
+using ShapeDescription = std::variant<std::monostate, SphereParams, CubeParams, PlaneParams, TorusParams>;
+
 struct SceneObject {
   std::string name;              // for messages and stats: the mesh path or the shape name
   shading::Mesh mesh;            // in the model frame
+  ShapeDescription shape;        // the shape `mesh` tessellates, or std::monostate
   glm::mat4 worldFromModel{1.0f};
   shading::Surface surface;
 };

@@ -449,7 +449,7 @@ shading::Mesh buildShape(const Field& f, MakeFn make, const Params& params) {
   }
 }
 
-shading::Mesh parseShape(const Field& mesh, std::string& shapeName) {
+shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescription& shape) {
   mesh.expectObject({"sphere", "cube", "plane", "torus"});
   if (mesh.value().size() != 1) mesh.fail("expected exactly one shape key: sphere, cube, plane or torus");
   const std::string key = mesh.value().begin().key();
@@ -462,12 +462,14 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName) {
     if (auto s = f.find("stacks")) p.stacks = s->integer(2, kMaxShapeSegments);
     if (auto s = f.find("slices")) p.slices = s->integer(3, kMaxShapeSegments);
     if (auto r = f.find("radius")) p.radius = r->numberAbove(0.0);
+    shape = p;
     return buildShape(f, makeSphere, p);
   }
   if (key == "cube") {
     f.expectObject({"size"});
     CubeParams p;
     if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
+    shape = p;
     return buildShape(f, makeCube, p);
   }
   if (key == "plane") {
@@ -475,6 +477,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName) {
     PlaneParams p;
     if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
     if (auto s = f.find("subdivisions")) p.subdivisions = s->integer(1, kMaxShapeSegments);
+    shape = p;
     return buildShape(f, makePlane, p);
   }
   f.expectObject({"major_radius", "minor_radius", "major_segments", "minor_segments"});
@@ -486,6 +489,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName) {
   }
   if (auto s = f.find("major_segments")) p.majorSegments = s->integer(3, kMaxShapeSegments);
   if (auto s = f.find("minor_segments")) p.minorSegments = s->integer(3, kMaxShapeSegments);
+  shape = p;
   return buildShape(f, makeTorus, p);
 }
 
@@ -580,7 +584,7 @@ Scene loadSceneFile(const std::filesystem::path& file) {
         }
         object.name = path;
       } else if (mesh.value().is_object()) {
-        object.mesh = parseShape(mesh, object.name);
+        object.mesh = parseShape(mesh, object.name, object.shape);
       } else {
         mesh.fail(std::string("expected a mesh file path or a shape object, got ") + typeName(mesh.value()));
       }
