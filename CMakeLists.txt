@@ -4,6 +4,7 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 # Tessera: a tiled, deterministic CPU triangle rasterizer with pluggable shaders.
 # Targets and their one-way dependencies (arrows point at dependencies):
 #   tessera (CLI) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
+#   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera_raster uses TBB privately; only tessera_scenes sees OpenImageIO/assimp/JSON.
 
 set(CMAKE_CXX_STANDARD 20)
@@ -46,6 +47,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)
+add_subdirectory(reference)
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -13,6 +13,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
+#include "reference/truth_command.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
 #include "scenes/render.h"
@@ -37,6 +39,7 @@ constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s eac
 
 constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "       tessera truth [SCENE.json] -o OUT [options]\n"
     "       tessera --help | --version\n";
 
 constexpr std::string_view kRenderHelp =
@@ -71,6 +74,9 @@ constexpr std::string_view kTopHelp =
     "\n"
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera render --help     options of the render command\n"
+    "       tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
+    "                                 the analytic ground truth (exact shapes, lighting in double)\n"
+    "       tessera truth --help      options of the truth command\n"
     "       tessera --help            this help\n"
     "       tessera --version         print the version\n";
 
@@ -282,6 +288,10 @@ int run(int argc, char** argv) {
   if (command == "--version" || command == "version") {
     std::printf("tessera %s\n", TESSERA_VERSION);
     return 0;
+  }
+  if (command == "truth") {  // reference/truth_command.h
+    const std::vector<std::string> truthArgs(args.begin() + 1, args.end());
+    return reference::runTruthCommand(truthArgs, std::cout, std::cerr);
   }
   if (command != "render") {
     std::fprintf(stderr, "tessera: unknown command '%.*s'\n%.*s", int(command.size()), command.data(),

@@ -1,0 +1,10 @@
+# tessera_reference: the analytic ground-truth renderer (`tessera truth`).
+# Ray casting of the procedural shapes in double and the lecture's lighting
+# equation in double; no rasterization. Uses scenes for the parsed Scene,
+# camera and image output, shading for the one lighting equation.
+add_library(tessera_reference
+  intersect.cpp
+  truth_command.cpp
+  truth_renderer.cpp
+)
+target_link_libraries(tessera_reference PUBLIC tessera_scenes PRIVATE tessera_warnings)
