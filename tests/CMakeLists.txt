@@ -2,6 +2,8 @@
 file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+# The ground truth has its own test binary (tests/reference/CMakeLists.txt).
+list(FILTER TESSERA_TEST_SOURCES EXCLUDE REGEX "/reference/")
 add_executable(tessera_tests ${TESSERA_TEST_SOURCES})
 target_include_directories(tessera_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_tests PRIVATE tessera_scenes PkgConfig::OpenImageIO nlohmann_json::nlohmann_json TBB::tbb GTest::gtest_main tessera_warnings)
@@ -19,3 +21,5 @@ endif()
 
 include(GoogleTest)
 gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(reference)
