@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "raster/framebuffer.h"
+#include "raster/isa.h"
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
 #include "reference/truth_command.h"
@@ -56,6 +57,9 @@ constexpr std::string_view kRenderHelp =
     "                           .tif, .tiff   32-bit float RGBA, linear\n"
     "  --threads N            worker threads, 1..1024 (default: all hardware threads)\n"
     "  --tile-size T          tile edge in pixels, a multiple of 8 in 8..1024 (default 64)\n"
+    "  --isa I                back-end instruction set: auto (default: TESSERA_ISA from the\n"
+    "                         environment if set, else the widest this CPU has), scalar,\n"
+    "                         sse4, avx2 or avx512; every choice gives identical bytes\n"
     "  --size WxH             image size in pixels, 1..16384 each; overrides the scene's\n"
     "                         (the vertical field of view is kept)\n"
     "  --repeat K             render K frames, 1..100000 (default 1), and report the\n"
@@ -91,6 +95,7 @@ struct RenderArgs {
   std::optional<fs::path> output;
   int threads = 0;  // 0: all hardware threads
   int tileSize = raster::kDefaultTileSize;
+  std::optional<std::string> isa;  // unset: TESSERA_ISA or the best target
   std::optional<std::pair<int, int>> size;
   int repeat = 1;
   std::optional<std::string> stats;  // "-" = stdout
@@ -168,6 +173,8 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       r.output = fs::path(value());
     } else if (arg == "--threads") {
       r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+    } else if (arg == "--isa") {
+      r.isa = std::string(value());
     } else if (arg == "--tile-size") {
       r.tileSize = parseInt(arg, value(), 8, 1024);
       if (r.tileSize % raster::kLanes != 0) {
@@ -242,7 +249,13 @@ int runRender(const RenderArgs& args) {
   std::optional<scenes::StagedFile> statsFile;
   if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
 
-  raster::Renderer renderer(raster::RenderOptions{args.threads, args.tileSize});
+  raster::RenderOptions options{args.threads, args.tileSize};
+  try {
+    options.isa = args.isa ? raster::resolveIsa(*args.isa, "--isa") : raster::defaultIsa();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  raster::Renderer renderer(options);
   // Out of memory for the framebuffer or the render is reported with the
   // scene and the image size, not as a bare std::bad_alloc.
   auto outOfMemory = [&] {
@@ -254,7 +267,10 @@ int runRender(const RenderArgs& args) {
   std::optional<raster::Framebuffer> framebuffer;
   std::vector<scenes::RenderResult> frames;
   try {
-    framebuffer.emplace(scene.image.width, scene.image.height);
+    // The primitive-ID plane only when it is written out: a frame without
+    // --primitive-ids does not pay for it.
+    framebuffer.emplace(scene.image.width, scene.image.height,
+                        args.primitiveIds ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No);
     frames.reserve(std::size_t(args.repeat));
     for (int k = 0; k < args.repeat; ++k) frames.push_back(scenes::renderScene(scene, renderer, *framebuffer));
   } catch (const std::bad_alloc&) {
@@ -275,6 +291,7 @@ int runRender(const RenderArgs& args) {
   report.height = fb.height();
   report.threads = renderer.threads();
   report.tileSize = renderer.tileSize();
+  report.isa = std::string(raster::isaName(renderer.isa()));
   report.frames = scenes::summarizeFrames(frames);
   report.msOutput = msOutput;
   report.output = *args.output;
@@ -291,9 +308,10 @@ int runRender(const RenderArgs& args) {
   }
 
   const raster::FrameStats& s = report.frames.stats;
-  std::fprintf(stderr, "tessera: %s: %dx%d, %llu triangles (%llu rasterized), %d thread(s), %.2f ms/frame",
+  std::fprintf(stderr, "tessera: %s: %dx%d, %llu triangles (%llu rasterized), %d thread(s), %s, %.2f ms/frame",
                args.output->string().c_str(), fb.width(), fb.height(), (unsigned long long)s.trianglesIn,
-               (unsigned long long)s.trianglesRasterized, renderer.threads(), report.frames.msMedian);
+               (unsigned long long)s.trianglesRasterized, renderer.threads(), report.isa.c_str(),
+               report.frames.msMedian);
   if (args.repeat > 1) {
     std::fprintf(stderr, " (median of %d, min %.2f ms)", args.repeat, report.frames.msMin);
   }

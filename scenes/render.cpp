@@ -123,6 +123,7 @@ std::string statsJson(const StatsReport& report) {
   j["height"] = report.height;
   j["threads"] = report.threads;
   j["tile_size"] = report.tileSize;
+  j["isa"] = report.isa;
   j["frames"] = report.frames.frames;
   j["triangles_in"] = s.trianglesIn;
   j["triangles_rasterized"] = s.trianglesRasterized;

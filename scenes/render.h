@@ -62,6 +62,7 @@ struct StatsReport {
   std::size_t objects = 0;
   int width = 0, height = 0;
   int threads = 0, tileSize = 0;
+  std::string isa;  // the back end's instruction set (raster/isa.h)
   FrameSummary frames;
   double msOutput = 0;  // writing the image (and primitive-ID) files, once, after the last frame
   std::filesystem::path output;
@@ -71,7 +72,7 @@ struct StatsReport {
 
 // The report as one JSON object, keys in this order:
 // {"version", "scene" (string or null), "objects", "width", "height",
-//  "threads", "tile_size", "frames", "triangles_in", "triangles_rasterized",
+//  "threads", "tile_size", "isa", "frames", "triangles_in", "triangles_rasterized",
 //  "fragments_shaded", "ms_median", "ms_min",
 //  "ms_per_stage": {"vertex", "setup", "raster", "output"},
 //  "output", "primitive_ids" (string or null), "encoding" ("linear"|"srgb")}

@@ -17,3 +17,11 @@ if(OSMesa_FOUND)
   target_compile_definitions(tessera_llvmpipe_tests PRIVATE TESSERA_HAVE_OSMESA=1)
   gtest_discover_tests(tessera_llvmpipe_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# No fused multiply-add anywhere in the built code (raster/isa.h).
+find_program(TESSERA_OBJDUMP objdump)
+if(TESSERA_OBJDUMP)
+  add_test(NAME NoFusedMultiplyAddInTheBinary
+           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${TESSERA_OBJDUMP} "-DFILES=$<TARGET_FILE:tessera>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.cmake)
+endif()

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "raster/isa.h"
 #include "scenes/image_io.h"
 
 #include "tests/support/temp_dir.h"
@@ -520,6 +521,61 @@ TEST(Cli, NonRegularInputsAreRefusedNotHungOn) {
     EXPECT_FALSE(contains(r.err, "bad_alloc")) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
+// --isa picks the back end, --stats names it, and every target the CPU
+// has writes the same bytes.
+TEST(Cli, IsaOptionIsReportedAndEveryTargetWritesTheSameImage) {
+  TempDir dir("cli_isa");
+  writeQuadScene(dir);
+  std::string scalarImage;
+  for (raster::Isa isa : raster::kAllIsas) {
+    if (!raster::cpuSupports(isa)) continue;
+    const std::string name(raster::isaName(isa));
+    const CliResult r = runCli(dir, {"render", "quads.json", "-o", name + ".png", "--isa", name, "--stats", "-"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out).at("isa"), name);
+    const std::string image = readFile(dir / (name + ".png"));
+    if (isa == raster::Isa::Scalar) scalarImage = image;
+    EXPECT_EQ(image, scalarImage) << name;
+  }
+  // TESSERA_ISA is the default when --isa is absent.
+  const CliResult fromEnv = runCli(dir, {"render", "quads.json", "-o", "env.png", "--stats", "-"}, "env TESSERA_ISA=scalar");
+  ASSERT_EQ(fromEnv.exitCode, 0) << fromEnv.err;
+  EXPECT_EQ(nlohmann::json::parse(fromEnv.out).at("isa"), "scalar");
+}
+
+TEST(Cli, UnknownIsaIsAUsageErrorNamingWhereItCameFrom) {
+  TempDir dir("cli_isa_bad");
+  writeQuadScene(dir);
+  CliResult r = runCli(dir, {"render", "quads.json", "-o", "out.png", "--isa", "avx9"});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "--isa")) << r.err;
+  EXPECT_TRUE(contains(r.err, "avx9")) << r.err;
+  r = runCli(dir, {"render", "quads.json", "-o", "out.png"}, "env TESSERA_ISA=neon");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "TESSERA_ISA")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
+// One binary for every x86-64 machine: under qemu's emulation of a CPU with
+// SSE4.2 and no AVX (Intel Nehalem), auto picks sse4, asking for avx2 is a
+// clear error, and the image is byte for byte the native one. Skipped where
+// Debian's qemu-user is not installed.
+TEST(Cli, RunsOnAnSse4OnlyCpuWithTheSameBytes) {
+  if (std::system("command -v qemu-x86_64 >/dev/null 2>&1") != 0) GTEST_SKIP() << "qemu-x86_64 not installed";
+  TempDir dir("cli_isa_qemu");
+  writeQuadScene(dir);
+  const std::string qemu = "qemu-x86_64 -cpu Nehalem";
+  CliResult r = runCli(dir, {"render", "quads.json", "-o", "sse4.png", "--stats", "-"}, qemu);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("isa"), "sse4");
+  r = runCli(dir, {"render", "quads.json", "-o", "x.png", "--isa", "avx2"}, qemu);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "does not support avx2")) << r.err;
+  r = runCli(dir, {"render", "quads.json", "-o", "native.png", "--isa", "scalar"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(readFile(dir / "sse4.png"), readFile(dir / "native.png"));
 }
 
 }  // namespace
