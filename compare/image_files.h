@@ -1,0 +1,47 @@
+// image_files.h — reads the two images `tessera diff` compares, and writes
+// its heat map, through OpenImageIO.
+// Inputs: any file OpenImageIO reads (PNG, EXR, TIFF, ...), subimage 0.
+// Outputs: compare::Image (normalized float) or compare::IdImage (uint32).
+// Does not: compare anything, or write through a temporary file (a heat map
+// is a diagnostic, rewritten on every run).
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "compare/heat_map.h"
+#include "compare/image_compare.h"
+
+namespace tessera::compare {
+
+// A file that cannot be read or written: the message starts with the file.
+struct FileError : std::runtime_error {
+  FileError(const std::filesystem::path& file, const std::string& message)
+      : std::runtime_error(file.string() + ": " + message), file(file) {}
+  std::filesystem::path file;
+};
+
+// What a file holds.
+struct ImageFile {
+  bool isIds = false;  // one channel of uint32: a primitive-ID image (`ids`), else `color`
+  Image color;
+  IdImage ids;
+  std::string storedType;  // as stored: "uint8", "uint16", "half", "float", "uint32", ...
+};
+
+// Reads `file`. Colour values are converted to float normalized to [0, 1]
+// for integer files (8-bit: byte / 255, 16-bit: value / 65535), exactly as
+// stored for float files; colour is never premultiplied or divided by alpha,
+// and no transfer function is undone. Throws FileError.
+ImageFile readImageFile(const std::filesystem::path& file);
+
+// Reads a primitive-ID image (one uint32 channel, as `tessera render
+// --primitive-ids` writes); throws FileError if `file` is anything else.
+IdImage readIdFile(const std::filesystem::path& file);
+
+// Writes `image` as 8-bit RGB tagged sRGB, format by extension (.png is the
+// natural choice). Throws FileError.
+void writeRgb8Image(const std::filesystem::path& file, const Rgb8Image& image);
+
+}  // namespace tessera::compare
