@@ -4,7 +4,9 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 # Tessera: a tiled, deterministic CPU triangle rasterizer with pluggable shaders.
 # Targets and their one-way dependencies (arrows point at dependencies):
 #   tessera (CLI) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
-#   tessera_raster uses TBB privately; only tessera_scenes sees OpenImageIO/assimp/JSON.
+#   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
+#   tessera_raster uses TBB privately; only tessera_scenes and tessera_compare see
+#   OpenImageIO and JSON (privately), only tessera_scenes assimp.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +48,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)
+add_subdirectory(compare)
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -4,6 +4,7 @@
 // Exit status: 0 success; 1 an input or output error (scene file, mesh,
 // image file); 2 a usage error (bad option or value). Every error prints one
 // line "tessera: <message>" on stderr.
+// `tessera diff` is compare/diff_command.h's, with its own exit statuses.
 // Does not: parse scene files or shade anything itself.
 #include <unistd.h>
 
@@ -13,12 +14,14 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "compare/diff_command.h"
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
@@ -37,6 +40,7 @@ constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s eac
 
 constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "       tessera diff A B [options]\n"
     "       tessera --help | --version\n";
 
 constexpr std::string_view kRenderHelp =
@@ -71,6 +75,8 @@ constexpr std::string_view kTopHelp =
     "\n"
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera render --help     options of the render command\n"
+    "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
+    "       tessera diff --help       options of the diff command\n"
     "       tessera --help            this help\n"
     "       tessera --version         print the version\n";
 
@@ -283,6 +289,7 @@ int run(int argc, char** argv) {
     std::printf("tessera %s\n", TESSERA_VERSION);
     return 0;
   }
+  if (command == "diff") return compare::runDiff({args.begin() + 1, args.end()}, std::cout, std::cerr);
   if (command != "render") {
     std::fprintf(stderr, "tessera: unknown command '%.*s'\n%.*s", int(command.size()), command.data(),
                  int(kUsage.size()), kUsage.data());

@@ -1,0 +1,11 @@
+# tessera_compare: `tessera diff` — image statistics, the dEQP image
+# comparisons, primitive-ID comparison, heat maps. It compares images only:
+# no dependency on raster, shading or scenes (and none of those uses it).
+add_library(tessera_compare
+  diff_command.cpp
+  heat_map.cpp
+  image_compare.cpp
+  image_files.cpp
+)
+target_include_directories(tessera_compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tessera_compare PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json tessera_warnings)

@@ -1,0 +1,72 @@
+// diff_command.h — the `tessera diff A B` command: parses its arguments into
+// DiffOptions, reads the two images, compares them (compare/image_compare.h),
+// prints a summary, optionally writes JSON and a heat map, and returns the
+// exit status against the chosen test.
+// Exit status: 0 the test passes, 1 it fails, 2 an error (bad usage, an
+// unreadable or unwritable file, images of different sizes or layouts).
+// Does not: render anything; it takes its arguments and streams as
+// parameters, so tests run it in-process.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace tessera::compare {
+
+inline constexpr int kDiffPass = 0;
+inline constexpr int kDiffFail = 1;
+inline constexpr int kDiffError = 2;
+
+// A bad command line (exit status 2).
+struct DiffUsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The pass/fail test, from --test SPEC.
+struct DiffTest {
+  enum class Kind { Psnr, Threshold, Deviation, Fuzzy, Exact };
+  Kind kind = Kind::Threshold;
+  std::string spec = "threshold:1";  // as written
+  double minPsnr = 0;                // psnr:DB, overall PSNR >= DB
+  std::vector<int> threshold{1};     // threshold:T[,T...] and deviation:T,N, in 8-bit levels
+  int maxDeviation = 0;              // deviation:T,N
+  double maxFuzzyError = 0;          // fuzzy:E, dEQP fuzzy error <= E
+};
+
+// Parses "psnr:60", "threshold:2", "threshold:2,2,2,0", "deviation:2,1",
+// "fuzzy:0.05" or "exact"; throws DiffUsageError.
+DiffTest parseDiffTest(std::string_view spec);
+
+struct DiffOptions {
+  std::filesystem::path a, b;
+  DiffTest test;
+  bool testGiven = false;
+  // --threshold: values normalized to [0, 1], with their text ("1/255").
+  std::vector<double> thresholds{0.0, 1.0 / 255.0, 8.0 / 255.0};
+  std::vector<std::string> thresholdTexts{"0", "1/255", "8/255"};
+  bool maskAlpha = false;
+  std::optional<std::pair<std::filesystem::path, std::filesystem::path>> maskIds;
+  bool ids = false;
+  std::optional<std::string> json;  // "-" = stdout
+  std::optional<std::filesystem::path> diffImage;
+  bool help = false;
+};
+
+// Parses the arguments after `diff`; throws DiffUsageError.
+DiffOptions parseDiffArgs(const std::vector<std::string>& args);
+
+// `tessera diff --help`.
+std::string_view diffHelp();
+
+// Runs `tessera diff ARGS...`: the summary goes to `out` (to `err` when the
+// JSON goes to stdout with --json -), errors to `err` as one line
+// "tessera diff: message". Returns kDiffPass, kDiffFail or kDiffError.
+int runDiff(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace tessera::compare
