@@ -1,7 +1,9 @@
-# One GoogleTest binary; test files mirror the source tree (tests/raster/…).
+# tessera_tests: one GoogleTest binary for raster/, shading/ and scenes/; test files
+# mirror the source tree (tests/raster/…). tests/compare/ builds its own binary.
 file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+list(FILTER TESSERA_TEST_SOURCES EXCLUDE REGEX "/compare/")  # tessera_compare_tests, below
 add_executable(tessera_tests ${TESSERA_TEST_SOURCES})
 target_include_directories(tessera_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_tests PRIVATE tessera_scenes PkgConfig::OpenImageIO nlohmann_json::nlohmann_json TBB::tbb GTest::gtest_main tessera_warnings)
@@ -19,3 +21,5 @@ endif()
 
 include(GoogleTest)
 gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(compare)
