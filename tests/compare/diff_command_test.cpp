@@ -113,6 +113,8 @@ TEST_F(GreyPair, JsonKeysAndValues) {
   EXPECT_EQ(j["stored_types"]["a"], "uint8");
   EXPECT_EQ(j["compared_pixels"], 16);
   EXPECT_EQ(j["mask"]["pixels"], 16);
+  EXPECT_EQ(j["mask"]["alpha"], false);
+  EXPECT_TRUE(j["mask"]["ids"].is_null());
   const double level = 1.0 / 255;
   EXPECT_NEAR(j["overall"]["max_abs"].get<double>(), 10 * level, 1e-7);
   EXPECT_NEAR(j["overall"]["mean_abs"].get<double>(), 13 * level / 16, 1e-8);
@@ -319,6 +321,7 @@ TEST_F(EdgePair, MaskAlphaComparesOnlyPixelsCoveredInBoth) {
   const DiffRun r = diff({a, masked, "--mask", "alpha", "--test", "exact", "--json", json.string()});
   EXPECT_EQ(r.status, kDiffPass) << r.out << r.err;
   EXPECT_EQ(readJson(json)["compared_pixels"], 24);
+  EXPECT_EQ(readJson(json)["mask"]["alpha"], true);
   EXPECT_EQ(diff({a, masked, "--test", "exact"}).status, kDiffFail);
   // Alpha is required in both.
   std::vector<std::uint8_t> grey(32, 0);
