@@ -600,6 +600,18 @@ DiffOptions parseDiffArgs(const std::vector<std::string>& args) {
   }
   o.a = files[0];
   o.b = files[1];
+  // An output written over an input would destroy what was compared.
+  auto same = [](const fs::path& p, const fs::path& q) {
+    return fs::absolute(p).lexically_normal() == fs::absolute(q).lexically_normal();
+  };
+  for (const fs::path& input : {o.a, o.b}) {
+    if (o.diffImage && same(*o.diffImage, input)) {
+      throw DiffUsageError("--diff-image " + o.diffImage->string() + " would overwrite an input image");
+    }
+    if (o.json && *o.json != "-" && same(*o.json, input)) {
+      throw DiffUsageError("--json " + *o.json + " would overwrite an input image");
+    }
+  }
   if (o.ids) o.test = o.testGiven ? o.test : parseDiffTest("exact");
   return o;
 }

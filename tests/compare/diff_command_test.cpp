@@ -222,6 +222,8 @@ TEST_F(GreyPair, UsageErrors) {
            {a, b, "--mask", "depth"},
            {a, b, "--mask-ids", "x.tif"},
            {a, b, "--ids=yes"},
+           {a, b, "--diff-image", b},
+           {a, b, "--json", a},
        }) {
     const DiffRun r = diff(args);
     std::string joined;
