@@ -48,7 +48,9 @@ constexpr std::string_view kHelp =
     "                                               dEQP intThresholdPositionDeviation-\n"
     "                                               Compare\n"
     "                           fuzzy:E             dEQP fuzzyCompare error <= E (dEQP\n"
-    "                                               suggests 0.02..0.05); RGB(A) only\n"
+    "                                               suggests 0.02..0.05); RGB(A) only;\n"
+    "                                               deterministic: every pixel, fixed\n"
+    "                                               sample grid (see README)\n"
     "                           psnr:DB             overall PSNR >= DB decibels\n"
     "                           exact               every value equal (the only test,\n"
     "                                               and the default, for ID images)\n"
@@ -568,7 +570,8 @@ DiffOptions parseDiffArgs(const std::vector<std::string>& args) {
     } else if (arg == "--threshold") {
       o.thresholds.clear();
       o.thresholdTexts.clear();
-      for (std::string_view part : splitCommas(value())) {
+      const std::string list = value();  // outlives the views into it (a temporary would not)
+      for (std::string_view part : splitCommas(list)) {
         o.thresholds.push_back(parseThreshold(part));
         o.thresholdTexts.emplace_back(part);
       }
