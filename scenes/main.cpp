@@ -5,6 +5,7 @@
 // image file); 2 a usage error (bad option or value, a repeated option, an
 // output naming an input or another output). Every error prints one
 // line "tessera: <message>" on stderr.
+// `tessera diff` is compare/diff_command.h's, with its own exit statuses.
 // Does not: parse scene files or shade anything itself.
 #include <charconv>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "compare/diff_command.h"
 #include "raster/framebuffer.h"
 #include "raster/isa.h"
 #include "raster/parallel.h"
@@ -42,6 +44,7 @@ constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s eac
 constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera truth [SCENE.json] -o OUT [options]\n"
+    "       tessera diff A B [options]\n"
     "       tessera --help | --version\n";
 
 constexpr std::string_view kRenderHelp =
@@ -82,6 +85,8 @@ constexpr std::string_view kTopHelp =
     "       tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
     "                                 the analytic ground truth (exact shapes, lighting in double)\n"
     "       tessera truth --help      options of the truth command\n"
+    "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
+    "       tessera diff --help       options of the diff command\n"
     "       tessera --help            this help\n"
     "       tessera --version         print the version\n";
 
@@ -338,6 +343,7 @@ int run(int argc, char** argv) {
     const std::vector<std::string> truthArgs(args.begin() + 1, args.end());
     return reference::runTruthCommand(truthArgs, std::cout, std::cerr);
   }
+  if (command == "diff") return compare::runDiff({args.begin() + 1, args.end()}, std::cout, std::cerr);
   if (command != "render") {
     std::fprintf(stderr, "tessera: unknown command '%.*s'\n%.*s", int(command.size()), command.data(),
                  int(kUsage.size()), kUsage.data());
