@@ -92,11 +92,8 @@ struct TileScratch {
     const SetupChunk* chunk;
     std::uint32_t triangle;
   };
-  std::vector<Slot> slots;            // the tile's triangles in submission order
-  std::vector<std::uint32_t> owner;   // per tile pixel (rows of scratchStride): slot of the last fragment written, or kNone
-  std::vector<float> weight[3];       // per tile pixel: the owner's screen weights there
-  std::vector<std::uint32_t> start;   // per slot: first entry in `pixels`
-  std::vector<std::uint32_t> pixels;  // tile pixel indices grouped by slot, row-major within a slot
+  std::vector<Slot> slots;           // the tile's triangles in submission order
+  std::vector<std::uint32_t> owner;  // per tile pixel (rows of scratchStrideShift): slot of the last fragment written, or kNone
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 };
 
@@ -161,12 +158,42 @@ struct DepthOrderings {
   }
 };
 
+// Screen weights of one triangle at 8 pixels, from exact edge values
+// evaluated in double (every product and sum is an integer below 2^49, so
+// exact), each rounded once to float: bit for bit the same whichever way the
+// exact value was reached. Lanes that are off get 1/3.
+inline void weightsOfRow(const SetupTriangle& t, int xs, int y, const BoolLanes& on, FloatLanes (&weights)[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const EdgeFunction& e = t.edge[k];
+    const double step = double(e.a * kSubpixelOne);
+    DoubleVector value;
+    const double first = double(edgeValueAt(e, xs, y));
+    for (int l = 0; l < kLanes; ++l) value[l] = first + step * double(l);
+    const FloatLanes w = FloatLanes(__builtin_convertvector(value, FloatVector)) * t.invDoubleArea;
+    weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+  }
+}
+inline void weightsOfPixels(const SetupTriangle& t, const int (&x)[kLanes], const int (&y)[kLanes],
+                            FloatLanes (&weights)[3]) {
+  DoubleVector px, py;
+  for (int l = 0; l < kLanes; ++l) {
+    px[l] = double(std::int64_t(x[l]) * kSubpixelOne + kSubpixelHalf);
+    py[l] = double(std::int64_t(y[l]) * kSubpixelOne + kSubpixelHalf);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const EdgeFunction& e = t.edge[k];
+    const DoubleVector value = double(e.a) * px + double(e.b) * py + double(e.c);
+    weights[k] = FloatLanes(__builtin_convertvector(value, FloatVector)) * t.invDoubleArea;
+  }
+}
+
 // Calls visit(xs, y, on, weights) for every block row (xs a multiple of
 // kLanes) in which some pixel of the triangle inside `rect` is covered and
 // passes the depth test; writes depth where enabled. weights[k] holds vertex
 // k's screen weight at the lanes that are on and 1/3 elsewhere, so nothing
-// downstream sees an infinity or NaN from outside the triangle.
-template <class Int, class Visit>
+// downstream sees an infinity or NaN from outside the triangle; computed only
+// when the depth test or the visitor (kVisitWeights) needs them.
+template <class Int, bool kVisitWeights, class Visit>
 void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
                          Visit&& visit) {
   const int x0 = t.minX > rect.x0 ? t.minX : rect.x0;
@@ -176,6 +203,11 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
   if (x0 > x1 || y0 > y1) return;
   const bool writeDepth = depth.test && depth.write;
   const DepthOrderings orderings(depth.func);
+  // Per-triangle constants as locals: the depth stores below could alias the
+  // triangle's floats, which would make the compiler rebuild these
+  // broadcasts for every block row.
+  const FloatLanes invDoubleArea(t.invDoubleArea);
+  const FloatLanes zWindow[3] = {FloatLanes(t.zWindow[0]), FloatLanes(t.zWindow[1]), FloatLanes(t.zWindow[2])};
   const int bx0 = x0 - x0 % kBlockSize, by0 = y0 - y0 % kBlockSize;
 
   BlockEdge<Int> edge[3];
@@ -230,11 +262,13 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
         if (!anyLane(on)) continue;
 
         FloatLanes weights[3];
-        for (int k = 0; k < 3; ++k) {
-          // Exact in double (|E| < 2^49), then rounded once to float.
-          const DoubleVector value = double(rowValue[k]) + edge[k].laneStepDouble;
-          const FloatLanes w = FloatLanes(__builtin_convertvector(value, FloatVector)) * t.invDoubleArea;
-          weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+        if (kVisitWeights || depth.test) {
+          for (int k = 0; k < 3; ++k) {
+            // Exact in double (|E| < 2^49), then rounded once to float (as weightsOfRow).
+            const DoubleVector value = double(rowValue[k]) + edge[k].laneStepDouble;
+            const FloatLanes w = FloatLanes(__builtin_convertvector(value, FloatVector)) * invDoubleArea;
+            weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+          }
         }
         if (depth.test) {
           // Depth, linear in screen space (D3D/Vulkan; OpenGL's window z is too).
@@ -248,7 +282,7 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
           } else {
             for (int l = 0; l < inImage; ++l) stored[l] = depthRow[l];
           }
-          const FloatLanes z = weights[0] * t.zWindow[0] + weights[1] * t.zWindow[1] + weights[2] * t.zWindow[2];
+          const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
           on = on && orderings.passes(z, stored);
           if (!anyLane(on)) continue;
           if (writeDepth) {
@@ -267,80 +301,83 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
 }
 
 // coverTriangleBlocks with the narrowest edge arithmetic the triangle allows.
-template <class Visit>
+template <bool kVisitWeights, class Visit>
 void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
                    Visit&& visit) {
   if (t.blockEdges32) {
-    coverTriangleBlocks<std::int32_t>(t, rect, depth, fb, visit);
+    coverTriangleBlocks<std::int32_t, kVisitWeights>(t, rect, depth, fb, visit);
   } else {
-    coverTriangleBlocks<std::int64_t>(t, rect, depth, fb, visit);
+    coverTriangleBlocks<std::int64_t, kVisitWeights>(t, rect, depth, fb, visit);
   }
 }
 
 // Deferred order, pass 1 (shader-independent): coverage and depth of every
 // triangle binned to the tile, in submission order, remembering the last
-// writer of each pixel and its weights there; then the visible pixels
-// grouped by triangle (counting sort, row-major within a triangle).
+// writer of each pixel.
 inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
   const TileRect& rect = job.rect;
   const int stride = 1 << scratchStrideShift(rect);
-  const std::size_t pixelCount = std::size_t(stride) * std::size_t(rect.y1 - rect.y0);
   scratch.slots.clear();
-  scratch.owner.assign(pixelCount, TileScratch::kNone);
-  for (std::vector<float>& w : scratch.weight) w.resize(pixelCount);
+  scratch.owner.assign(std::size_t(stride) * std::size_t(rect.y1 - rect.y0), TileScratch::kNone);
+  if (job.chunks.empty()) return;
+  // The tile's depth rows are far apart in memory (one framebuffer row each)
+  // and usually cold after the frame's clear: ask for all of them at once, so
+  // their cache misses overlap instead of stalling the first block row of
+  // every row one after another.
+  if (job.depth.test) {
+    constexpr int kFloatsPerLine = 64 / int(sizeof(float));
+    for (int y = rect.y0; y < rect.y1; ++y) {
+      const float* row = &fb.depth(rect.x0, y);
+      for (int x = 0; x < rect.x1 - rect.x0; x += kFloatsPerLine) __builtin_prefetch(row + x, 1);
+    }
+  }
   for (const SetupChunk& chunk : job.chunks) {
     for (std::uint32_t triangle : chunk.bin(job.tile)) {
       const std::uint32_t slot = std::uint32_t(scratch.slots.size());
       scratch.slots.push_back({&chunk, triangle});
-      const BoolLanes slotLanes{MaskVector{} + std::int32_t(slot)};
-      coverTriangle(chunk.triangles[triangle], rect, job.depth, fb,
-                    [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
-                      const std::size_t first = std::size_t(y - rect.y0) * std::size_t(stride) + std::size_t(xs - rect.x0);
-                      BoolLanes owner;
-                      std::memcpy(&owner.v, scratch.owner.data() + first, sizeof owner.v);
-                      owner.v = (on.v & slotLanes.v) | (~on.v & owner.v);
-                      std::memcpy(scratch.owner.data() + first, &owner.v, sizeof owner.v);
-                      for (int k = 0; k < 3; ++k) {
-                        FloatLanes w;
-                        std::memcpy(&w.v, scratch.weight[k].data() + first, sizeof w.v);
-                        w = lanesSelect(on, weights[k], w);
-                        std::memcpy(scratch.weight[k].data() + first, &w.v, sizeof w.v);
-                      }
-                    });
+      const MaskVector slotLanes = MaskVector{} + std::int32_t(slot);
+      coverTriangle<false>(chunk.triangles[triangle], rect, job.depth, fb,
+                           [&](int xs, int y, const BoolLanes& on, const FloatLanes (&)[3]) {
+                             std::uint32_t* row = scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(stride) +
+                                                  std::size_t(xs - rect.x0);
+                             MaskVector owner;
+                             std::memcpy(&owner, row, sizeof owner);
+                             owner = (on.v & slotLanes) | (~on.v & owner);
+                             std::memcpy(row, &owner, sizeof owner);
+                           });
     }
   }
-  const std::size_t slotCount = scratch.slots.size();
-  scratch.start.assign(slotCount + 1, 0);
-  if (slotCount == 0) return;
-  for (std::uint32_t s : scratch.owner) {
-    if (s != TileScratch::kNone) ++scratch.start[s + 1];
-  }
-  for (std::size_t s = 0; s < slotCount; ++s) scratch.start[s + 1] += scratch.start[s];
-  scratch.pixels.resize(scratch.start[slotCount]);
-  std::vector<std::uint32_t>& cursor = scratch.start;  // advanced while filling, restored below
-  for (std::size_t p = 0; p < pixelCount; ++p) {
-    const std::uint32_t s = scratch.owner[p];
-    if (s != TileScratch::kNone) scratch.pixels[cursor[s]++] = std::uint32_t(p);
-  }
-  // cursor[s] now equals the old start[s + 1]: shift back by one slot.
-  for (std::size_t s = slotCount; s > 0; --s) scratch.start[s] = scratch.start[s - 1];
-  scratch.start[0] = 0;
 }
+
+// What interpolation needs of one triangle, copied out of the chunk once per
+// triangle: as a local it cannot alias the framebuffer stores, so the
+// compiler keeps it in registers across the triangle's packets.
+template <int kVaryings>
+struct TriangleVaryings {
+  std::uint32_t primitiveId;
+  float invW[3];
+  float vary[3][kVaryings > 0 ? kVaryings : 1];  // per vertex, as in edge[]
+
+  TriangleVaryings(const SetupChunk& chunk, std::size_t triangle) {
+    const SetupTriangle& t = chunk.triangles[triangle];
+    primitiveId = t.primitiveId;
+    for (int k = 0; k < 3; ++k) {
+      invW[k] = t.invW[k];
+      for (int j = 0; j < kVaryings; ++j) vary[k][j] = chunk.vertexVaryings(triangle, k)[j];
+    }
+  }
+};
 
 // Interpolates the triangle's varyings at the packet's lanes (screen weights
 // in `weights`), runs the fragment shader and writes the masked lanes.
 template <int kVaryings, class FS>
-void shadePacket(const SetupChunk& chunk, std::size_t triangle, const float (&weights)[3][kLanes],
-                 const FragmentContext& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
-  const SetupTriangle& t = chunk.triangles[triangle];
+void shadePacket(const TriangleVaryings<kVaryings>& t, const FloatLanes (&weights)[3], const FragmentContext& ctx,
+                 const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
   typename FS::template Varyings<FloatLanes> packet;
   if constexpr (kVaryings > 0) {
-    const float* vary[3] = {chunk.vertexVaryings(triangle, 0), chunk.vertexVaryings(triangle, 1),
-                            chunk.vertexVaryings(triangle, 2)};
+    const auto& vary = t.vary;
     // Perspective-correct weights: b_k = (l_k / w_k) / sum_j (l_j / w_j).
-    FloatLanes screen[3];
-    for (int k = 0; k < 3; ++k) std::memcpy(&screen[k].v, weights[k], sizeof weights[k]);
-    const FloatLanes f0 = screen[0] * t.invW[0], f1 = screen[1] * t.invW[1], f2 = screen[2] * t.invW[2];
+    const FloatLanes f0 = weights[0] * t.invW[0], f1 = weights[1] * t.invW[1], f2 = weights[2] * t.invW[2];
     const FloatLanes inv = FloatLanes(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
     const FloatLanes b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
     FloatLanes soa[kVaryings];
@@ -371,46 +408,72 @@ void shadePacket(const SetupChunk& chunk, std::size_t triangle, const float (&we
   }
 }
 
-// Deferred order, pass 2: shades each visible pixel once, 8 pixels of one
-// triangle at a time, from the weights pass 1 recorded. Returns the number
-// of fragments shaded.
+// Deferred order, pass 2: shades each visible pixel once, in packets of 8
+// pixels of one triangle: per triangle, its box's block rows are scanned for
+// the pixels it owns; a block row owned whole is one contiguous packet, the
+// rest are gathered 8 at a time (a pixel's result does not depend on its
+// packet). Weights are recomputed exactly (weightsOfRow / weightsOfPixels).
+// Returns the number of fragments shaded.
 template <class FS>
 std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb) {
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
-  const int shift = scratchStrideShift(job.rect);
-  const std::uint32_t columnMask = (1u << shift) - 1u;
+  const TileRect& rect = job.rect;
+  const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
   const std::size_t slotCount = scratch.slots.size();
   for (std::size_t s = 0; s < slotCount; ++s) {
-    const std::uint32_t begin = scratch.start[s], end = scratch.start[s + 1];
-    if (begin == end) continue;
     const SetupChunk& chunk = *scratch.slots[s].chunk;
     const std::uint32_t triangle = scratch.slots[s].triangle;
     const SetupTriangle& t = chunk.triangles[triangle];
-    for (std::uint32_t i = begin; i < end; i += kLanes) {
-      const int lanes = int(end - i < std::uint32_t(kLanes) ? end - i : std::uint32_t(kLanes));
-      FragmentContext ctx{t.primitiveId, t.frontFacing, LaneMask((1u << lanes) - 1u), {}, {}};
-      float weights[3][kLanes];
-      const std::uint32_t* p = scratch.pixels.data() + i;
-      if (lanes == kLanes && p[kLanes - 1] - p[0] == kLanes - 1 && (p[0] & columnMask) + (kLanes - 1) <= columnMask) {
-        // Eight consecutive pixels of one row: contiguous loads.
-        for (int l = 0; l < kLanes; ++l) {
-          ctx.x[l] = job.rect.x0 + int(p[0] & columnMask) + l;
-          ctx.y[l] = job.rect.y0 + int(p[0] >> shift);
+    const int x0 = t.minX > rect.x0 ? t.minX : rect.x0, x1 = t.maxX < rect.x1 - 1 ? t.maxX : rect.x1 - 1;
+    const int y0 = t.minY > rect.y0 ? t.minY : rect.y0, y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
+    if (x0 > x1 || y0 > y1) continue;
+    const int bx0 = x0 - x0 % kBlockSize;
+    const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
+    const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
+    FragmentContext pending{t.primitiveId, t.frontFacing, 0, {}, {}};
+    int pendingCount = 0;
+    auto flushPending = [&] {
+      for (int l = pendingCount; l < kLanes; ++l) {  // unused lanes repeat the first pixel: finite, never written
+        pending.x[l] = pending.x[0];
+        pending.y[l] = pending.y[0];
+      }
+      pending.mask = LaneMask((1u << pendingCount) - 1u);
+      FloatLanes weights[3];
+      weightsOfPixels(t, pending.x, pending.y, weights);
+      shadePacket<kVaryings, FS>(interpolation, weights, pending, fs, fb, job.writePrimitiveIds);
+      shaded += std::uint64_t(pendingCount);
+      pendingCount = 0;
+    };
+    for (int y = y0; y <= y1; ++y) {
+      const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
+      for (int xs = bx0; xs <= x1; xs += kBlockSize) {
+        MaskVector owner;
+        std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
+        const BoolLanes mine{owner == slotLanes};
+        if (!anyLane(mine)) continue;
+        const LaneMask bits = bitsFromLanes(mine);
+        if (bits == kAllLanes) {
+          FragmentContext ctx{t.primitiveId, t.frontFacing, kAllLanes, {}, {}};
+          for (int l = 0; l < kLanes; ++l) {
+            ctx.x[l] = xs + l;
+            ctx.y[l] = y;
+          }
+          FloatLanes weights[3];
+          weightsOfRow(t, xs, y, mine, weights);
+          shadePacket<kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
+          shaded += kLanes;
+          continue;
         }
-        for (int k = 0; k < 3; ++k) std::memcpy(weights[k], scratch.weight[k].data() + p[0], sizeof weights[k]);
-      } else {
         for (int l = 0; l < kLanes; ++l) {
-          // Unused lanes repeat the first pixel: finite values, never written.
-          const std::uint32_t q = p[l < lanes ? l : 0];
-          ctx.x[l] = job.rect.x0 + int(q & columnMask);
-          ctx.y[l] = job.rect.y0 + int(q >> shift);
-          for (int k = 0; k < 3; ++k) weights[k][l] = scratch.weight[k][q];
+          if (!((bits >> l) & 1u)) continue;
+          pending.x[pendingCount] = xs + l;
+          pending.y[pendingCount] = y;
+          if (++pendingCount == kLanes) flushPending();
         }
       }
-      shadePacket<kVaryings, FS>(chunk, triangle, weights, ctx, fs, fb, job.writePrimitiveIds);
-      shaded += std::uint64_t(lanes);
     }
+    if (pendingCount > 0) flushPending();
   }
   return shaded;
 }
@@ -424,16 +487,15 @@ std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuff
   for (const SetupChunk& chunk : job.chunks) {
     for (std::uint32_t triangle : chunk.bin(job.tile)) {
       const SetupTriangle& t = chunk.triangles[triangle];
-      coverTriangle(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&lanes)[3]) {
+      const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
+      coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
         const LaneMask mask = bitsFromLanes(on);
-        float weights[3][kLanes];
-        for (int k = 0; k < 3; ++k) std::memcpy(weights[k], &lanes[k].v, sizeof weights[k]);
         FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
         for (int l = 0; l < kLanes; ++l) {
           ctx.x[l] = xs + l;
           ctx.y[l] = y;
         }
-        shadePacket<kVaryings, FS>(chunk, triangle, weights, ctx, fs, fb, job.writePrimitiveIds);
+        shadePacket<kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
         shaded += std::uint64_t(std::popcount(mask));
       });
     }
