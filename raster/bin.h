@@ -1,8 +1,10 @@
 // bin.h — the screen-tile grid and binning: which setup triangles of a chunk
 // touch which tile, kept in submission order per tile (llvmpipe's cmd_bin
 // idea, stored as one compressed array per chunk instead of lists).
-// A triangle is binned into every tile its pixel bounding box overlaps.
-// Does not: test tiles against the triangle's edges (a later refinement).
+// A triangle is binned into every tile its pixel bounding box overlaps
+// unless the tile's pixel centres (within the box) all lie outside one of
+// its edges (tested at the tile's corners, for long thin and large
+// triangles). Does not: rasterize.
 #pragma once
 
 #include <cstddef>

@@ -18,10 +18,15 @@ Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids) : width_(w
   clear(glm::vec4(0.0f));
 }
 
-void Framebuffer::clear(const glm::vec4& background, float depth) {
-  std::fill(color_.begin(), color_.end(), background);
-  std::fill(depth_.begin(), depth_.end(), depth);
-  std::fill(primitiveId_.begin(), primitiveId_.end(), kNoPrimitive);
+void Framebuffer::clear(const glm::vec4& background, float depth) { clearRows(0, height_, background, depth); }
+
+void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float depth) {
+  const std::size_t begin = index(0, y0), end = index(0, y1);
+  std::fill(color_.begin() + std::ptrdiff_t(begin), color_.begin() + std::ptrdiff_t(end), background);
+  std::fill(depth_.begin() + std::ptrdiff_t(begin), depth_.begin() + std::ptrdiff_t(end), depth);
+  if (!primitiveId_.empty()) {
+    std::fill(primitiveId_.begin() + std::ptrdiff_t(begin), primitiveId_.begin() + std::ptrdiff_t(end), kNoPrimitive);
+  }
 }
 
 }  // namespace tessera::raster

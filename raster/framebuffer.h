@@ -34,6 +34,8 @@ struct Framebuffer {
 
   // Colour to `background`, depth to `depth`, primitive IDs to kNoPrimitive.
   void clear(const glm::vec4& background, float depth = 1.0f);
+  // The same for rows [y0, y1) only (Renderer::clear runs it in parallel).
+  void clearRows(int y0, int y1, const glm::vec4& background, float depth = 1.0f);
 
   glm::vec4& color(int x, int y) { return color_[index(x, y)]; }
   const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }

@@ -17,4 +17,11 @@ void validateTriangleIndices(std::span<const std::uint32_t> indices, std::size_t
   }
 }
 
+void ValidatedIndices::checkVertexCount(std::size_t vertices) const {
+  if (vertices < vertexCount_) {
+    throw std::invalid_argument("indices were validated for " + std::to_string(vertexCount_) + " vertices, " +
+                                std::to_string(vertices) + " given");
+  }
+}
+
 }  // namespace tessera::raster

@@ -28,12 +28,28 @@ class TaskArena {
   // at least `grain` long where possible, on up to threads() threads.
   template <class Body>
   void parallelFor(std::size_t count, std::size_t grain, Body&& body) {
-    auto thunk = [](void* ctx, std::size_t b, std::size_t e) { (*static_cast<std::remove_reference_t<Body>*>(ctx))(b, e); };
+    auto thunk = [](void* ctx, std::size_t, std::size_t b, std::size_t e) {
+      (*static_cast<std::remove_reference_t<Body>*>(ctx))(b, e);
+    };
+    run(count, grain, thunk, &body);
+  }
+
+  // The same, calling body(worker, begin, end) where `worker` in
+  // [0, threads()) identifies the thread running the sub-range: two
+  // sub-ranges running at the same time never share a worker index, so a
+  // caller can index per-thread scratch memory with it (no lock, no
+  // allocation). Which worker runs which range is not deterministic; callers
+  // must not let results depend on it.
+  template <class Body>
+  void parallelForWorkers(std::size_t count, std::size_t grain, Body&& body) {
+    auto thunk = [](void* ctx, std::size_t worker, std::size_t b, std::size_t e) {
+      (*static_cast<std::remove_reference_t<Body>*>(ctx))(worker, b, e);
+    };
     run(count, grain, thunk, &body);
   }
 
  private:
-  using RangeFn = void (*)(void*, std::size_t, std::size_t);
+  using RangeFn = void (*)(void*, std::size_t, std::size_t, std::size_t);
   void run(std::size_t count, std::size_t grain, RangeFn fn, void* ctx);
 
   struct Impl;

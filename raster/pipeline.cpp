@@ -13,4 +13,13 @@ Renderer::Renderer(RenderOptions options)
   }
 }
 
+void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) {
+  StageTimer timer;
+  // 16 rows per range: large enough to stream, small enough to balance.
+  arena_.parallelFor(std::size_t(fb.height()), 16, [&](std::size_t begin, std::size_t end) {
+    fb.clearRows(int(begin), int(end), background, depth);
+  });
+  stats_.msClear += timer.lapMs();
+}
+
 }  // namespace tessera::raster

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -55,6 +56,32 @@ struct FrameStats {
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
+  double msClear = 0;                     // Renderer::clear
+  double msApplication = 0;               // application-side work timed by the caller through addApplicationMs
+                                          // (the flat paths' per-face lighting, vertex-array preparation)
+};
+
+// Whether a triangle may skip the clipper: every corner finite, with w > 0,
+// between the near and far planes and inside the x/y guard band (clip.h's
+// planes, evaluated with the same float expressions). For such a triangle
+// clipToPolygon returns the three corners unchanged, so setting it up
+// directly gives the same bits; this only saves the call and the copies.
+struct TrivialAccept {
+  float gx, gy;  // guard-band factors, as clip.cpp computes them
+  explicit TrivialAccept(const Viewport& viewport)
+      : gx(2.0f * float(kGuardBandPixels) / float(viewport.width)),
+        gy(2.0f * float(kGuardBandPixels) / float(viewport.height)) {}
+  bool inside(const float* v) const {
+    const float x = v[0], y = v[1], z = v[2], w = v[3];
+    // Non-finite values fail: NaN compares false, and an infinite w or
+    // coordinate makes some difference infinite of the wrong sign or NaN;
+    // the explicit w < inf check covers the rest (finite x, y, z, w = +inf).
+    return w > 0.0f && w < std::numeric_limits<float>::infinity() && w + z >= 0.0f && w - z >= 0.0f &&
+           gx * w - x >= 0.0f && gx * w + x >= 0.0f && gy * w - y >= 0.0f && gy * w + y >= 0.0f;
+  }
+  bool operator()(const float* const corners[3]) const {
+    return inside(corners[0]) && inside(corners[1]) && inside(corners[2]);
+  }
 };
 
 class Renderer {
@@ -78,6 +105,26 @@ class Renderer {
             std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
             std::uint32_t firstPrimitiveId = 0);
 
+  // Draws with indices checked once by ValidatedIndices (drawn meshes that
+  // are prepared once, shading/prepared_mesh.h): only vertices.size() is
+  // checked against the validated vertex count.
+  template <VertexShader VS, FragmentShader FS>
+    requires ShaderPair<VS, FS>
+  void draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+            const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId = 0);
+
+  // Colour, depth and primitive IDs to their clear values in one streaming
+  // pass over the rows, on the renderer's threads (timed as msClear).
+  void clear(Framebuffer& fb, const glm::vec4& background, float depth = 1.0f);
+
+  // The renderer's threads for application-side work (the flat paths'
+  // per-face lighting): body(begin, end) on disjoint sub-ranges.
+  template <class Body>
+  void parallelFor(std::size_t count, std::size_t grain, Body&& body) {
+    arena_.parallelFor(count, grain, std::forward<Body>(body));
+  }
+  void addApplicationMs(double ms) { stats_.msApplication += ms; }
+
   const FrameStats& stats() const { return stats_; }
   void resetStats() { stats_ = {}; }
 
@@ -86,9 +133,19 @@ class Renderer {
   int tileSize_;
   Isa isa_;
   FrameStats stats_;
-  // Reused across draws and frames: no allocation per frame once warm.
+  template <VertexShader VS, FragmentShader FS>
+  void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                     std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
+                     std::uint32_t firstPrimitiveId);
+
+  // Reused across draws and frames: no allocation per frame once warm
+  // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
+  // indexed by TaskArena::parallelForWorkers' worker index.
   std::vector<float> vertexOutputs_;
   std::vector<SetupChunk> chunks_;
+  std::vector<ClipScratch> clipScratch_;      // per worker
+  std::vector<TileScratch> tileScratch_;      // per worker
+  std::vector<std::uint64_t> fragmentsPerTile_;
 };
 
 // ---------------------------------------------------------------------------
@@ -103,11 +160,26 @@ template <VertexShader VS, FragmentShader FS>
 void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                     std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
                     std::uint32_t firstPrimitiveId) {
+  // Validate at the API boundary; nothing below checks again.
+  validateTriangleIndices(indices, vertices.size());
+  drawValidated(fb, state, vertices, indices, vs, fs, firstPrimitiveId);
+}
+
+template <VertexShader VS, FragmentShader FS>
+  requires ShaderPair<VS, FS>
+void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                    const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId) {
+  indices.checkVertexCount(vertices.size());
+  drawValidated(fb, state, vertices, indices.indices(), vs, fs, firstPrimitiveId);
+}
+
+template <VertexShader VS, FragmentShader FS>
+void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                             std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
+                             std::uint32_t firstPrimitiveId) {
   using Varyings = typename VS::template Varyings<float>;
   constexpr int kVaryings = kVaryingFloats<Varyings>;
 
-  // Validate at the API boundary; nothing below checks again.
-  validateTriangleIndices(indices, vertices.size());
   const std::size_t triangleCount = indices.size() / 3;
   stats_.trianglesIn += triangleCount;
   if (triangleCount == 0) return;
@@ -135,8 +207,13 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   const std::size_t chunkCount = (triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   if (chunks_.size() < chunkCount) chunks_.resize(chunkCount);
   const Viewport viewport{fb.width(), fb.height()};
-  arena_.parallelFor(chunkCount, 1, [&](std::size_t begin, std::size_t end) {
-    ClipScratch scratch(kVaryings);
+  const std::size_t workers = std::size_t(arena_.threads());
+  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kStride)) {
+    clipScratch_.assign(workers, ClipScratch(kVaryings));
+  }
+  const TrivialAccept triviallyInside(viewport);
+  arena_.parallelForWorkers(chunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+    ClipScratch& scratch = clipScratch_[worker];
     for (std::size_t c = begin; c < end; ++c) {
       SetupChunk& chunk = chunks_[c];
       chunk.reset(kVaryings);
@@ -146,6 +223,10 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
         const float* const corners[3] = {outputs + indices[3 * t] * kStride, outputs + indices[3 * t + 1] * kStride,
                                          outputs + indices[3 * t + 2] * kStride};
         const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
+        if (triviallyInside(corners)) {
+          setupTriangle(corners[0], corners[1], corners[2], kVaryings, viewport, state.cull, primitiveId, chunk);
+          continue;
+        }
         clipTriangle(corners, viewport, scratch, [&](const float* a, const float* b, const float* d) {
           setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
         });
@@ -157,12 +238,14 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
   stats_.msSetup += timer.lapMs();
 
   // 3. Rasterization and shading, one task per tile, on the chosen target.
-  std::vector<std::uint64_t> fragmentsPerTile(grid.tileCount(), 0);
+  fragmentsPerTile_.assign(grid.tileCount(), 0);  // within capacity once warm
+  std::uint64_t* const fragmentsPerTile = fragmentsPerTile_.data();
+  if (tileScratch_.size() != workers) tileScratch_.resize(workers);
   const std::span<const SetupChunk> chunks(chunks_.data(), chunkCount);
   const CoverDeferredFn cover = coverDeferredKernel(isa_);
   const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
-  arena_.parallelFor(grid.tileCount(), 1, [&](std::size_t begin, std::size_t end) {
-    TileScratch scratch;
+  arena_.parallelForWorkers(grid.tileCount(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+    TileScratch& scratch = tileScratch_[worker];
     for (std::size_t tile = begin; tile < end; ++tile) {
       const TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
       if constexpr (kShadesEveryFragment<FS>) {
@@ -173,7 +256,7 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
       }
     }
   });
-  for (std::uint64_t n : fragmentsPerTile) stats_.fragmentsShaded += n;
+  for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) stats_.fragmentsShaded += fragmentsPerTile[tile];
   stats_.msRaster += timer.lapMs();
 }
 

@@ -22,7 +22,7 @@ SnappedVertex snap(const float* v, const Viewport& viewport) {
   const double xNdc = double(v[0]) * invW, yNdc = double(v[1]) * invW, zNdc = double(v[2]) * invW;
   const double xWindow = (xNdc * 0.5 + 0.5) * double(viewport.width);
   const double yWindow = (0.5 - yNdc * 0.5) * double(viewport.height);  // y down: NDC +1 is row 0's top
-  return {std::llround(xWindow * double(kSubpixelOne)), std::llround(yWindow * double(kSubpixelOne)),
+  return {roundHalfAwayFromZero(xWindow * double(kSubpixelOne)), roundHalfAwayFromZero(yWindow * double(kSubpixelOne)),
           float(invW), float(zNdc * 0.5 + 0.5), v + 4};
 }
 

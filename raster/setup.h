@@ -5,7 +5,8 @@
 //
 // Fixed point: window coordinates carry kSubpixelBits = 8 fractional bits
 // (1/256 pixel, as llvmpipe's FIXED_ORDER), rounded to nearest with ties
-// away from zero (std::llround; a test pins the tie at 1/512 pixel). Bit budget:
+// away from zero (roundHalfAwayFromZero below, std::llround's rule without
+// the libm call; tests pin the tie at 1/512 pixel and compare with llround). Bit budget:
 // the guard band (clip.h) keeps |x_win - W/2| <= 2^14 and W <= 2^14, so every
 // snapped coordinate lies in (-2^23, 2^23). Edge coefficients a = yi - yj and
 // b = xj - xi are then below 2^24 in magnitude, c = -(a xi + b yi) below
@@ -32,6 +33,18 @@ namespace tessera::raster {
 inline constexpr int kSubpixelBits = 8;
 inline constexpr std::int64_t kSubpixelOne = std::int64_t(1) << kSubpixelBits;
 inline constexpr std::int64_t kSubpixelHalf = kSubpixelOne / 2;
+
+// Rounds to the nearest integer, ties away from zero: std::llround's result
+// for every |v| < 2^52 (the setup sees |v| < 2^23). Truncation (one
+// cvttsd2si) then a correction: v - trunc(v) is exact for such v (both have
+// the same sign and exponent at most that of v, so the difference is
+// representable), hence comparing it with +-0.5 decides exactly, where
+// trunc(v + 0.5) would round wrongly for v = 0.5 - 2^-54.
+inline std::int64_t roundHalfAwayFromZero(double v) {
+  const std::int64_t t = std::int64_t(v);
+  const double fraction = v - double(t);
+  return t + std::int64_t(fraction >= 0.5) - std::int64_t(fraction <= -0.5);
+}
 
 // E(X, Y) = a X + b Y + c over fixed-point window coordinates. A pixel centre
 // is inside the edge when E > threshold: threshold is -1 for top and left
@@ -72,6 +85,7 @@ struct SetupChunk {
   // touch tile t are binTriangles[binStart[t] .. binStart[t + 1]), in order.
   std::vector<std::size_t> binStart;
   std::vector<std::uint32_t> binTriangles;
+  std::vector<std::size_t> binCursor;  // binChunk's working copy of binStart, kept for its capacity
 
   void reset(int varyingFloatsPerVertex) {
     triangles.clear();

@@ -2,8 +2,10 @@
 // triangle setup stage, observed through Renderer::draw and checked against
 // hand-derived pixel sets and the independent reference rasterizer
 // (tests/support/reference_raster.h).
+#include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -308,8 +310,8 @@ TEST(SubpixelPrecision, OneSubpixelShiftChangesCoverageAsTheRulePredicts) {
       {0, u, [](int x, int y) { return x >= 10 && y >= 5 && x + y + 1 <= 35; }},
       // -1/256 in y: row 4 strictly inside; hypotenuse centres outside.
       {0, -u, [](int x, int y) { return x >= 10 && y >= 4 && x + y + 1 < 35; }},
-      // +1/512 is a rounding tie: setup snaps with std::llround (ties away
-      // from zero), so positive coordinates go up: same as +1/256.
+      // +1/512 is a rounding tie: setup snaps to nearest with ties away
+      // from zero (raster::roundHalfAwayFromZero), so positive coordinates go up: same as +1/256.
       {u / 2, 0, [](int x, int y) { return x >= 11 && y >= 4 && x + y + 1 <= 35; }},
       // -1/512: the tie 2687.5 rounds to 2688, i.e. back onto the grid: as unshifted.
       {-u / 2, 0, [](int x, int y) { return x >= 10 && y >= 4 && x + y + 1 < 35; }},
@@ -412,6 +414,40 @@ TEST(Culling, BackFrontNoneWithCounterClockwiseFront) {
       EXPECT_EQ(covered, 0) << "cull " << int(cs.cull) << " ccw " << cs.ccw;
     }
   }
+}
+
+// The snapping rounding: nearest, ties away from zero, exactly std::llround
+// over the range the guard band allows (|v| < 2^23 fixed-point units) and
+// beyond, at the ties, next to them, and over random values.
+TEST(Snapping, RoundHalfAwayFromZeroMatchesLlround) {
+  using raster::roundHalfAwayFromZero;
+  EXPECT_EQ(roundHalfAwayFromZero(0.5), 1);
+  EXPECT_EQ(roundHalfAwayFromZero(-0.5), -1);
+  EXPECT_EQ(roundHalfAwayFromZero(1.5), 2);
+  EXPECT_EQ(roundHalfAwayFromZero(2.5), 3);  // not to even
+  EXPECT_EQ(roundHalfAwayFromZero(-2.5), -3);
+  EXPECT_EQ(roundHalfAwayFromZero(0.0), 0);
+  EXPECT_EQ(roundHalfAwayFromZero(-0.0), 0);
+  EXPECT_EQ(roundHalfAwayFromZero(std::nextafter(0.5, 0.0)), 0);  // where trunc(v + 0.5) gives 1
+  EXPECT_EQ(roundHalfAwayFromZero(std::nextafter(-0.5, 0.0)), 0);
+  std::vector<double> values;
+  for (double base : {0.0, 1.0, 2687.0, 4194303.0, 8388607.0, double(1 << 22), 1e15}) {
+    for (double frac : {0.0, 0.25, 0.5, 0.75}) {
+      const double v = base + frac;
+      for (double x : {v, std::nextafter(v, 0.0), std::nextafter(v, 1e300)}) {
+        values.push_back(x);
+        values.push_back(-x);
+      }
+    }
+  }
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> wide(-double(1 << 23), double(1 << 23));
+  std::uniform_int_distribution<std::int64_t> grid(-(std::int64_t(1) << 24), std::int64_t(1) << 24);
+  for (int i = 0; i < 200000; ++i) {
+    values.push_back(wide(rng));
+    values.push_back(double(grid(rng)) * 0.5);  // every one a tie or an integer
+  }
+  for (double v : values) ASSERT_EQ(roundHalfAwayFromZero(v), std::llround(v)) << v;
 }
 
 }  // namespace
