@@ -18,6 +18,11 @@ namespace fs = std::filesystem;
 // uninstrumented Debian libraries, so TSan cannot see their hand-offs and
 // reports races inside them. Image files are read and written on the calling
 // thread there; elsewhere the libraries keep their defaults.
+// libpng's PNG_FILTER_UP (png.h): each row stored as its difference from
+// the row above. Rendered frames are smooth vertically; one fixed filter
+// spares libpng the per-row trial of all five.
+constexpr int kPngFilterUp = 0x20;
+
 void configureImageLibrary() {
 #if defined(__SANITIZE_THREAD__)
   static const bool configured = [] {
@@ -133,12 +138,12 @@ bool isEightBit(ImageFormat format) { return format == ImageFormat::Png; }
 
 float srgbEncode(float c) { return float(srgbEncodeExact(c)); }
 
-void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncoding encoding) {
+void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncoding encoding, int pngCompression) {
   imageFormatFor(file);  // an unknown extension fails before any check of the directory
-  writeAlone(file, [&](StagedFile& out) { stageImage(fb, out, encoding); });
+  writeAlone(file, [&](StagedFile& out) { stageImage(fb, out, encoding, pngCompression); });
 }
 
-void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding) {
+void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding, int pngCompression) {
   const ImageFormat format = imageFormatFor(out.destination());
   const int w = fb.width(), h = fb.height();
   const std::vector<glm::vec4>& colors = fb.colors();
@@ -156,6 +161,10 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
     // assuming our buffer is premultiplied (it is not: nothing blends).
     spec.attribute("oiio:UnassociatedAlpha", 1);
     spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+    const int level = std::clamp(pngCompression, 0, kMaxPngCompression);
+    spec.attribute("compression", "zip:" + std::to_string(level));
+    spec.attribute("png:compressionLevel", level);
+    spec.attribute("png:filter", kPngFilterUp);
     encodeInto(out, spec, OIIO::TypeDesc::UINT8, bytes.data());
     return;
   }

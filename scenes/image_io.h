@@ -51,14 +51,22 @@ bool isEightBit(ImageFormat format);
 //   1.055 c^(1/2.4) - 0.055      otherwise
 float srgbEncode(float c);
 
+// PNG encoding: the zlib level (0 = stored, 1 = fastest .. 9 = smallest) and
+// the row filter. Level 1 with the "up" filter: a 1080p frame encodes in a
+// few ms, where libpng's default (level 6, adaptive filters) took ~200 ms
+// for files ~10-30 % smaller (measured, README "Performance").
+inline constexpr int kDefaultPngCompression = 1;
+inline constexpr int kMaxPngCompression = 9;
+
 // Writes the colour buffer. Throws ImageError naming `file` on failure.
 void writeImage(const raster::Framebuffer& fb, const std::filesystem::path& file,
-                ColorEncoding encoding = ColorEncoding::Linear);
+                ColorEncoding encoding = ColorEncoding::Linear, int pngCompression = kDefaultPngCompression);
 
 // Writes the colour buffer into `out`'s temporary file (format by the
 // destination's extension) without renaming it into place: the caller
 // commits it, possibly together with other outputs. Throws ImageError.
-void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding = ColorEncoding::Linear);
+void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding = ColorEncoding::Linear,
+                int pngCompression = kDefaultPngCompression);
 
 // Writes the primitive-ID buffer: one uint32 channel per pixel, the input
 // triangle index, raster::kNoPrimitive (0xFFFFFFFF) where none. Only .tif /

@@ -73,6 +73,8 @@ constexpr std::string_view kRenderHelp =
     "                         as .tif/.tiff or .exr\n"
     "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
     "                         function; alpha stays linear\n"
+    "  --png-compression N    PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
+    "                         default 1 (fastest that compresses), \"up\" row filter\n"
     "  -h, --help             show this help\n"
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
@@ -106,6 +108,7 @@ struct RenderArgs {
   std::optional<std::string> stats;  // "-" = stdout
   std::optional<fs::path> primitiveIds;
   bool srgb = false;
+  std::optional<int> pngCompression;
   bool help = false;
 };
 
@@ -197,6 +200,8 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
     } else if (arg == "--srgb") {
       flag();
       r.srgb = true;
+    } else if (arg == "--png-compression") {
+      r.pngCompression = parseInt(arg, value(), 0, scenes::kMaxPngCompression);
     } else if (arg.starts_with("-") && arg != "-") {
       throw UsageError("unknown option '" + std::string(arg) + "' (see tessera render --help)");
     } else if (!r.scene) {
@@ -236,8 +241,10 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
 }
 
 int runRender(const RenderArgs& args) {
+  const auto runStart = std::chrono::steady_clock::now();
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+  scenes::prepareObjects(scene);  // once per scene, not per frame
   std::vector<scenes::PathRole> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const fs::path& mesh = scene.objects[i].meshFile;
@@ -284,7 +291,8 @@ int runRender(const RenderArgs& args) {
   const raster::Framebuffer& fb = *framebuffer;
 
   const auto outputStart = std::chrono::steady_clock::now();
-  scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear);
+  scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear,
+                     args.pngCompression.value_or(scenes::kDefaultPngCompression));
   if (ids) scenes::stagePrimitiveIds(fb, *ids);
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
@@ -320,7 +328,8 @@ int runRender(const RenderArgs& args) {
   if (args.repeat > 1) {
     std::fprintf(stderr, " (median of %d, min %.2f ms)", args.repeat, report.frames.msMin);
   }
-  std::fprintf(stderr, "\n");
+  const double msTotal = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - runStart).count();
+  std::fprintf(stderr, "; %.1f ms in all (load, %d frame(s), output %.1f ms)\n", msTotal, args.repeat, msOutput);
   return 0;
 }
 

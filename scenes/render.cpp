@@ -18,6 +18,17 @@ std::string sceneName(const Scene& scene) {
 
 }  // namespace
 
+void prepareObjects(Scene& scene) {
+  for (SceneObject& object : scene.objects) {
+    if (object.prepared && object.prepared->matches(object.mesh)) continue;
+    try {
+      object.prepared = std::make_shared<const shading::PreparedMesh>(object.mesh);
+    } catch (const std::invalid_argument&) {
+      object.prepared.reset();  // renderScene reports it, naming the object
+    }
+  }
+}
+
 std::uint64_t triangleCount(const Scene& scene) {
   std::uint64_t n = 0;
   for (const SceneObject& object : scene.objects) n += object.mesh.indices.size() / 3;
@@ -33,13 +44,18 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
   }
   renderer.resetStats();
   const auto start = std::chrono::steady_clock::now();
-  fb.clear(scene.image.background);
+  renderer.clear(fb, scene.image.background);
   std::uint32_t firstPrimitiveId = 0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
     try {
-      shading::drawLitMesh(renderer, fb, scene.raster, object.mesh, object.worldFromModel, scene.camera,
-                           scene.lighting, object.surface, firstPrimitiveId);
+      if (object.prepared && object.prepared->matches(object.mesh)) {
+        shading::drawLitMesh(renderer, fb, scene.raster, *object.prepared, object.worldFromModel, scene.camera,
+                             scene.lighting, object.surface, firstPrimitiveId);
+      } else {  // prepares the mesh for this draw only (timed as application-side work)
+        shading::drawLitMesh(renderer, fb, scene.raster, object.mesh, object.worldFromModel, scene.camera,
+                             scene.lighting, object.surface, firstPrimitiveId);
+      }
     } catch (const std::invalid_argument& e) {
       // The library reports the mesh; the user needs to know which object.
       throw InputError(sceneName(scene), "objects[" + std::to_string(i) + "]",
@@ -97,15 +113,19 @@ FrameSummary summarizeFrames(std::span<const RenderResult> frames) {
   // Counters are the same every frame (same scene, deterministic pipeline);
   // report the last frame's.
   summary.stats = frames.back().stats;
-  std::vector<double> total, vertex, setup, raster;
+  std::vector<double> total, clear, application, vertex, setup, raster;
   for (const RenderResult& f : frames) {
     total.push_back(f.msFrame);
+    clear.push_back(f.stats.msClear);
+    application.push_back(f.stats.msApplication);
     vertex.push_back(f.stats.msVertex);
     setup.push_back(f.stats.msSetup);
     raster.push_back(f.stats.msRaster);
   }
   summary.msMedian = median(total);
   summary.msMin = *std::min_element(total.begin(), total.end());
+  summary.stats.msClear = median(clear);
+  summary.stats.msApplication = median(application);
   summary.stats.msVertex = median(vertex);
   summary.stats.msSetup = median(setup);
   summary.stats.msRaster = median(raster);
@@ -131,7 +151,7 @@ std::string statsJson(const StatsReport& report) {
   j["ms_median"] = report.frames.msMedian;
   j["ms_min"] = report.frames.msMin;
   j["ms_per_stage"] = {
-      {"vertex", s.msVertex}, {"setup", s.msSetup}, {"raster", s.msRaster}, {"output", report.msOutput}};
+      {"clear", s.msClear}, {"application", s.msApplication}, {"vertex", s.msVertex}, {"setup", s.msSetup}, {"raster", s.msRaster}, {"output", report.msOutput}};
   j["output"] = report.output.string();
   j["primitive_ids"] = report.primitiveIds.empty() ? json(nullptr) : json(report.primitiveIds.string());
   j["encoding"] = report.srgb ? "srgb" : "linear";

@@ -29,6 +29,12 @@ struct RenderResult {
 // when the scene has too many triangles for 32-bit primitive IDs.
 RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb);
 
+// Prepares every object's mesh for drawing (SceneObject::prepared), once per
+// scene: validated indices, the interleaved vertex arrays, face normals. An
+// object whose mesh cannot be prepared is left unprepared, and renderScene
+// reports its error as it draws.
+void prepareObjects(Scene& scene);
+
 // Total triangles over all objects.
 std::uint64_t triangleCount(const Scene& scene);
 
@@ -74,7 +80,7 @@ struct StatsReport {
 // {"version", "scene" (string or null), "objects", "width", "height",
 //  "threads", "tile_size", "isa", "frames", "triangles_in", "triangles_rasterized",
 //  "fragments_shaded", "ms_median", "ms_min",
-//  "ms_per_stage": {"vertex", "setup", "raster", "output"},
+//  "ms_per_stage": {"clear", "application", "vertex", "setup", "raster", "output"},
 //  "output", "primitive_ids" (string or null), "encoding" ("linear"|"srgb")}
 std::string statsJson(const StatsReport& report);
 

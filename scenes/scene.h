@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,7 @@
 #include "scenes/shapes.h"
 #include "shading/light.h"
 #include "shading/lit_draw.h"
+#include "shading/prepared_mesh.h"
 
 namespace tessera::scenes {
 
@@ -66,6 +68,10 @@ struct SceneObject {
   ShapeDescription shape;        // the shape `mesh` tessellates, or std::monostate
   glm::mat4 worldFromModel{1.0f};
   shading::Surface surface;
+  // `mesh` prepared for drawing (scenes::prepareObjects, at scene load);
+  // null, or not matching `mesh` (a copied object), and renderScene prepares
+  // it per frame instead.
+  std::shared_ptr<const shading::PreparedMesh> prepared;
 };
 
 struct Scene {

@@ -2,7 +2,7 @@
 // triangle is lit once on the CPU at its centroid with its face normal
 // (the lecture's "constant diffuse shading"); no varyings are interpolated,
 // the fragment stage looks the face's colour up by primitive ID.
-// Inputs: positions + indices -> a colour per face (buildFaceColors);
+// Inputs: positions + indices + face normals -> a colour per face (buildFaceColors);
 // model-frame position -> clip position; primitive ID -> colour.
 // Does not: vary within a face, even under a point light (use flat for that).
 #pragma once
@@ -33,19 +33,21 @@ namespace tessera::shading {
 template <class F>
 struct alignas(float) FlatConstantVaryings {};
 
-// Colour of every face lit with `material` (lighting.front or *lighting.back),
-// at the eye-space centroid, with the face normal (flipped when `flipNormal`,
-// for the back side of two-sided lighting). Indices must be valid.
+// Colour of faces [firstTriangle, endTriangle) lit with `material`
+// (lighting.front or *lighting.back), at the eye-space centroid, with the
+// face normal (faceNormals[t], model frame; flipped when `flipNormal`, for
+// the back side of two-sided lighting), into colors[t]. Disjoint ranges may
+// run in parallel. Indices must be valid.
 template <LightingFeatures kF>
-std::vector<glm::vec4> buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
-                                       const DrawTransforms& transforms, const PreparedLighting& lighting,
-                                       const MaterialTerms& material, bool flipNormal) {
-  std::vector<glm::vec4> colors(indices.size() / 3);
-  for (std::size_t t = 0; t < colors.size(); ++t) {
+void buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                     std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
+                     const PreparedLighting& lighting, const MaterialTerms& material, bool flipNormal,
+                     std::size_t firstTriangle, std::size_t endTriangle, glm::vec4* colors) {
+  for (std::size_t t = firstTriangle; t < endTriangle; ++t) {
     const glm::vec3& p0 = positions[indices[3 * t]];
     const glm::vec3& p1 = positions[indices[3 * t + 1]];
     const glm::vec3& p2 = positions[indices[3 * t + 2]];
-    const glm::vec3 faceEye = transforms.normalMatrix * faceNormal(p0, p1, p2);
+    const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[t];
     LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
     if (flipNormal) n = -n;
     const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
@@ -53,7 +55,6 @@ std::vector<glm::vec4> buildFaceColors(std::span<const glm::vec3> positions, std
     const LaneVec4<float> lit = evaluateLighting<kF, float>(lighting, material, LaneVec3<float>{c.x, c.y, c.z}, n);
     colors[t] = {lit.x, lit.y, lit.z, lit.w};
   }
-  return colors;
 }
 
 struct FlatConstantVertexShader {

@@ -2,8 +2,8 @@
 // per triangle, the face normal; a colour per vertex of the face from the
 // same lighting equation (so a point light still varies across the face);
 // the colours are then interpolated like any vertex colour.
-// Inputs: positions + indices (model frame) -> 3 unique FlatVertex per
-// triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
+// Inputs: positions + indices + face normals (model frame) -> 3 unique
+// FlatVertex per triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
 // Fragment stage: ColorFragmentShader (color_varyings.h).
 // Does not: use the mesh's vertex normals (face normals only).
 #pragma once
@@ -44,19 +44,21 @@ inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; 
 
 // The application side: expands the indexed mesh to 3 vertices per triangle
 // (the lecture's vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2])
-// and lights each with the triangle's face normal. Vertex 3t+k is corner k of
-// triangle t, so the draw's index list is 0, 1, 2, ... and primitive IDs are
-// unchanged. Indices must be valid (drawLitMesh checks them).
+// and lights each with the triangle's face normal, for triangles
+// [firstTriangle, endTriangle) into out[3 * firstTriangle ...]. Vertex 3t+k is
+// corner k of triangle t, so the draw's index list is 0, 1, 2, ... and
+// primitive IDs are unchanged. faceNormals[t] = faceNormal() of triangle t
+// in the model frame (PreparedMesh). Each triangle depends on its own inputs
+// only, so disjoint ranges may run in parallel with identical results.
+// Indices must be valid (PreparedMesh checks them).
 template <LightingFeatures kF, bool kTwoSided>
-std::vector<FlatVertexFor<kTwoSided>> buildFlatVertices(std::span<const glm::vec3> positions,
-                                                         std::span<const std::uint32_t> indices,
-                                                         const DrawTransforms& transforms,
-                                                         const PreparedLighting& lighting) {
-  std::vector<FlatVertexFor<kTwoSided>> out(indices.size());
-  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const glm::vec3 faceModel =
-        faceNormal(positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]);
-    const glm::vec3 faceEye = transforms.normalMatrix * faceModel;
+void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                       std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
+                       const PreparedLighting& lighting, std::size_t firstTriangle, std::size_t endTriangle,
+                       FlatVertexFor<kTwoSided>* out) {
+  for (std::size_t tri = firstTriangle; tri < endTriangle; ++tri) {
+    const std::size_t t = 3 * tri;
+    const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
     const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
     for (std::size_t k = 0; k < 3; ++k) {
       const glm::vec3& position = positions[indices[t + k]];
@@ -68,7 +70,6 @@ std::vector<FlatVertexFor<kTwoSided>> buildFlatVertices(std::span<const glm::vec
       if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
     }
   }
-  return out;
 }
 
 // Vertex stage of the flat path: transforms the position, passes the

@@ -1,8 +1,8 @@
 // lit_draw.cpp — drawLitMesh: per-draw matrices, the prepared lighting, the
 // choice of shader instantiation (path x lighting features x two-sided),
-// and the renderer.draw call.
-// Does not: cache anything between draws (flat vertices, smooth normals and
-// face colours are rebuilt per call).
+// and the renderer.draw call; PreparedMesh, the per-mesh work done once.
+// Does not: rebuild per-mesh data per draw (PreparedMesh holds it; only the
+// Mesh overload of drawLitMesh prepares one per call).
 #include "shading/lit_draw.h"
 
 #include <numeric>
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "raster/index_validation.h"
+#include "raster/stage_timer.h"
 #include "shading/color_varyings.h"
 #include "shading/draw_transforms.h"
 #include "shading/flat_constant_shader.h"
@@ -21,29 +22,26 @@
 #include "shading/lighting.h"
 #include "shading/normals.h"
 #include "shading/phong_shader.h"
+#include "shading/prepared_mesh.h"
 
 namespace tessera::shading {
 
+// The flat paths' per-frame outputs, reused across frames (grown, never shrunk).
+struct FlatFrameOutputs {
+  std::vector<FlatVertex> vertices;
+  std::vector<FlatTwoSidedVertex> twoSidedVertices;
+  std::vector<std::uint32_t> sequential;  // 0, 1, 2, ...: the flat path's index list, built on first use
+  raster::ValidatedIndices sequentialChecked;  // over `sequential`, checked once when built
+  std::vector<glm::vec4> frontColors, backColors;
+};
+
 namespace {
 
-void validate(const Mesh& mesh) {
+void validateNormals(const Mesh& mesh) {
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
     throw std::invalid_argument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
                                 std::to_string(mesh.positions.size()) + " positions");
   }
-  // The flat paths index positions on the CPU before the pipeline checks.
-  raster::validateTriangleIndices(mesh.indices, mesh.positions.size());
-}
-
-// Interleaves positions with the mesh's normals, or with angle-weighted
-// smooth normals when it has none.
-std::vector<LitVertex> litVertices(const Mesh& mesh) {
-  const std::vector<glm::vec3> computed = mesh.normals.empty() ? smoothNormals(mesh.positions, mesh.indices)
-                                                               : std::vector<glm::vec3>{};
-  const std::vector<glm::vec3>& normals = mesh.normals.empty() ? computed : mesh.normals;
-  std::vector<LitVertex> vertices(mesh.positions.size());
-  for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = {mesh.positions[i], normals[i]};
-  return vertices;
 }
 
 template <class Fn>
@@ -55,19 +53,69 @@ void dispatchTwoSided(bool twoSided, Fn&& fn) {
   }
 }
 
+// Application-side work per triangle, over the renderer's threads. The
+// grain keeps a task's work well above TBB's overhead.
+constexpr std::size_t kTrianglesPerApplicationTask = 2048;
+
 }  // namespace
+
+PreparedMesh::PreparedMesh(const Mesh& mesh)
+    : positions_(mesh.positions), normalsSource_(&mesh.normals), flat_(std::make_unique<FlatFrameOutputs>()) {
+  validateNormals(mesh);
+  // The one index check of this mesh: the flat paths and smooth normals
+  // index positions on the CPU, and the draws take the validated list.
+  indices_ = raster::ValidatedIndices(mesh.indices, mesh.positions.size());
+  const std::vector<glm::vec3> computed =
+      mesh.normals.empty() ? smoothNormals(mesh.positions, mesh.indices) : std::vector<glm::vec3>{};
+  const std::vector<glm::vec3>& normals = mesh.normals.empty() ? computed : mesh.normals;
+  litVertices_.resize(mesh.positions.size());
+  for (std::size_t i = 0; i < litVertices_.size(); ++i) litVertices_[i] = {mesh.positions[i], normals[i]};
+}
+
+std::span<const glm::vec3> PreparedMesh::faceNormals() const {
+  if (faceNormals_.size() != triangleCount()) {
+    const std::span<const std::uint32_t> indices = indices_.indices();
+    faceNormals_.resize(triangleCount());
+    for (std::size_t t = 0; t < faceNormals_.size(); ++t) {
+      faceNormals_[t] = faceNormal(positions_[indices[3 * t]], positions_[indices[3 * t + 1]],
+                                   positions_[indices[3 * t + 2]]);
+    }
+  }
+  return faceNormals_;
+}
+
+PreparedMesh::~PreparedMesh() = default;
+
+bool PreparedMesh::matches(const Mesh& mesh) const {
+  return positions_.data() == mesh.positions.data() && positions_.size() == mesh.positions.size() &&
+         indices_.indices().data() == mesh.indices.data() && indices_.indices().size() == mesh.indices.size() &&
+         normalsSource_ == &mesh.normals;
+}
 
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
-  validate(mesh);
+  raster::StageTimer timer;
+  const PreparedMesh prepared(mesh);
+  renderer.addApplicationMs(timer.lapMs());
+  drawLitMesh(renderer, fb, state, prepared, worldFromModel, camera, lighting, surface, firstPrimitiveId);
+}
+
+void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
+                 const PreparedMesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
+                 const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
+  raster::StageTimer timer;
   DrawTransforms transforms;
   transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
   transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
   transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
   const PreparedLighting prepared = prepareLighting(lighting, camera.eyeFromWorld, surface.front, surface.back);
-  const std::span<const glm::vec3> positions(mesh.positions);
-  const std::span<const std::uint32_t> indices(mesh.indices);
+  const std::span<const glm::vec3> positions = mesh.positions();
+  const raster::ValidatedIndices& indices = mesh.indices();
+  const bool flatPath = surface.path == ShadingPath::Flat || surface.path == ShadingPath::FlatConstant;
+  const std::span<const glm::vec3> faceNormals = flatPath ? mesh.faceNormals() : std::span<const glm::vec3>{};
+  const std::size_t triangles = mesh.triangleCount();
+  FlatFrameOutputs& flat = mesh.flatOutputs();
 
   // One instantiation per draw: the features the data uses, and one- or
   // two-sided lighting; below that, no per-vertex or per-fragment branching
@@ -76,35 +124,56 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
     dispatchTwoSided(prepared.back.has_value(), [&]<bool kTwoSided>(std::bool_constant<kTwoSided>) {
       switch (surface.path) {
         case ShadingPath::Flat: {
-          const auto vertices = buildFlatVertices<kF, kTwoSided>(positions, indices, transforms, prepared);
-          std::vector<std::uint32_t> sequential(vertices.size());
-          std::iota(sequential.begin(), sequential.end(), 0u);
-          renderer.draw(fb, state, std::span<const FlatVertexFor<kTwoSided>>(vertices),
-                        std::span<const std::uint32_t>(sequential), FlatVertexShader<kTwoSided>{&transforms},
-                        ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
+          auto& vertices = [&]() -> std::vector<FlatVertexFor<kTwoSided>>& {
+            if constexpr (kTwoSided) {
+              return flat.twoSidedVertices;
+            } else {
+              return flat.vertices;
+            }
+          }();
+          vertices.resize(3 * triangles);
+          if (flat.sequential.size() != 3 * triangles) {
+            flat.sequential.resize(3 * triangles);
+            std::iota(flat.sequential.begin(), flat.sequential.end(), 0u);
+            flat.sequentialChecked = raster::ValidatedIndices(flat.sequential, 3 * triangles);
+          }
+          renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
+            buildFlatVertices<kF, kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, begin,
+                                             end, vertices.data());
+          });
+          renderer.addApplicationMs(timer.lapMs());
+          renderer.draw(fb, state, std::span<const FlatVertexFor<kTwoSided>>(vertices), flat.sequentialChecked,
+                        FlatVertexShader<kTwoSided>{&transforms}, ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
         case ShadingPath::FlatConstant: {
-          const std::vector<glm::vec4> front =
-              buildFaceColors<kF>(positions, indices, transforms, prepared, prepared.front, false);
-          const std::vector<glm::vec4> back =
-              kTwoSided ? buildFaceColors<kF>(positions, indices, transforms, prepared, *prepared.back, true)
-                        : std::vector<glm::vec4>{};
+          flat.frontColors.resize(triangles);
+          if (kTwoSided) flat.backColors.resize(triangles);
+          renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
+            buildFaceColors<kF>(positions, indices.indices(), faceNormals, transforms, prepared, prepared.front,
+                                false, begin, end, flat.frontColors.data());
+            if constexpr (kTwoSided) {
+              buildFaceColors<kF>(positions, indices.indices(), faceNormals, transforms, prepared, *prepared.back,
+                                  true, begin, end, flat.backColors.data());
+            }
+          });
+          renderer.addApplicationMs(timer.lapMs());
           renderer.draw(fb, state, positions, indices, FlatConstantVertexShader{&transforms},
-                        FlatConstantFragmentShader<kTwoSided>{front.data(), back.data(), firstPrimitiveId},
+                        FlatConstantFragmentShader<kTwoSided>{flat.frontColors.data(),
+                                                              kTwoSided ? flat.backColors.data() : nullptr,
+                                                              firstPrimitiveId},
                         firstPrimitiveId);
           break;
         }
         case ShadingPath::Gouraud: {
-          const std::vector<LitVertex> vertices = litVertices(mesh);
-          renderer.draw(fb, state, std::span<const LitVertex>(vertices), indices,
-                        GouraudVertexShader<kF, kTwoSided>{&transforms, &prepared}, ColorFragmentShader<kTwoSided>{},
-                        firstPrimitiveId);
+          renderer.addApplicationMs(timer.lapMs());
+          renderer.draw(fb, state, mesh.litVertices(), indices, GouraudVertexShader<kF, kTwoSided>{&transforms, &prepared},
+                        ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
         case ShadingPath::Phong: {
-          const std::vector<LitVertex> vertices = litVertices(mesh);
-          renderer.draw(fb, state, std::span<const LitVertex>(vertices), indices, PhongVertexShader{&transforms},
+          renderer.addApplicationMs(timer.lapMs());
+          renderer.draw(fb, state, mesh.litVertices(), indices, PhongVertexShader{&transforms},
                         PhongFragmentShader<kF, kTwoSided>{&prepared}, firstPrimitiveId);
           break;
         }

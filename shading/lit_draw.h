@@ -38,7 +38,9 @@ struct Surface {
 };
 
 // Throws std::invalid_argument on a mesh whose normals do not match its
-// positions, or on index errors reported by the pipeline.
+// positions, or on index errors. Prepares the mesh for this call only (a
+// PreparedMesh, timed as the renderer's msApplication); a mesh drawn in many
+// frames is prepared once instead (shading/prepared_mesh.h).
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId);

@@ -4,6 +4,8 @@
 #include "scenes/render.h"
 
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <vector>
 
 #include <glm/ext/matrix_clip_space.hpp>
@@ -94,11 +96,50 @@ TEST(StatsJson, HasDocumentedKeys) {
                           "ms_per_stage", "output", "primitive_ids", "encoding"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  for (const char* stage : {"vertex", "setup", "raster", "output"}) EXPECT_TRUE(j["ms_per_stage"].contains(stage));
+  for (const char* stage : {"clear", "application", "vertex", "setup", "raster", "output"}) {
+    EXPECT_TRUE(j["ms_per_stage"].contains(stage)) << stage;
+  }
   EXPECT_EQ(j["width"], 3);
   EXPECT_EQ(j["fragments_shaded"], 5);
   EXPECT_EQ(j["output"], "a \"quoted\" name.png");
   EXPECT_TRUE(j["scene"].is_null());
+}
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+// Prepare once, draw many: frames of a prepared scene, repeated into the same
+// framebuffer on 2 threads (reused buffers, the flat paths' parallel per-face
+// lighting), give the bytes of an unprepared one-thread frame, on every path
+// and with two-sided lighting (multi-object.json has a back material).
+TEST(PrepareObjects, PreparedFramesEqualUnpreparedOnEveryPath) {
+  Scene scene = loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "scenes" / "multi-object.json");
+  setImageSize(scene, 157, 93);
+  for (shading::ShadingPath path : {shading::ShadingPath::FlatConstant, shading::ShadingPath::Flat,
+                                    shading::ShadingPath::Gouraud, shading::ShadingPath::Phong}) {
+    for (SceneObject& object : scene.objects) {
+      object.surface.path = path;
+      object.prepared.reset();
+    }
+    raster::Renderer one(raster::RenderOptions{.threads = 1});
+    raster::Framebuffer reference(157, 93);
+    renderScene(scene, one, reference);
+    prepareObjects(scene);
+    for (const SceneObject& object : scene.objects) ASSERT_TRUE(object.prepared && object.prepared->matches(object.mesh));
+    raster::Renderer two(raster::RenderOptions{.threads = 2, .tileSize = 16});
+    raster::Framebuffer fb(157, 93);
+    for (int frame = 0; frame < 2; ++frame) {
+      renderScene(scene, two, fb);
+      EXPECT_TRUE(sameBytes(fb.colors(), reference.colors())) << int(path) << " frame " << frame;
+      EXPECT_TRUE(sameBytes(fb.depths(), reference.depths())) << int(path) << " frame " << frame;
+      EXPECT_TRUE(sameBytes(fb.primitiveIds(), reference.primitiveIds())) << int(path) << " frame " << frame;
+    }
+  }
+  // A copied object has its own mesh storage: its prepared data does not match it.
+  const SceneObject copy = scene.objects.front();
+  EXPECT_FALSE(copy.prepared->matches(copy.mesh));
 }
 
 }  // namespace
