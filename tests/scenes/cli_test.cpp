@@ -213,7 +213,7 @@ TEST(Cli, HelpDescribesCommands) {
   const CliResult render = runCli(dir, {"render", "--help"});
   EXPECT_EQ(render.exitCode, 0);
   for (const char* option : {"-o", "--threads", "--tile-size", "--size", "--repeat", "--stats", "--primitive-ids",
-                             "--srgb"}) {
+                             "--srgb", "--png-compression"}) {
     EXPECT_TRUE(contains(render.out, option)) << option;
   }
 }
@@ -374,6 +374,21 @@ TEST(Cli, StatsJsonReportsTheFrame) {
   EXPECT_TRUE(j.at("primitive_ids").is_null());
   // The one-line summary goes to stderr.
   EXPECT_TRUE(contains(r.err, "24x16")) << r.err;
+}
+
+// Every zlib level stores the same pixels (PNG is lossless); 10 is out of range.
+TEST(Cli, PngCompressionLevelsGiveTheSamePixels) {
+  TempDir dir("cli_png_compression");
+  ASSERT_EQ(runCli(dir, {"render", "-o", "fast.png", "--size", "64x48"}).exitCode, 0);
+  for (const char* level : {"0", "9"}) {
+    const std::string out = std::string("level") + level + ".png";
+    const CliResult r = runCli(dir, {"render", "-o", out, "--size", "64x48", "--png-compression", level});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(readImage(dir / out).pixels, readImage(dir / "fast.png").pixels) << level;
+  }
+  const CliResult bad = runCli(dir, {"render", "-o", "x.png", "--png-compression", "10"});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_TRUE(contains(bad.err, "--png-compression")) << bad.err;
 }
 
 TEST(Cli, StatsFileAndDefaultScene) {
