@@ -56,19 +56,51 @@ void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std
                        std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
                        const PreparedLighting& lighting, std::size_t firstTriangle, std::size_t endTriangle,
                        FlatVertexFor<kTwoSided>* out) {
-  for (std::size_t tri = firstTriangle; tri < endTriangle; ++tri) {
-    const std::size_t t = 3 * tri;
+  using raster::FloatLanes;
+  using raster::kLanes;
+  // Per corner: the eye-space position and the face's unit normal, computed
+  // as one vertex at a time; the lighting then runs on packets of kLanes
+  // corners (evaluateLighting is bit-identical per lane to its float
+  // instantiation, lighting.h), the remainder one corner at a time.
+  auto normalOf = [&](std::size_t tri) {
     const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
-    const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
-    for (std::size_t k = 0; k < 3; ++k) {
-      const glm::vec3& position = positions[indices[t + k]];
-      const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
-      const LaneVec3<float> posEye{p.x, p.y, p.z};
-      FlatVertexFor<kTwoSided>& v = out[t + k];
-      v.position = position;
-      v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
-      if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
+    return safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+  };
+  auto posEyeOf = [&](std::size_t corner) {
+    const glm::vec3& position = positions[indices[corner]];
+    out[corner].position = position;
+    const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
+    return LaneVec3<float>{p.x, p.y, p.z};
+  };
+  const std::size_t firstCorner = 3 * firstTriangle, endCorner = 3 * endTriangle;
+  std::size_t corner = firstCorner;
+  for (; corner + kLanes <= endCorner; corner += kLanes) {
+    LaneVec3<FloatLanes> posEye, n;
+    LaneVec3<float> face = normalOf(corner / 3);
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t c = corner + std::size_t(l);
+      if (l > 0 && c % 3 == 0) face = normalOf(c / 3);
+      const LaneVec3<float> p = posEyeOf(c);
+      posEye.x[l] = p.x;
+      posEye.y[l] = p.y;
+      posEye.z[l] = p.z;
+      n.x[l] = face.x;
+      n.y[l] = face.y;
+      n.z[l] = face.z;
     }
+    const LaneVec4<FloatLanes> front = evaluateLighting<kF, FloatLanes>(lighting, lighting.front, posEye, n);
+    for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].front = {front.x[l], front.y[l], front.z[l], front.w[l]};
+    if constexpr (kTwoSided) {
+      const LaneVec4<FloatLanes> back = evaluateLighting<kF, FloatLanes>(lighting, *lighting.back, posEye, -n);
+      for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].back = {back.x[l], back.y[l], back.z[l], back.w[l]};
+    }
+  }
+  for (; corner < endCorner; ++corner) {
+    const LaneVec3<float> n = normalOf(corner / 3);
+    const LaneVec3<float> posEye = posEyeOf(corner);
+    FlatVertexFor<kTwoSided>& v = out[corner];
+    v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
+    if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
   }
 }
 
