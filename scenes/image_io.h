@@ -52,9 +52,9 @@ bool isEightBit(ImageFormat format);
 float srgbEncode(float c);
 
 // PNG encoding: the zlib level (0 = stored, 1 = fastest .. 9 = smallest) and
-// the row filter. Level 1 with the "up" filter: a 1080p frame encodes in a
-// few ms, where libpng's default (level 6, adaptive filters) took ~200 ms
-// for files ~10-30 % smaller (measured, README "Performance").
+// the row filter, always "up". Level 1: a 1080p frame's output took ~60 ms
+// on the loaded 2-core machine where libpng's default (level 6, adaptive
+// filters) took 200+ ms, for files ~20 % larger (README "Performance").
 inline constexpr int kDefaultPngCompression = 1;
 inline constexpr int kMaxPngCompression = 9;
 
