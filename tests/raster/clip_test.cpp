@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -302,6 +303,42 @@ TEST(Clipping, NonFiniteVerticesAreDroppedWithoutCrash) {
   }
   EXPECT_GT(covered, 0);
   EXPECT_FALSE(anyNan(fb));
+}
+
+// The pipeline's trivial accept (raster/pipeline.h) skips the clipper only
+// where the clipper would return the three corners unchanged: random corners
+// around the near and far planes and the guard band (where rounding decides),
+// with NaN and infinities mixed in.
+TEST(TrivialAccept, ImpliesTheClipperReturnsTheCorners) {
+  const raster::Viewport viewport{1920, 1080};
+  const raster::TrivialAccept accept(viewport);
+  raster::ClipScratch scratch(0);
+  std::mt19937 rng(11);
+  const float gx = 2.0f * float(raster::kGuardBandPixels) / 1920.0f;
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), 0.0f, -0.0f};
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), jitter(-1e-6f, 1e-6f);
+  std::uniform_int_distribution<int> pick(0, 99);
+  int accepted = 0;
+  for (int n = 0; n < 200000; ++n) {
+    float v[3][4];
+    for (auto& c : v) {
+      const float w = pick(rng) < 5 ? specials[pick(rng) % 5] : 0.5f + 2.0f * (unit(rng) + 1.0f);
+      const float edge = pick(rng) < 50 ? 1.0f + jitter(rng) : unit(rng);
+      c[0] = edge * gx * w * (pick(rng) < 50 ? 1.0f : -1.0f);
+      c[1] = unit(rng) * w;
+      c[2] = (pick(rng) < 50 ? 1.0f + jitter(rng) : unit(rng)) * w * (pick(rng) < 50 ? 1.0f : -1.0f);
+      c[3] = w;
+      if (pick(rng) < 2) c[pick(rng) % 3] = specials[pick(rng) % 5];
+    }
+    const float* const corners[3] = {v[0], v[1], v[2]};
+    if (!accept(corners)) continue;
+    ++accepted;
+    const float* polygon[raster::kMaxPolygonVertices];
+    ASSERT_EQ(raster::clipToPolygon(corners, viewport, scratch, polygon), 3) << n;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(polygon[k], corners[k]) << n;
+  }
+  EXPECT_GT(accepted, 1000);  // the property was exercised
 }
 
 }  // namespace
