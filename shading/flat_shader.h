@@ -2,8 +2,8 @@
 // per triangle, the face normal; a colour per vertex of the face from the
 // same lighting equation (so a point light still varies across the face);
 // the colours are then interpolated like any vertex colour.
-// Inputs: positions + indices (model frame) -> 3 unique FlatVertex per
-// triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
+// Inputs: positions + indices + face normals (model frame) -> 3 unique
+// FlatVertex per triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
 // Fragment stage: ColorFragmentShader (color_varyings.h).
 // Does not: use the mesh's vertex normals (face normals only).
 #pragma once
@@ -44,31 +44,64 @@ inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; 
 
 // The application side: expands the indexed mesh to 3 vertices per triangle
 // (the lecture's vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2])
-// and lights each with the triangle's face normal. Vertex 3t+k is corner k of
-// triangle t, so the draw's index list is 0, 1, 2, ... and primitive IDs are
-// unchanged. Indices must be valid (drawLitMesh checks them).
+// and lights each with the triangle's face normal, for triangles
+// [firstTriangle, endTriangle) into out[3 * firstTriangle ...]. Vertex 3t+k is
+// corner k of triangle t, so the draw's index list is 0, 1, 2, ... and
+// primitive IDs are unchanged. faceNormals[t] = faceNormal() of triangle t
+// in the model frame (PreparedMesh). Each triangle depends on its own inputs
+// only, so disjoint ranges may run in parallel with identical results.
+// Indices must be valid (PreparedMesh checks them).
 template <LightingFeatures kF, bool kTwoSided>
-std::vector<FlatVertexFor<kTwoSided>> buildFlatVertices(std::span<const glm::vec3> positions,
-                                                         std::span<const std::uint32_t> indices,
-                                                         const DrawTransforms& transforms,
-                                                         const PreparedLighting& lighting) {
-  std::vector<FlatVertexFor<kTwoSided>> out(indices.size());
-  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const glm::vec3 faceModel =
-        faceNormal(positions[indices[t]], positions[indices[t + 1]], positions[indices[t + 2]]);
-    const glm::vec3 faceEye = transforms.normalMatrix * faceModel;
-    const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
-    for (std::size_t k = 0; k < 3; ++k) {
-      const glm::vec3& position = positions[indices[t + k]];
-      const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
-      const LaneVec3<float> posEye{p.x, p.y, p.z};
-      FlatVertexFor<kTwoSided>& v = out[t + k];
-      v.position = position;
-      v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
-      if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
+void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                       std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
+                       const PreparedLighting& lighting, std::size_t firstTriangle, std::size_t endTriangle,
+                       FlatVertexFor<kTwoSided>* out) {
+  using raster::FloatLanes;
+  using raster::kLanes;
+  // Per corner: the eye-space position and the face's unit normal, computed
+  // as one vertex at a time; the lighting then runs on packets of kLanes
+  // corners (evaluateLighting is bit-identical per lane to its float
+  // instantiation, lighting.h), the remainder one corner at a time.
+  auto normalOf = [&](std::size_t tri) {
+    const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
+    return safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+  };
+  auto posEyeOf = [&](std::size_t corner) {
+    const glm::vec3& position = positions[indices[corner]];
+    out[corner].position = position;
+    const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
+    return LaneVec3<float>{p.x, p.y, p.z};
+  };
+  const std::size_t firstCorner = 3 * firstTriangle, endCorner = 3 * endTriangle;
+  std::size_t corner = firstCorner;
+  for (; corner + kLanes <= endCorner; corner += kLanes) {
+    LaneVec3<FloatLanes> posEye, n;
+    LaneVec3<float> face = normalOf(corner / 3);
+    for (int l = 0; l < kLanes; ++l) {
+      const std::size_t c = corner + std::size_t(l);
+      if (l > 0 && c % 3 == 0) face = normalOf(c / 3);
+      const LaneVec3<float> p = posEyeOf(c);
+      posEye.x[l] = p.x;
+      posEye.y[l] = p.y;
+      posEye.z[l] = p.z;
+      n.x[l] = face.x;
+      n.y[l] = face.y;
+      n.z[l] = face.z;
+    }
+    const LaneVec4<FloatLanes> front = evaluateLighting<kF, FloatLanes>(lighting, lighting.front, posEye, n);
+    for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].front = {front.x[l], front.y[l], front.z[l], front.w[l]};
+    if constexpr (kTwoSided) {
+      const LaneVec4<FloatLanes> back = evaluateLighting<kF, FloatLanes>(lighting, *lighting.back, posEye, -n);
+      for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].back = {back.x[l], back.y[l], back.z[l], back.w[l]};
     }
   }
-  return out;
+  for (; corner < endCorner; ++corner) {
+    const LaneVec3<float> n = normalOf(corner / 3);
+    const LaneVec3<float> posEye = posEyeOf(corner);
+    FlatVertexFor<kTwoSided>& v = out[corner];
+    v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
+    if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
+  }
 }
 
 // Vertex stage of the flat path: transforms the position, passes the
