@@ -1,5 +1,6 @@
 #include "raster/clip.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -32,6 +33,48 @@ struct Planes {
     return code;
   }
 };
+
+// The point where the edge from `inside` to `outside` crosses plane p,
+// written to v (all `stride` floats).
+//
+// In double, with the plane coordinate set exactly: the cut point of a
+// guard-band plane is often far nearer the viewport than both ends of the
+// edge (a triangle whose corners lie 1e10 or 1e30 away, covering the
+// screen), so it is a small difference of large values. In float that
+// cancellation left errors of |coordinate| * 2^-24, larger than the guard
+// band itself from about 1e10 on: a whole-screen triangle at 1e20 lost the
+// top half of the image (the cut of (g, -1e20) -> (g, 1e20) landed at y = 0).
+// The distances and t in double are exact to 2^-53 relative (g w is a
+// product of two floats, exact in double); the lerp errs by at most
+// |coordinate| * 2^-53 along the plane. Across the plane there is no error
+// at all: x = +-g w (or y) by construction, so the clipped polygon always
+// stays within the guard band (the bound setup.h's fixed point needs) and
+// a polygon that covers the band covers it exactly. For the cuts of
+// ordinary triangles (ends within ~1e6 of the viewport) the float result
+// and this one agree to the last bit or round differently by an ulp.
+void cut(const Planes& planes, int p, const float* inside, const float* outside, int stride, float* v) {
+  auto distance = [&](const float* u) {
+    const double x = u[0], y = u[1], z = u[2], w = u[3];
+    switch (p) {
+      case 0: return w + z;
+      case 1: return w - z;
+      case 2: return double(planes.gx) * w - x;
+      case 3: return double(planes.gx) * w + x;
+      case 4: return double(planes.gy) * w - y;
+      default: return double(planes.gy) * w + y;
+    }
+  };
+  const double di = distance(inside), dout = distance(outside);
+  // The float outcodes put inside at >= 0 and outside below 0; in double a
+  // tie can land either side, so clamp t to the edge.
+  const double t = di - dout > 0.0 ? std::clamp(di / (di - dout), 0.0, 1.0) : 0.0;
+  for (int j = 0; j < stride; ++j) v[j] = float(double(inside[j]) + t * (double(outside[j]) - double(inside[j])));
+  if (p >= 2) {
+    const int axis = p < 4 ? 0 : 1;
+    const float g = p < 4 ? planes.gx : planes.gy;
+    v[axis] = (p % 2 == 0 ? g : -g) * v[3];
+  }
+}
 
 bool finitePosition(const float* v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
@@ -85,10 +128,8 @@ int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipS
         // whichever direction each triangle walks it (watertight clipping).
         const float* inside = da >= 0.0f ? a : b;
         const float* outside = da >= 0.0f ? b : a;
-        const float di = da >= 0.0f ? da : db, dout = da >= 0.0f ? db : da;
-        const float t = di / (di - dout);  // di >= 0 > dout, so the divisor is > 0 and t in [0, 1]
         float* v = scratch.vertex(nextSlotBase + m);
-        for (int j = 0; j < stride; ++j) v[j] = inside[j] + t * (outside[j] - inside[j]);
+        cut(planes, p, inside, outside, stride, v);
         out[m++] = v;
       }
     }

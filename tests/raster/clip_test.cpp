@@ -245,6 +245,31 @@ TEST(Clipping, HugeTriangleCoversScreenOnceWithCorrectVaryings) {
   }
 }
 
+// Clip coordinates 1e10 to 1e37 times the guard band: the float cut used to
+// cancel (g w + 1e20 == 1e20), putting the top edge's cut at y = 0 so only
+// the bottom half was covered from about 1e20 on, and parts went missing
+// from about 1e9 on. Every pixel exactly once, at several w and sizes.
+TEST(Clipping, WholeScreenTriangleCoversEveryPixelAtAnyDistance) {
+  for (const auto& [w, h] : {std::pair{64, 48}, std::pair{640, 480}, std::pair{3, 1024}}) {
+    for (float big : {1e8f, 1e10f, 1e20f, 1e30f, 1e37f}) {
+      for (float wClip : {1.0f, 5.0f, 1e-3f}) {
+        const std::vector<AttrVertex<2>> tri = {{{-big, -big, 0.25f * wClip, wClip}, {0, 0}},
+                                                {{big, -big, 0.25f * wClip, wClip}, {1, 0}},
+                                                {{0, big, 0.25f * wClip, wClip}, {0, 1}}};
+        Renderer renderer({.threads = 2, .tileSize = 32});
+        Framebuffer fb(w, h);
+        PixelCounts counts(w, h);
+        drawList<2>(renderer, fb, coverageState(), tri, counts.shader<2>());
+        int wrong = 0;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) wrong += counts.at(x, y) == 1 ? 0 : 1;
+        EXPECT_EQ(wrong, 0) << w << "x" << h << " corners at " << big << " w " << wClip;
+        EXPECT_FALSE(anyNan(fb));
+      }
+    }
+  }
+}
+
 // One vertex with w = 1e-6 (NDC -1e6): perspective-correct weights must match
 // the clip-space solution over the whole screen, which the triangle covers.
 TEST(Clipping, TinyWVertexInterpolatesPerspectiveCorrectly) {
