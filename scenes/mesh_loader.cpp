@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -42,8 +43,7 @@ glm::dmat4 toGlm(const aiMatrix4x4& m) {
 // for minutes). Every OFF vertex or face takes at least 2 bytes of the file
 // (a digit and a separator), so larger counts are a lie: reject them first.
 // Returns an error message, empty when the header is plausible or not OFF.
-std::string checkOffHeader(const std::filesystem::path& file, std::uintmax_t fileSize) {
-  std::ifstream in(file, std::ios::binary);
+std::string checkOffHeader(std::istream& in, std::uintmax_t fileSize) {
   std::string keyword;
   if (!(in >> keyword)) return {};
   // [ST][C][N][4][n]OFF, as the OFF format's optional prefixes.
@@ -61,33 +61,17 @@ std::string checkOffHeader(const std::filesystem::path& file, std::uintmax_t fil
 
 bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
-                         const std::string& field) {
-  const std::string where = "mesh file '" + meshFile.string() + "': ";
-  auto fail = [&](const std::string& message) { throw InputError(sceneFile, field, where + message); };
+// Triangulate: polygons become fans in the file's face order.
+// JoinIdenticalVertices: only re-indexes vertices, faces keep their order
+// (OBJ stores positions and normals separately; assimp first unrolls them).
+// ValidateDataStructure: assimp's own checks, so that a broken file fails
+// the import instead of handing us dangling indices.
+constexpr unsigned kFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
 
-  // Checked before assimp opens it: a FIFO would block its fopen, a device
-  // or a huge (possibly sparse) file would be read for minutes.
-  std::uintmax_t fileSize = 0;
-  if (std::string problem = inputFileProblem(meshFile, kMaxMeshFileBytes, &fileSize); !problem.empty()) {
-    fail(problem);
-  }
-  if (const std::string offError = checkOffHeader(meshFile, fileSize); !offError.empty()) fail(offError);
-
-  Assimp::Importer importer;
-  // Triangulate: polygons become fans in the file's face order.
-  // JoinIdenticalVertices: only re-indexes vertices, faces keep their order
-  // (OBJ stores positions and normals separately; assimp first unrolls them).
-  // ValidateDataStructure: assimp's own checks, so that a broken file fails
-  // the import instead of handing us dangling indices.
-  constexpr unsigned kFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
-  const aiScene* scene = nullptr;
-  try {
-    scene = importer.ReadFile(meshFile.string(), kFlags);
-  } catch (const std::exception& e) {
-    // assimp reports through GetErrorString, but some importers' exceptions escape.
-    fail(std::string("cannot import: ") + e.what());
-  }
+// What every import does with assimp's result: merge the meshes (see
+// mesh_loader.h). `fail` throws the InputError naming the file and field.
+template <class Fail>
+shading::Mesh meshFromScene(const aiScene* scene, const Assimp::Importer& importer, Fail&& fail) {
   if (scene == nullptr) fail(std::string("cannot import: ") + importer.GetErrorString());
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr) {
     fail("the file holds no complete mesh scene");
@@ -171,6 +155,55 @@ shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::strin
   return out;
 }
 
+
+shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                         const std::string& field) {
+  const std::string where = "mesh file '" + meshFile.string() + "': ";
+  auto fail = [&](const std::string& message) { throw InputError(sceneFile, field, where + message); };
+
+  // Checked before assimp opens it: a FIFO would block its fopen, a device
+  // or a huge (possibly sparse) file would be read for minutes.
+  std::uintmax_t fileSize = 0;
+  if (std::string problem = inputFileProblem(meshFile, kMaxMeshFileBytes, &fileSize); !problem.empty()) {
+    fail(problem);
+  }
+  {
+    std::ifstream in(meshFile, std::ios::binary);
+    if (const std::string offError = checkOffHeader(in, fileSize); !offError.empty()) fail(offError);
+  }
+
+  Assimp::Importer importer;
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(meshFile.string(), kFlags);
+  } catch (const std::exception& e) {
+    // assimp reports through GetErrorString, but some importers' exceptions escape.
+    fail(std::string("cannot import: ") + e.what());
+  }
+  return meshFromScene(scene, importer, fail);
+}
+
+shading::Mesh importMeshFromMemory(std::span<const std::byte> data, const std::string& formatHint,
+                                   const std::string& name, const std::string& sceneFile, const std::string& field) {
+  const std::string where = "mesh file '" + name + "': ";
+  auto fail = [&](const std::string& message) { throw InputError(sceneFile, field, where + message); };
+  if (data.size() > kMaxMeshFileBytes) {
+    fail("file is " + std::to_string(data.size()) + " bytes, more than the limit of " +
+         std::to_string(kMaxMeshFileBytes));
+  }
+  {
+    std::istringstream in(std::string(reinterpret_cast<const char*>(data.data()), data.size()), std::ios::binary);
+    if (const std::string offError = checkOffHeader(in, data.size()); !offError.empty()) fail(offError);
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFileFromMemory(data.data(), data.size(), kFlags, formatHint.c_str());
+  } catch (const std::exception& e) {
+    fail(std::string("cannot import: ") + e.what());
+  }
+  return meshFromScene(scene, importer, fail);
+}
 }  // namespace
 
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
@@ -179,6 +212,15 @@ shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string&
     return importMesh(meshFile, sceneFile, field);
   } catch (const std::bad_alloc&) {
     throw InputError(sceneFile, field, "mesh file '" + meshFile.string() + "': out of memory while loading it");
+  }
+}
+
+shading::Mesh loadMeshFromMemory(std::span<const std::byte> data, const std::string& formatHint,
+                                 const std::string& name, const std::string& sceneFile, const std::string& field) {
+  try {
+    return importMeshFromMemory(data, formatHint, name, sceneFile, field);
+  } catch (const std::bad_alloc&) {
+    throw InputError(sceneFile, field, "mesh file '" + name + "': out of memory while loading it");
   }
 }
 

@@ -5,8 +5,10 @@
 // Does not: read materials, textures, UVs, animations or cameras of the file.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 
 #include "shading/lit_draw.h"
@@ -34,5 +36,18 @@ inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 // running out of memory (std::bad_alloc, rethrown with the file and field).
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
                        const std::string& field);
+
+}  // namespace tessera::scenes
+
+namespace tessera::scenes {
+
+// As loadMesh, for a file's bytes already in memory (a fuzzer, a mesh that
+// did not come from disk): `formatHint` is the extension assimp would have
+// seen ("obj", "ply", "gltf", ...), `name` names the mesh in messages. The
+// same checks and errors, less those about the path (existence, file type);
+// size is checked against kMaxMeshFileBytes. External files the format
+// names (an OBJ's .mtl, a glTF's .bin) are not found.
+shading::Mesh loadMeshFromMemory(std::span<const std::byte> data, const std::string& formatHint,
+                                 const std::string& name, const std::string& sceneFile, const std::string& field);
 
 }  // namespace tessera::scenes

@@ -629,6 +629,10 @@ Scene loadSceneFile(const std::filesystem::path& file) {
 }
 
 Scene parseScene(std::string_view text, const std::filesystem::path& file) {
+  return parseScene(text, file, loadMesh);
+}
+
+Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes) {
   const std::string fileName = file.string();
   const json root = parseJson(text, fileName);
   const Field top(fileName, root, "");
@@ -700,7 +704,7 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file) {
           if (path.empty()) mesh.fail("mesh path is empty");
           const std::filesystem::path meshPath =
               std::filesystem::path(path).is_absolute() ? std::filesystem::path(path) : file.parent_path() / path;
-          object.mesh = loadMesh(meshPath, fileName, mesh.path());
+          object.mesh = meshes(meshPath, fileName, mesh.path());
           object.meshFile = meshPath;
           // Smooth normals once at load, not per frame inside the draw.
           if (object.mesh.normals.empty()) {

@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <string_view>
 
 #include "scenes/scene.h"
@@ -35,9 +37,19 @@ inline constexpr std::size_t kMaxJsonDepth = 64;
 // JSON syntax errors (field empty, message with line and column).
 Scene loadSceneFile(const std::filesystem::path& file);
 
+// Where the mesh files a scene names come from: (resolved mesh path, scene
+// file name, field) -> the mesh, or an InputError naming both. loadMesh
+// (mesh_loader.h) reads the file system; a fuzzer or a test can serve meshes
+// from memory instead.
+using MeshSource =
+    std::function<shading::Mesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                                const std::string& field)>;
+
 // As loadSceneFile, for scene text already in memory: `file` names it in
-// messages, and mesh paths are relative to its folder.
+// messages, and mesh paths are relative to its folder. `meshes` loads them
+// (default: loadMesh, from the file system).
 Scene parseScene(std::string_view text, const std::filesystem::path& file);
+Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes);
 
 // View and projection from the camera settings (OpenGL conventions through
 // GLM: glm::lookAt, glm::perspective with aspect width / height, glm::ortho).
