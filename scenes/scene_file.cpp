@@ -47,6 +47,22 @@ const char* typeName(const json& j) {
   return "null";
 }
 
+// The smallest normal float (FLT_MIN).
+constexpr float kMinNormalFloat = 1.17549435e-38f;
+
+// v scaled by the power of two that brings its largest component into
+// [1, 2). Exact, unless a component drops below the normal range (then it
+// is below 2^-126 of the largest and normalize would flush it anyway), so
+// normalize(unitScale(v)) equals normalize(v) wherever the latter is
+// finite (identical for every v already in [1, 2), such as (0, 1, 0)), and
+// is finite also for a v whose squared length underflows (a denormal axis,
+// 1e-45) or overflows (1e20) a float. v must be non-zero.
+glm::vec3 unitScale(const glm::vec3& v) {
+  const float largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  const int e = std::ilogb(largest);
+  return {std::ldexp(v.x, -e), std::ldexp(v.y, -e), std::ldexp(v.z, -e)};
+}
+
 std::string formatNumber(double v) {
   std::ostringstream s;
   s << v;
@@ -422,13 +438,20 @@ CameraSettings parseCamera(const Field& f) {
   if (auto t = f.find("target")) cam.target = t->vec3();
   if (auto u = f.find("up")) cam.up = u->nonZeroVec3();
   const glm::vec3 forward = cam.target - cam.eye;
-  if (forward == glm::vec3(0.0f)) {
-    (f.find("target") ? *f.find("target") : f).fail("target equals eye: no viewing direction");
+  auto targetField = [&] { return f.find("target") ? *f.find("target") : f; };
+  if (forward == glm::vec3(0.0f)) targetField().fail("target equals eye: no viewing direction");
+  // glm::lookAt normalizes target - eye in float, squaring its length: the
+  // square must be a normal float, else the view is 0 / 0 (and used to be
+  // reported as "up is parallel to the viewing direction").
+  if (const float squared = glm::dot(forward, forward); !(squared >= kMinNormalFloat && std::isfinite(squared))) {
+    targetField().fail("target - eye has length " + formatNumber(glm::length(glm::dvec3(forward))) +
+                       " (in float: must be in [1.1e-19, 1.8e19], since glm::lookAt squares it)");
   }
   // |forward x up| / (|forward| |up|) is sin of their angle. Below 1e-6
   // (float rounding of the unit vectors is ~6e-8) glm::lookAt's
-  // normalize(cross) would amplify rounding into an arbitrary basis.
-  const float sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(cam.up)));
+  // normalize(cross) would amplify rounding into an arbitrary basis. `up`
+  // is scaled by a power of two first (any length works, 1e-45 included).
+  const float sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(unitScale(cam.up))));
   if (!(sine > 1e-6f)) (f.find("up") ? *f.find("up") : f).fail("up is parallel to the viewing direction");
 
   if (auto n = f.find("near")) cam.zNear = n->numberFloat();
@@ -441,6 +464,17 @@ CameraSettings parseCamera(const Field& f) {
     }
     if (!(cam.zNear > 0.0f)) (f.find("near") ? *f.find("near") : f).fail("near must be > 0 for a perspective camera");
     if (!(cam.zFar > cam.zNear)) farField().fail("far must be > near");
+    // Float depth: window depth is about 1 - near / d (far >> near), which
+    // rounds to 1, the far plane, where a "less" test against the cleared
+    // depth drops the fragment, once d passes ~near * 2^24; with near below
+    // far * 2^-20 that happens inside [near, far] (2^-20, not 2^-24: 16 ulps
+    // of margin for the rounding of interpolated depth; a near of 1e-45
+    // used to give an empty image).
+    if (!(double(cam.zNear) >= std::ldexp(double(cam.zFar), -20))) {
+      (f.find("near") ? *f.find("near") : f)
+          .fail("near must be >= far * 2^-20 = " + formatNumber(std::ldexp(double(cam.zFar), -20)) +
+                " (float depth cannot tell farther depths from the far plane)");
+    }
   } else {
     if (auto l = f.find("left")) cam.left = l->numberFloat();
     if (auto r = f.find("right")) cam.right = r->numberFloat();
@@ -449,6 +483,44 @@ CameraSettings parseCamera(const Field& f) {
     if (cam.left == cam.right) (f.find("right") ? *f.find("right") : f).fail("left equals right");
     if (cam.bottom == cam.top) (f.find("top") ? *f.find("top") : f).fail("bottom equals top");
     if (cam.zNear == cam.zFar) farField().fail("near equals far");
+  }
+  // The matrices as the renderer will use them, in float: an entry that
+  // overflows (far * near beyond FLT_MAX / 2, an orthographic window 1e-45
+  // wide, right - left overflowing, a fovy that underflows) would draw
+  // nothing or garbage, so it is refused naming the field it comes from.
+  // Column-major: [0] and [3][0] come from fovy/left/right, [1] and [3][1]
+  // from fovy/bottom/top, [2] and [3][2] from near/far; the view from eye.
+  // The narrowest image (1 x kMaxImageSize) gives the largest x scale.
+  const shading::Camera m = cameraMatrices(cam, 1, kMaxImageSize);
+  // A diagonal entry of 0 (right - left overflowing to infinity gives
+  // 2 / inf) flattens the view as surely as an infinite one.
+  auto finiteColumn = [](const glm::mat4& a, int c) {
+    return std::isfinite(a[c][0]) && std::isfinite(a[c][1]) && std::isfinite(a[c][2]) && std::isfinite(a[c][3]) &&
+           (c == 3 || a[c][c] != 0.0f);
+  };
+  auto fieldOf = [&](const char* a, const char* b) { return f.find(b) ? *f.find(b) : f.find(a) ? *f.find(a) : f; };
+  const bool persp = cam.type == ProjectionType::Perspective;
+  const glm::mat4& p = m.clipFromEye;
+  if (!finiteColumn(p, 0) || !std::isfinite(p[3][0])) {
+    (persp ? fieldOf("fovy", "fovy") : fieldOf("left", "right"))
+        .fail(persp ? "fovy is too small: the projection's 1 / tan(fovy / 2) overflows a float"
+                    : "2 / (right - left) or (right + left) / (right - left) overflows a float (or right - left does)");
+  }
+  if (!finiteColumn(p, 1) || !std::isfinite(p[3][1])) {
+    (persp ? fieldOf("fovy", "fovy") : fieldOf("bottom", "top"))
+        .fail(persp ? "fovy is too small: the projection's 1 / tan(fovy / 2) overflows a float"
+                    : "2 / (top - bottom) or (top + bottom) / (top - bottom) overflows a float (or top - bottom does)");
+  }
+  if (!finiteColumn(p, 2) || !std::isfinite(p[3][2])) {
+    fieldOf("near", "far")
+        .fail(persp ? "2 * far * near overflows a float in the projection (far must be at most 1.7e38 = FLT_MAX / 2, "
+                      "and far * near at most that)"
+                    : "2 / (far - near) or (far + near) / (far - near) overflows a float (or far - near does)");
+  }
+  for (int c = 0; c < 4; ++c) {
+    if (!finiteColumn(m.eyeFromWorld, c)) {
+      (f.find("eye") ? *f.find("eye") : f).fail("eye is too far from the origin: the view matrix overflows a float");
+    }
   }
   return cam;
 }
@@ -537,7 +609,10 @@ glm::mat4 parseTransform(const Field& f) {
     r->expectObject({"axis", "degrees"});
     const glm::vec3 axis = r->require("axis").nonZeroVec3();
     const float degrees = r->require("degrees").numberFloat();
-    rotation = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::normalize(axis));
+    // unitScale: an axis of length 1e-45 or 1e38 normalizes in float too
+    // (its squared length would underflow or overflow), and others exactly
+    // as before.
+    rotation = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::normalize(unitScale(axis)));
   }
   if (auto s = f.find("scale")) {
     if (s->value().is_number()) {
@@ -614,7 +689,9 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescrip
 
 shading::Camera cameraMatrices(const CameraSettings& s, int width, int height) {
   shading::Camera camera;
-  camera.eyeFromWorld = glm::lookAt(s.eye, s.target, s.up);
+  // up scaled by a power of two: the same view (glm::lookAt only uses its
+  // direction, and the scaling is exact), for any length of up.
+  camera.eyeFromWorld = glm::lookAt(s.eye, s.target, unitScale(s.up));
   if (s.type == ProjectionType::Perspective) {
     camera.clipFromEye =
         glm::perspective(glm::radians(s.fovyDegrees), float(width) / float(height), s.zNear, s.zFar);
