@@ -43,8 +43,14 @@ struct FloatLanes {
   constexpr FloatLanes(float s) : v{s, s, s, s, s, s, s, s} {}
   explicit constexpr FloatLanes(FloatVector lanes) : v(lanes) {}
 
-  // Lane access (a subscripted generic vector is an lvalue).
+  // Lane access (a subscripted generic vector is an lvalue in GCC; clang
+  // does not bind a reference to one, so the clang build used for fuzzing,
+  // tools/fuzz.sh, goes through the element type, which vectors alias).
+#if defined(__clang__)
+  float& operator[](int i) { return reinterpret_cast<float*>(&v)[i]; }
+#else
   float& operator[](int i) { return v[i]; }
+#endif
   float operator[](int i) const { return v[i]; }
 
 #define TESSERA_LANES_BINARY(op)                                               \
