@@ -6,6 +6,7 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 #   tessera (CLI) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
 #   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
+#   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
 #   tessera_raster uses TBB privately; only tessera_scenes and tessera_compare see
 #   OpenImageIO and JSON (privately), only tessera_scenes assimp.
 
@@ -51,6 +52,7 @@ add_subdirectory(shading)
 add_subdirectory(scenes)
 add_subdirectory(reference)
 add_subdirectory(compare)
+add_subdirectory(glsl)
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -16,5 +16,5 @@ target_link_libraries(tessera_scenes
 target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 
 add_executable(tessera main.cpp)
-target_link_libraries(tessera PRIVATE tessera_scenes tessera_reference tessera_compare tessera_warnings)
+target_link_libraries(tessera PRIVATE tessera_scenes tessera_reference tessera_compare tessera_glsl tessera_warnings)
 target_compile_definitions(tessera PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "compare/diff_command.h"
+#include "glsl/glsl_command.h"
 #include "raster/framebuffer.h"
 #include "raster/isa.h"
 #include "raster/parallel.h"
@@ -45,6 +46,7 @@ constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera truth [SCENE.json] -o OUT [options]\n"
     "       tessera diff A B [options]\n"
+    "       tessera glsl SCENE.json -o DIR [--size WxH]\n"
     "       tessera --help | --version\n";
 
 constexpr std::string_view kRenderHelp =
@@ -87,6 +89,8 @@ constexpr std::string_view kTopHelp =
     "       tessera truth --help      options of the truth command\n"
     "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
     "       tessera diff --help       options of the diff command\n"
+    "       tessera glsl SCENE.json -o DIR  the scene's lighting as GLSL 330/450 shaders + uniforms\n"
+    "       tessera glsl --help       options of the glsl command\n"
     "       tessera --help            this help\n"
     "       tessera --version         print the version\n";
 
@@ -344,6 +348,10 @@ int run(int argc, char** argv) {
     return reference::runTruthCommand(truthArgs, std::cout, std::cerr);
   }
   if (command == "diff") return compare::runDiff({args.begin() + 1, args.end()}, std::cout, std::cerr);
+  if (command == "glsl") {  // glsl/glsl_command.h
+    const std::vector<std::string> glslArgs(args.begin() + 1, args.end());
+    return glsl::runGlslCommand(glslArgs, std::cout, std::cerr);
+  }
   if (command != "render") {
     std::fprintf(stderr, "tessera: unknown command '%.*s'\n%.*s", int(command.size()), command.data(),
                  int(kUsage.size()), kUsage.data());

@@ -1,0 +1,134 @@
+// glsl_command.cpp — option parsing and file output of `tessera glsl`.
+#include "glsl/glsl_command.h"
+
+#include <charconv>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "glsl/emitter.h"
+#include "scenes/output_file.h"
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
+
+namespace tessera::glsl {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kHelp =
+    "usage: tessera glsl SCENE.json -o DIR [--size WxH]\n"
+    "\n"
+    "Writes, per object of SCENE.json, a vertex and a fragment shader implementing\n"
+    "Tessera's lighting for that object exactly (its shading path, the features the\n"
+    "scene uses, one- or two-sided, Phong or Blinn), in two dialects:\n"
+    "  DIR/object<i>.330.vert, .330.frag   GLSL #version 330 core (OpenGL)\n"
+    "  DIR/object<i>.450.vert, .450.frag   GLSL #version 450 (Vulkan via glslang:\n"
+    "                                      explicit locations, std140 block at set 0, binding 0)\n"
+    "and DIR/uniforms.json: the uniform values Tessera computes for each draw (matrices,\n"
+    "eye-space lights, material products), the 450 block's std140 offsets, the vertex\n"
+    "layout (indexed position+normal; flat paths: 3 vertices per triangle with the face\n"
+    "normal, and the centroid for flat_constant), raster state and conventions.\n"
+    "DIR is created if missing; existing files of these names are replaced.\n"
+    "\n"
+    "  -o, --output DIR   output directory (required)\n"
+    "  --size WxH         image size the projection is built for (default: the scene's)\n"
+    "  -h, --help         show this help\n"
+    "\n"
+    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int parseDimension(std::string_view text) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || value < 1 ||
+      value > scenes::kMaxImageSize) {
+    throw UsageError("--size: '" + std::string(text) + "' is not a size in 1.." + std::to_string(scenes::kMaxImageSize));
+  }
+  return value;
+}
+
+}  // namespace
+
+int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  try {
+    std::optional<fs::path> scene, output;
+    std::optional<std::pair<int, int>> size;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& arg = args[i];
+      auto value = [&]() -> const std::string& {
+        if (i + 1 >= args.size()) throw UsageError(arg + " needs a value");
+        return args[++i];
+      };
+      if (arg == "-h" || arg == "--help") {
+        out << kHelp;
+        return 0;
+      } else if (arg == "-o" || arg == "--output") {
+        if (output) throw UsageError("-o/--output is given more than once");
+        output = fs::path(value());
+        if (output->empty()) throw UsageError("-o: empty directory name");
+      } else if (arg == "--size") {
+        if (size) throw UsageError("--size is given more than once");
+        const std::string& text = value();
+        const std::size_t x = text.find('x');
+        if (x == std::string::npos) throw UsageError("--size: '" + text + "' is not WIDTHxHEIGHT");
+        size = {parseDimension(std::string_view(text).substr(0, x)), parseDimension(std::string_view(text).substr(x + 1))};
+      } else if (arg.starts_with("-")) {
+        throw UsageError("unknown option '" + arg + "' (see tessera glsl --help)");
+      } else if (!scene) {
+        scene = fs::path(arg);
+      } else {
+        throw UsageError("unexpected argument '" + arg + "': one scene file");
+      }
+    }
+    if (!scene) throw UsageError("missing SCENE.json");
+    if (!output) throw UsageError("missing -o DIR (the output directory)");
+
+    scenes::Scene loaded = scenes::loadSceneFile(*scene);
+    if (size) scenes::setImageSize(loaded, size->first, size->second);
+    std::vector<GlslProgram> programs;
+    try {
+      programs = emitScene(loaded);
+    } catch (const std::invalid_argument& e) {
+      throw scenes::InputError(scene->string(), "lights", e.what());
+    }
+
+    std::error_code ec;
+    fs::create_directories(*output, ec);
+    if (ec || !fs::is_directory(*output)) {
+      err << "tessera glsl: " << output->string() << ": cannot create directory" << (ec ? ": " + ec.message() : "") << "\n";
+      return 1;
+    }
+    // All files staged first, renamed only once all are written.
+    std::vector<scenes::StagedFile> files;
+    auto stage = [&](const std::string& name, const std::string& text) {
+      files.emplace_back(*output / name);
+      files.back().write(text);
+    };
+    for (const GlslProgram& p : programs) {
+      const std::string stem = programStem(p);
+      stage(stem + ".330.vert", p.vertex330);
+      stage(stem + ".330.frag", p.fragment330);
+      stage(stem + ".450.vert", p.vertex450);
+      stage(stem + ".450.frag", p.fragment450);
+    }
+    stage("uniforms.json", uniformsJson(loaded, programs));
+    for (scenes::StagedFile& f : files) f.commit();
+    err << "tessera glsl: " << output->string() << ": " << programs.size() << " program(s), " << files.size()
+        << " files\n";
+    return 0;
+  } catch (const UsageError& e) {
+    err << "tessera glsl: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "tessera glsl: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tessera::glsl
