@@ -2,3 +2,10 @@
 file(GLOB TESSERA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 add_executable(tessera-bench ${TESSERA_BENCH_SOURCES})
 target_link_libraries(tessera-bench PRIVATE tessera_scenes benchmark::benchmark_main tessera_warnings)
+
+# tessera-vs-llvmpipe: the side-by-side benchmark against Mesa llvmpipe
+# (OSMesa, the emitted GLSL shaders); built when osmesa is found.
+if(TARGET tessera_glsl_osmesa)
+  add_executable(tessera-vs-llvmpipe tessera_vs_llvmpipe.cpp)
+  target_link_libraries(tessera-vs-llvmpipe PRIVATE tessera_glsl_osmesa tessera_warnings)
+endif()

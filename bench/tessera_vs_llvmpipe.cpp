@@ -1,0 +1,200 @@
+// tessera-vs-llvmpipe — the side-by-side benchmark (issue 7): one scene file
+// rendered in the same process by Tessera (scenes::renderScene) and by Mesa's
+// llvmpipe through OSMesa with the GLSL shaders `tessera glsl` emits (the
+// same lighting equation), at the same size and thread count
+// (LP_NUM_THREADS = --threads), geometry uploaded once into buffer objects.
+// Timed: W warm-up frames, then K frames each; per frame the clear and every
+// draw, and for llvmpipe glFinish. Tessera renders into its float RGBA
+// framebuffer, llvmpipe into an RGBA8 + 24-bit depth framebuffer object (what
+// an application would use). Then one more frame of each with primitive IDs
+// (llvmpipe: RGBA32F, 32-bit float depth) for the image difference.
+// Output: a summary, or one Markdown table row (--markdown) or CSV row (--csv).
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "glsl/cross_check.h"
+#include "glsl/osmesa_renderer.h"
+#include "raster/framebuffer.h"
+#include "raster/pipeline.h"
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
+
+namespace {
+
+using namespace tessera;
+
+constexpr const char* kHelp =
+    "usage: tessera-vs-llvmpipe SCENE.json [--threads N] [--frames K] [--warmup W] [--size WxH]\n"
+    "                           [--markdown [--header]] [--csv [--header]] [--label TEXT]\n"
+    "\n"
+    "Renders SCENE.json with Tessera and with Mesa llvmpipe (OSMesa, the emitted GLSL 330\n"
+    "shaders, LP_NUM_THREADS = N) in the same run; prints the median and minimum frame time\n"
+    "of each over K frames (default 10) after W warm-up frames (default 2), the ratio\n"
+    "llvmpipe / Tessera of the medians, and the image difference over pixels covered in\n"
+    "both (RMSE, max abs, PSNR) with the coverage-only-in-one counts.\n"
+    "  --threads N   Tessera threads and LP_NUM_THREADS (default: hardware threads)\n"
+    "  --markdown    one Markdown table row (--header: the header line first)\n"
+    "  --csv         one CSV row (--header: the header line first)\n"
+    "  --label TEXT  the row's first column (default: the scene file's name)\n";
+
+int parsePositive(std::string_view option, std::string_view text) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || value < 1) {
+    throw std::invalid_argument(std::string(option) + ": '" + std::string(text) + "' is not a positive integer");
+  }
+  return value;
+}
+
+struct Timing {
+  double median = 0, min = 0;
+};
+
+Timing summarize(std::vector<double> ms) {
+  Timing t;
+  t.median = scenes::median(ms);
+  t.min = *std::min_element(ms.begin(), ms.end());
+  return t;
+}
+
+int run(int argc, char** argv) {
+  std::optional<std::string> sceneFile, label;
+  int threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  int frames = 10, warmup = 2;
+  std::optional<std::pair<int, int>> size;
+  bool markdown = false, csv = false, header = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    auto value = [&]() -> std::string_view {
+      if (i + 1 >= argc) throw std::invalid_argument(std::string(arg) + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (arg == "--threads") {
+      threads = parsePositive(arg, value());
+    } else if (arg == "--frames") {
+      frames = parsePositive(arg, value());
+    } else if (arg == "--warmup") {
+      warmup = parsePositive(arg, value());
+    } else if (arg == "--size") {
+      const std::string_view text = value();
+      const std::size_t x = text.find('x');
+      if (x == std::string_view::npos) throw std::invalid_argument("--size: not WIDTHxHEIGHT");
+      size = {parsePositive("--size", text.substr(0, x)), parsePositive("--size", text.substr(x + 1))};
+    } else if (arg == "--markdown") {
+      markdown = true;
+    } else if (arg == "--csv") {
+      csv = true;
+    } else if (arg == "--header") {
+      header = true;
+    } else if (arg == "--label") {
+      label = std::string(value());
+    } else if (!arg.starts_with("-") && !sceneFile) {
+      sceneFile = std::string(arg);
+    } else {
+      throw std::invalid_argument("unexpected argument '" + std::string(arg) + "' (see --help)");
+    }
+  }
+  if (header && markdown) {
+    std::puts("| scene | size | triangles | Tessera ms (median / min) | llvmpipe ms (median / min) | llvmpipe / Tessera | "
+              "PSNR dB (covered in both) | RMSE | max abs | only Tessera / only llvmpipe px |");
+    std::puts("|---|---|---|---|---|---|---|---|---|---|");
+  }
+  if (header && csv) {
+    std::puts("scene,width,height,threads,triangles,tessera_ms_median,tessera_ms_min,llvmpipe_ms_median,llvmpipe_ms_min,"
+              "ratio,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,different_triangle");
+  }
+  if (!sceneFile) {
+    if (header) return 0;
+    throw std::invalid_argument("missing SCENE.json (see --help)");
+  }
+
+  // The llvmpipe context first: LP_NUM_THREADS is read when Mesa creates its screen.
+  std::string why;
+  std::unique_ptr<glsl::OsmesaRenderer> gl = glsl::OsmesaRenderer::create(threads, why);
+  if (!gl) {
+    std::fprintf(stderr, "tessera-vs-llvmpipe: %s\n", why.c_str());
+    return 1;
+  }
+  scenes::Scene scene = scenes::loadSceneFile(*sceneFile);
+  if (size) scenes::setImageSize(scene, size->first, size->second);
+  const int width = scene.image.width, height = scene.image.height;
+
+  // Tessera.
+  raster::Renderer renderer({.threads = threads});
+  std::vector<double> tesseraMs;
+  {
+    raster::Framebuffer fb(width, height, raster::PrimitiveIdPlane::No);
+    for (int k = 0; k < warmup; ++k) scenes::renderScene(scene, renderer, fb);
+    for (int k = 0; k < frames; ++k) tesseraMs.push_back(scenes::renderScene(scene, renderer, fb).msFrame);
+  }
+
+  // llvmpipe.
+  std::vector<double> llvmpipeMs;
+  gl->prepare(scene, glsl::OsmesaTarget{.floatColor = false, .depthBits = 24, .primitiveIds = false});
+  for (int k = 0; k < warmup; ++k) gl->renderFrame();
+  for (int k = 0; k < frames; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    gl->renderFrame();  // ends with glFinish
+    llvmpipeMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+
+  // The image difference, from one frame of each with primitive IDs.
+  raster::Framebuffer fb(width, height, raster::PrimitiveIdPlane::Yes);
+  scenes::renderScene(scene, renderer, fb);
+  gl->setTarget(glsl::OsmesaTarget{.floatColor = true, .depthBits = 32, .primitiveIds = true});
+  gl->renderFrame();
+  const glsl::CrossCheck check = glsl::crossCheck(scene, glsl::interleave(fb.colors()), fb.primitiveIds(),
+                                                  gl->readColor(), gl->readPrimitiveIds(), 1.0 / 256.0);
+
+  const Timing t = summarize(tesseraMs), l = summarize(llvmpipeMs);
+  const double ratio = l.median / t.median;
+  const std::string name = label.value_or(std::filesystem::path(*sceneFile).stem().string());
+  const unsigned long long triangles = scenes::triangleCount(scene);
+  const compare::ErrorStats& e = check.color.overall;
+  if (markdown) {
+    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %.1f | %.2g | %.3g | %zu / %zu |\n", name.c_str(),
+                width, height, triangles, t.median, t.min, l.median, l.min, ratio, e.psnr, e.rmse, e.maxAbs,
+                check.ids.onlyA.count, check.ids.onlyB.count);
+  } else if (csv) {
+    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width, height,
+                threads, triangles, t.median, t.min, l.median, l.min, ratio, e.psnr, e.rmse, e.maxAbs,
+                check.ids.onlyA.count, check.ids.onlyB.count, check.ids.different.count);
+  } else {
+    std::printf("%s: %dx%d, %llu triangles, %d thread(s), %d frames after %d warm-up\n", name.c_str(), width, height,
+                triangles, threads, frames, warmup);
+    std::printf("  Tessera   median %8.2f ms  min %8.2f ms\n", t.median, t.min);
+    std::printf("  llvmpipe  median %8.2f ms  min %8.2f ms  (%s, %s)\n", l.median, l.min, gl->rendererName().c_str(),
+                gl->glVersion().c_str());
+    std::printf("  ratio llvmpipe / Tessera (medians) %.2fx\n", ratio);
+    std::printf("  image difference over %zu pixels covered in both: RMSE %.3g, max abs %.3g, PSNR %.2f dB\n",
+                check.color.comparedPixels, e.rmse, e.maxAbs, e.psnr);
+    std::printf("  coverage: only Tessera %zu, only llvmpipe %zu (farthest %.4f px from an edge; %zu beyond 1/256 px), "
+                "different triangle %zu\n",
+                check.ids.onlyA.count, check.ids.onlyB.count, check.maxCoverageEdgeDistance, check.coverageFar,
+                check.ids.different.count);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tessera-vs-llvmpipe: %s\n", e.what());
+    return 1;
+  }
+}
