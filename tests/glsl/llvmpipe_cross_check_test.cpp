@@ -9,6 +9,7 @@
 // by less; tests/raster/llvmpipe_coverage_test.cpp pins the rules).
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -88,6 +89,93 @@ TEST_P(LlvmpipeCrossCheck, MatchesTessera) {
   EXPECT_EQ(check.coverageFar, 0u) << check.coverageChecked << " coverage differences checked, farthest "
                                    << check.maxCoverageEdgeDistance << " px from an edge";
   EXPECT_EQ(check.coverageChecked, ids.onlyA.count + ids.onlyB.count) << "every coverage difference is checked";
+}
+
+// Every shading path, both specular models and two-sided lighting on one
+// inline scene (the reference scenes use flat_constant nowhere): a sphere and
+// a two-sided panel turned away from the camera, culling off, a point light
+// with attenuation and a spot light.
+struct PathCase {
+  const char* shading;
+  const char* specularModel;
+};
+
+class LlvmpipeCrossCheckPaths : public ::testing::TestWithParam<PathCase> {};
+
+TEST_P(LlvmpipeCrossCheckPaths, MatchesTessera) {
+#if defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "llvmpipe runs uninstrumented Mesa threads; not run under ThreadSanitizer";
+#endif
+  const PathCase c = GetParam();
+  const std::string text = std::string(R"({"image": {"width": 160, "height": 120, "background": [0.1, 0.1, 0.1]},
+    "camera": {"type": "perspective", "eye": [0, 0.5, 4], "target": [0, 0, 0], "fovy": 45},
+    "cull": "none", "shading": ")") + c.shading + R"(", "specular_model": ")" + c.specularModel + R"(",
+    "lights": [{"position": [1, 2, 3, 1], "ambient": [0.05, 0.05, 0.05], "attenuation": [1, 0.05, 0.01]},
+               {"position": [-1, 3, 1, 1], "frame": "world", "diffuse": [0.5, 0.9, 0.5],
+                "spot": {"direction": [0.3, -1, -0.3], "cutoff": 25, "exponent": 8}}],
+    "materials": {"m": {"diffuse": [0.9, 0.6, 0.2], "specular": [1, 1, 1], "shininess": 30},
+                  "b": {"diffuse": [0.2, 0.3, 0.9], "specular": [0.5, 0.5, 0.5], "shininess": 10}},
+    "objects": [{"mesh": {"sphere": {"stacks": 24, "slices": 48}}, "material": "m",
+                 "transform": {"translate": [0.6, 0, 0], "rotate": {"axis": [1, 0, 0], "degrees": -90}}},
+                {"mesh": {"plane": {"size": 1.5, "subdivisions": 4}}, "material": "m", "back_material": "b",
+                 "transform": {"translate": [-1.2, 0, 0], "rotate": {"axis": [0, 1, 0], "degrees": 150}}}]})";
+  scenes::Scene scene = scenes::parseScene(text, "paths.json");
+  std::string why;
+  OsmesaRenderer* gl = sharedRenderer(why);
+  if (gl == nullptr) GTEST_SKIP() << "no OSMesa/llvmpipe context: " << why;
+  raster::Renderer renderer({.threads = 2});
+  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::Yes);
+  scenes::renderScene(scene, renderer, fb);
+  gl->prepare(scene);
+  gl->renderFrame();
+  const CrossCheck check =
+      crossCheck(scene, interleave(fb.colors()), fb.primitiveIds(), gl->readColor(), gl->readPrimitiveIds(), kEdgeTolerance);
+  std::printf("%-14s %-6s PSNR %7.2f dB  max abs %.6f  only-tessera %zu only-llvmpipe %zu different %zu\n", c.shading,
+              c.specularModel, check.color.overall.psnr, check.color.overall.maxAbs, check.ids.onlyA.count,
+              check.ids.onlyB.count, check.ids.different.count);
+  EXPECT_GT(check.ids.sameTriangle, std::size_t(1000));
+  EXPECT_GE(check.color.overall.psnr, kMinPsnr);
+  EXPECT_EQ(check.coverageFar, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paths, LlvmpipeCrossCheckPaths,
+                         ::testing::Values(PathCase{"flat", "blinn"}, PathCase{"flat_constant", "blinn"},
+                                           PathCase{"gouraud", "blinn"}, PathCase{"phong", "blinn"},
+                                           PathCase{"gouraud", "phong"}, PathCase{"phong", "phong"}),
+                         [](const ::testing::TestParamInfo<PathCase>& info) {
+                           return std::string(info.param.shading) + "_" + info.param.specularModel;
+                         });
+
+// crossCheck's edge rule on a hand-made case: one triangle; a pixel covered
+// in one image only counts as near when its centre is within the tolerance
+// of the triangle's projected edge, and as far otherwise.
+TEST(CrossCheck, CoverageDifferencesAreMeasuredFromTheTrianglesEdges) {
+  scenes::Scene scene = scenes::parseScene(R"({"image": {"width": 8, "height": 8},
+    "camera": {"type": "orthographic", "eye": [0, 0, 1], "target": [0, 0, 0],
+               "left": 0, "right": 8, "bottom": 0, "top": 8, "near": 0.1, "far": 10},
+    "cull": "none", "objects": [{"mesh": {"plane": {"size": 1}}}]})", "edge.json");
+  // One triangle, model (0,0) (8,0) (0,8) = window (y down) (0,8) (8,8) (0,0):
+  // edges y = 8, x = 0 and the diagonal y = x.
+  shading::Mesh& mesh = scene.objects[0].mesh;
+  mesh.positions = {{0, 0, 0}, {8, 0, 0}, {0, 8, 0}};
+  mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  mesh.indices = {0, 1, 2};
+  scene.objects[0].worldFromModel = glm::mat4(1.0f);
+  const std::size_t n = 64;
+  std::vector<float> color(4 * n, 0.5f);
+  std::vector<std::uint32_t> a(n, compare::kNoId), b(n, compare::kNoId);
+  a[2 * 8 + 5] = 0;  // pixel (5, 2), centre (5.5, 2.5): 3/sqrt(2) from the diagonal, farther from the others
+  b[0] = 0;          // pixel (0, 0), centre (0.5, 0.5): on the diagonal
+  a[63] = b[63] = 0;
+  const CrossCheck strict = crossCheck(scene, color, a, color, b, 1.0 / 256.0);
+  EXPECT_EQ(strict.coverageChecked, 2u);
+  EXPECT_EQ(strict.coverageFar, 1u);
+  EXPECT_NEAR(strict.maxCoverageEdgeDistance, 3.0 / std::sqrt(2.0), 1e-6);
+  EXPECT_EQ(crossCheck(scene, color, a, color, b, 2.2).coverageFar, 0u);
+  EXPECT_EQ(strict.ids.sameTriangle, 1u);
+  EXPECT_EQ(strict.ids.onlyA.count, 1u);
+  EXPECT_EQ(strict.ids.onlyB.count, 1u);
+  EXPECT_EQ(strict.color.comparedPixels, 1u);
 }
 
 std::vector<std::string> referenceScenes() {
