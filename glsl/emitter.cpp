@@ -451,7 +451,10 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
                             {"write", scene.raster.depth.write}}},
                  {"clear_depth", 1.0}};
   j["conventions"] = {
-      {"clip_space", "OpenGL: z in [-w, w], depth range [0, 1]; y up in NDC"},
+      {"clip_space", "OpenGL: z in [-w, w], depth range [0, 1]; y up in NDC. Vulkan (the 450 shaders use the "
+                     "same clipFromModel): draw with a negative viewport height (VK_KHR_maintenance1, core in 1.1) "
+                     "so that y and the CCW front faces match, and premultiply clipFromModel by z' = (z + w) / 2 "
+                     "for Vulkan's [0, w] depth"},
       {"lighting_space", "eye space: positions by eyeFromModel, normals by normalMatrix (the cofactor "
                          "matrix of mat3(eyeFromModel) times sign(det), = inverse transpose * |det|; "
                          "normalized in the shader); viewer at the eye-space origin"},
