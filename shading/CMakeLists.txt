@@ -7,6 +7,7 @@ add_library(tessera_shading
   fragment_kernels_avx512.cpp
   lighting.cpp
   lit_draw.cpp
+  lit_draw_double.cpp
   normals.cpp
 )
 target_link_libraries(tessera_shading PUBLIC tessera_raster PRIVATE tessera_warnings)

@@ -61,6 +61,10 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
   validate(mesh);
+  if (surface.precision == Precision::Double) {
+    drawLitMeshDouble(renderer, fb, state, mesh, worldFromModel, camera, lighting, surface, firstPrimitiveId);
+    return;
+  }
   DrawTransforms transforms;
   transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
   transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;

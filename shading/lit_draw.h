@@ -31,10 +31,16 @@ struct Camera {
   glm::mat4 clipFromEye{1.0f};   // projection matrix (OpenGL clip conventions)
 };
 
+// The arithmetic of the shading (`tessera render --precision`). Double: the
+// vertex and fragment lighting of every path in double (shading/double_shaders.h),
+// with the same coverage; interpolation of varyings stays float.
+enum class Precision { Float, Double };
+
 struct Surface {
   Material front;
   std::optional<Material> back;  // set: two-sided lighting with this back material
   ShadingPath path = ShadingPath::Phong;
+  Precision precision = Precision::Float;
 };
 
 // Throws std::invalid_argument on a mesh whose normals do not match its
@@ -42,5 +48,10 @@ struct Surface {
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId);
+
+// The Precision::Double body of drawLitMesh (lit_draw_double.cpp); `mesh` already validated.
+void drawLitMeshDouble(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
+                       const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
+                       const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId);
 
 }  // namespace tessera::shading
