@@ -73,6 +73,9 @@ constexpr std::string_view kRenderHelp =
     "                         as .tif/.tiff or .exr\n"
     "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
     "                         function; alpha stays linear\n"
+    "  --precision P          float (default) or double: the vertex and fragment\n"
+    "                         lighting of every path in double, same coverage;\n"
+    "                         varyings are still interpolated in float\n"
     "  -h, --help             show this help\n"
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
@@ -85,6 +88,7 @@ constexpr std::string_view kTopHelp =
     "       tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
     "                                 the analytic ground truth (exact shapes, lighting in double)\n"
     "       tessera truth --help      options of the truth command\n"
+
     "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
     "       tessera diff --help       options of the diff command\n"
     "       tessera --help            this help\n"
@@ -106,6 +110,7 @@ struct RenderArgs {
   std::optional<std::string> stats;  // "-" = stdout
   std::optional<fs::path> primitiveIds;
   bool srgb = false;
+  shading::Precision precision = shading::Precision::Float;
   bool help = false;
 };
 
@@ -197,6 +202,15 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
     } else if (arg == "--srgb") {
       flag();
       r.srgb = true;
+    } else if (arg == "--precision") {
+      const std::string_view p = value();
+      if (p == "float") {
+        r.precision = shading::Precision::Float;
+      } else if (p == "double") {
+        r.precision = shading::Precision::Double;
+      } else {
+        throw UsageError("--precision: '" + std::string(p) + "' is not float or double");
+      }
     } else if (arg.starts_with("-") && arg != "-") {
       throw UsageError("unknown option '" + std::string(arg) + "' (see tessera render --help)");
     } else if (!r.scene) {
@@ -238,6 +252,7 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
 int runRender(const RenderArgs& args) {
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+  for (scenes::SceneObject& object : scene.objects) object.surface.precision = args.precision;
   std::vector<scenes::PathRole> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const fs::path& mesh = scene.objects[i].meshFile;
