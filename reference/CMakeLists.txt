@@ -3,8 +3,9 @@
 # equation in double; no rasterization. Uses scenes for the parsed Scene,
 # camera and image output, shading for the one lighting equation.
 add_library(tessera_reference
+  accuracy_command.cpp
   intersect.cpp
   truth_command.cpp
   truth_renderer.cpp
 )
-target_link_libraries(tessera_reference PUBLIC tessera_scenes PRIVATE tessera_warnings)
+target_link_libraries(tessera_reference PUBLIC tessera_scenes PRIVATE tessera_compare tessera_warnings)

@@ -26,6 +26,7 @@
 #include "raster/isa.h"
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
+#include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
@@ -44,6 +45,7 @@ constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s eac
 constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera truth [SCENE.json] -o OUT [options]\n"
+    "       tessera accuracy SCENE.json --csv OUT.csv [options]\n"
     "       tessera diff A B [options]\n"
     "       tessera --help | --version\n";
 
@@ -88,7 +90,10 @@ constexpr std::string_view kTopHelp =
     "       tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
     "                                 the analytic ground truth (exact shapes, lighting in double)\n"
     "       tessera truth --help      options of the truth command\n"
-
+    "       tessera accuracy SCENE.json --csv OUT.csv [options]\n"
+    "                                 error against the truth and run time, per path,\n"
+    "                                 specular model, tessellation and precision\n"
+    "       tessera accuracy --help   options of the accuracy command\n"
     "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
     "       tessera diff --help       options of the diff command\n"
     "       tessera --help            this help\n"
@@ -353,6 +358,10 @@ int run(int argc, char** argv) {
   if (command == "--version" || command == "version") {
     std::printf("tessera %s\n", TESSERA_VERSION);
     return 0;
+  }
+  if (command == "accuracy") {  // reference/accuracy_command.h
+    const std::vector<std::string> accuracyArgs(args.begin() + 1, args.end());
+    return reference::runAccuracyCommand(accuracyArgs, std::cout, std::cerr);
   }
   if (command == "truth") {  // reference/truth_command.h
     const std::vector<std::string> truthArgs(args.begin() + 1, args.end());

@@ -1,0 +1,454 @@
+// accuracy_command.cpp — `tessera accuracy`; see accuracy_command.h.
+#include "reference/accuracy_command.h"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "compare/image_compare.h"
+#include "raster/framebuffer.h"
+#include "raster/parallel.h"
+#include "raster/pipeline.h"
+#include "reference/truth_renderer.h"
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
+#include "scenes/shapes.h"
+#include "shading/lit_draw.h"
+
+namespace tessera::reference {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Tessellation {
+  int stacks = 0, slices = 0;
+};
+
+struct AccuracyArgs {
+  std::optional<fs::path> scene;
+  std::optional<fs::path> csv;
+  std::optional<fs::path> markdown;
+  std::optional<std::pair<int, int>> size;
+  int threads = 0;
+  int repeat = 5;
+  std::vector<std::string> paths{"flat_constant", "flat", "gouraud", "phong"};
+  std::vector<std::string> models{"phong", "blinn"};
+  std::vector<Tessellation> tessellations{{8, 16},    {16, 32},    {32, 64},    {64, 128},
+                                          {128, 256}, {256, 512}, {512, 1024}, {1024, 2048}};
+  std::vector<std::string> precisions{"float", "double"};
+  std::optional<std::string> heatCase;
+  std::optional<fs::path> heatFile;
+  bool help = false;
+};
+
+int parseInt(std::string_view option, std::string_view text, int lo, int hi) {
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not an integer");
+  }
+  if (value < lo || value > hi) {
+    throw UsageError(std::string(option) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
+                     ".." + std::to_string(hi));
+  }
+  return int(value);
+}
+
+std::vector<std::string> splitList(std::string_view text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::size_t end = comma == std::string_view::npos ? text.size() : comma;
+    out.emplace_back(text.substr(start, end - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> parseChoices(std::string_view option, std::string_view text,
+                                      const std::set<std::string>& allowed) {
+  std::vector<std::string> out = splitList(text);
+  for (const std::string& s : out) {
+    if (!allowed.count(s)) throw UsageError(std::string(option) + ": '" + s + "' is not one of the choices");
+  }
+  return out;
+}
+
+Tessellation parseTessellation(std::string_view option, std::string_view text) {
+  const std::size_t x = text.find('x');
+  if (x == std::string_view::npos) throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not STACKSxSLICES");
+  return {parseInt(option, text.substr(0, x), 2, scenes::kMaxShapeSegments),
+          parseInt(option, text.substr(x + 1), 3, scenes::kMaxShapeSegments)};
+}
+
+AccuracyArgs parseArgs(std::span<const std::string> args) {
+  AccuracyArgs r;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string_view arg = args[i];
+    std::optional<std::string_view> inlineValue;
+    if (arg.starts_with("--")) {
+      if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
+        inlineValue = arg.substr(eq + 1);
+        arg = arg.substr(0, eq);
+      }
+    }
+    auto value = [&]() -> std::string_view {
+      if (inlineValue) return *inlineValue;
+      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a value");
+      return args[++i];
+    };
+    if (arg == "-h" || arg == "--help") {
+      r.help = true;
+    } else if (arg == "--csv") {
+      r.csv = fs::path(value());
+    } else if (arg == "--markdown") {
+      r.markdown = fs::path(value());
+    } else if (arg == "--size") {
+      const std::string_view text = value();
+      const std::size_t x = text.find('x');
+      if (x == std::string_view::npos) throw UsageError("--size: '" + std::string(text) + "' is not WIDTHxHEIGHT");
+      r.size = {parseInt("--size width", text.substr(0, x), 1, raster::kMaxFramebufferDimension),
+                parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
+    } else if (arg == "--threads") {
+      r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+    } else if (arg == "--repeat") {
+      r.repeat = parseInt(arg, value(), 1, 1000);
+    } else if (arg == "--paths") {
+      r.paths = parseChoices(arg, value(), {"flat_constant", "flat", "gouraud", "phong"});
+    } else if (arg == "--models") {
+      r.models = parseChoices(arg, value(), {"phong", "blinn"});
+    } else if (arg == "--precisions") {
+      r.precisions = parseChoices(arg, value(), {"float", "double"});
+    } else if (arg == "--tessellations") {
+      r.tessellations.clear();
+      for (const std::string& t : splitList(value())) r.tessellations.push_back(parseTessellation(arg, t));
+    } else if (arg == "--heat-map") {
+      const std::string_view text = value();
+      const std::size_t eq = text.find('=');
+      if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) {
+        throw UsageError("--heat-map: '" + std::string(text) + "' is not PATH,MODEL,STACKSxSLICES,PRECISION=FILE");
+      }
+      r.heatCase = std::string(text.substr(0, eq));
+      r.heatFile = fs::path(text.substr(eq + 1));
+    } else if (arg.starts_with("-") && arg != "-") {
+      throw UsageError("unknown option '" + std::string(arg) + "' (see tessera accuracy --help)");
+    } else if (!r.scene) {
+      r.scene = fs::path(arg);
+    } else {
+      throw UsageError("unexpected argument '" + std::string(arg) + "'");
+    }
+  }
+  if (r.help) return r;
+  if (!r.scene) throw UsageError("missing SCENE.json");
+  if (!r.csv) throw UsageError("missing --csv OUT.csv");
+  return r;
+}
+
+shading::ShadingPath pathOf(const std::string& name) {
+  if (name == "flat_constant") return shading::ShadingPath::FlatConstant;
+  if (name == "flat") return shading::ShadingPath::Flat;
+  if (name == "gouraud") return shading::ShadingPath::Gouraud;
+  return shading::ShadingPath::Phong;
+}
+
+shading::SpecularModel modelOf(const std::string& name) {
+  return name == "phong" ? shading::SpecularModel::Phong : shading::SpecularModel::Blinn;
+}
+
+// The scene lit with `model`; a shininess tuned for the scene's own model is
+// converted for the other one (so the highlight keeps about its size).
+scenes::Scene withModel(scenes::Scene scene, shading::SpecularModel model) {
+  const shading::SpecularModel from = scene.lighting.specularModel;
+  scene.lighting.specularModel = model;
+  for (scenes::SceneObject& o : scene.objects) {
+    o.surface.front.shininess = shading::convertShininess(o.surface.front.shininess, from, model);
+    if (o.surface.back) o.surface.back->shininess = shading::convertShininess(o.surface.back->shininess, from, model);
+  }
+  return scene;
+}
+
+const char* kCsvHeader =
+    "scene,width,height,threads,repeat,path,model,stacks,slices,triangles,precision,ms_median,ms_min,"
+    "compared_pixels,rmse,max_abs,psnr_db,share_over_1_255,share_over_8_255,coverage_diff,nonfinite";
+
+// The key a row is resumed by: everything before the measurements.
+std::string rowKey(const std::string& scene, int w, int h, int threads, int repeat, const std::string& path,
+                   const std::string& model, Tessellation t, const std::string& precision) {
+  std::ostringstream s;
+  s << scene << ',' << w << ',' << h << ',' << threads << ',' << repeat << ',' << path << ',' << model << ','
+    << t.stacks << ',' << t.slices << ',' << precision;
+  return s.str();
+}
+
+std::vector<std::string> splitCsv(const std::string& line) { return splitList(line); }
+
+std::string keyOfCsvRow(const std::vector<std::string>& f) {
+  // scene,width,height,threads,repeat,path,model,stacks,slices,(triangles),precision
+  return f[0] + ',' + f[1] + ',' + f[2] + ',' + f[3] + ',' + f[4] + ',' + f[5] + ',' + f[6] + ',' + f[7] + ',' +
+         f[8] + ',' + f[10];
+}
+
+compare::Image rgbImage(const raster::Framebuffer& fb) {
+  compare::Image img;
+  img.width = fb.width();
+  img.height = fb.height();
+  img.channels = 3;
+  img.channelNames = {"R", "G", "B"};
+  img.pixels.reserve(img.pixelCount() * 3);
+  for (const glm::vec4& c : fb.colors()) {
+    img.pixels.push_back(c.r);
+    img.pixels.push_back(c.g);
+    img.pixels.push_back(c.b);
+  }
+  return img;
+}
+
+struct Measurement {
+  double msMedian = 0, msMin = 0;
+  std::size_t compared = 0;
+  double rmse = 0, maxAbs = 0, psnr = 0, over1 = 0, over8 = 0;
+  std::size_t coverageDiff = 0, nonFinite = 0;
+};
+
+std::string formatDouble(double v, int digits) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+void writeMarkdown(const fs::path& csv, const fs::path& md) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::ostringstream out;
+  out << "| scene | size | threads | path | model | tessellation | triangles | precision | ms (median) | RMSE | "
+         "max abs | PSNR dB | > 1/255 | > 8/255 | coverage diff |\n";
+  out << "|---|---|---|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = splitCsv(line);
+    if (f.size() < 21) continue;
+    auto pct = [](const std::string& s) { return formatDouble(100.0 * std::stod(s), 3) + "%"; };
+    out << "| " << f[0] << " | " << f[1] << "x" << f[2] << " | " << f[3] << " | " << f[5] << " | " << f[6] << " | "
+        << f[7] << "x" << f[8] << " | " << f[9] << " | " << f[10] << " | " << formatDouble(std::stod(f[11]), 4)
+        << " | " << formatDouble(std::stod(f[14]), 3) << " | " << formatDouble(std::stod(f[15]), 3) << " | "
+        << (f[16] == "inf" ? std::string("inf") : formatDouble(std::stod(f[16]), 4)) << " | " << pct(f[17]) << " | "
+        << pct(f[18]) << " | " << f[19] << " |\n";
+  }
+  std::ofstream o(md);
+  o << out.str();
+  if (!o) throw std::runtime_error(md.string() + ": cannot write");
+}
+
+void progress(std::ostream& err, std::size_t done, std::size_t total, double elapsedS, const std::string& what) {
+  constexpr int kWidth = 30;
+  const int filled = total ? int(double(done) / double(total) * kWidth) : kWidth;
+  std::string bar(std::size_t(filled), '#');
+  bar.resize(kWidth, '.');
+  char line[256];
+  std::snprintf(line, sizeof line, "\r[%s] %zu/%zu %6.0fs  %-44s", bar.c_str(), done, total, elapsedS, what.c_str());
+  err << line << std::flush;
+}
+
+int run(const AccuracyArgs& args, std::ostream& err) {
+  scenes::Scene base = scenes::loadSceneFile(*args.scene);
+  if (args.size) scenes::setImageSize(base, args.size->first, args.size->second);
+  const int w = base.image.width, h = base.image.height;
+  const std::string sceneName = args.scene->stem().string();
+
+  raster::Renderer renderer(raster::RenderOptions{args.threads, raster::kDefaultTileSize});
+  const int threads = renderer.threads();
+
+  // Rows already measured.
+  std::set<std::string> present;
+  const bool exists = fs::exists(*args.csv) && fs::file_size(*args.csv) > 0;
+  if (exists) {
+    std::ifstream in(*args.csv);
+    std::string line;
+    std::getline(in, line);
+    if (line != kCsvHeader) throw std::runtime_error(args.csv->string() + ": not a tessera accuracy CSV (header differs)");
+    while (std::getline(in, line)) {
+      const std::vector<std::string> f = splitCsv(line);
+      if (f.size() >= 21) present.insert(keyOfCsvRow(f));
+    }
+  }
+  std::ofstream csv(*args.csv, std::ios::app);
+  if (!csv) throw std::runtime_error(args.csv->string() + ": cannot open for appending");
+  if (!exists) csv << kCsvHeader << "\n" << std::flush;
+
+  struct Case {
+    Tessellation t;
+    std::string model, path, precision;
+  };
+  std::vector<Case> todo;
+  bool heatPending = false;
+  for (const Tessellation& t : args.tessellations) {
+    for (const std::string& model : args.models) {
+      for (const std::string& path : args.paths) {
+        for (const std::string& precision : args.precisions) {
+          const std::string name = path + "," + model + "," + std::to_string(t.stacks) + "x" +
+                                   std::to_string(t.slices) + "," + precision;
+          const bool heat = args.heatCase && *args.heatCase == name;
+          heatPending = heatPending || heat;
+          if (heat || !present.count(rowKey(sceneName, w, h, threads, args.repeat, path, model, t, precision))) {
+            todo.push_back({t, model, path, precision});
+          }
+        }
+      }
+    }
+  }
+  if (args.heatCase && !heatPending) throw UsageError("--heat-map: '" + *args.heatCase + "' is not one of the swept cases");
+
+  // The truth per specular model (independent of tessellation and path).
+  std::map<std::string, raster::Framebuffer> truths;
+  for (const std::string& model : args.models) {
+    const scenes::Scene scene = withModel(base, modelOf(model));
+    const TruthRenderer truth(scene);
+    raster::Framebuffer fb(w, h, raster::PrimitiveIdPlane::No);
+    truth.render(fb, args.threads);
+    truths.emplace(model, std::move(fb));
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  std::optional<Tessellation> meshOf;
+  scenes::Scene tessellated = base;
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    const Case& c = todo[k];
+    const std::string label = c.path + " " + c.model + " " + std::to_string(c.t.stacks) + "x" +
+                              std::to_string(c.t.slices) + " " + c.precision;
+    progress(err, k, todo.size(), elapsed(), label);
+    if (!meshOf || meshOf->stacks != c.t.stacks || meshOf->slices != c.t.slices) {
+      tessellated = base;
+      for (scenes::SceneObject& o : tessellated.objects) {
+        if (auto* sphere = std::get_if<scenes::SphereParams>(&o.shape)) {
+          sphere->stacks = c.t.stacks;
+          sphere->slices = c.t.slices;
+          o.mesh = scenes::makeSphere(*sphere);
+        }
+      }
+      meshOf = c.t;
+    }
+    scenes::Scene scene = withModel(tessellated, modelOf(c.model));
+    for (scenes::SceneObject& o : scene.objects) {
+      o.surface.path = pathOf(c.path);
+      o.surface.precision = c.precision == "double" ? shading::Precision::Double : shading::Precision::Float;
+    }
+
+    // Timing: as `tessera render --repeat K` without primitive IDs.
+    raster::Framebuffer timed(w, h, raster::PrimitiveIdPlane::No);
+    std::vector<scenes::RenderResult> frames;
+    for (int r = 0; r < args.repeat; ++r) frames.push_back(scenes::renderScene(scene, renderer, timed));
+    const scenes::FrameSummary summary = scenes::summarizeFrames(frames);
+
+    // Error: one more frame with primitive IDs for the coverage.
+    raster::Framebuffer fb(w, h, raster::PrimitiveIdPlane::Yes);
+    scenes::renderScene(scene, renderer, fb);
+    const raster::Framebuffer& truth = truths.at(c.model);
+    compare::Mask both{w, h, std::vector<std::uint8_t>(std::size_t(w) * std::size_t(h), 0)};
+    Measurement m;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const bool r = fb.primitiveId(x, y) != raster::kNoPrimitive;
+        const bool t = truthCovers(truth, x, y);
+        if (r != t) ++m.coverageDiff;
+        both.covered[std::size_t(y) * std::size_t(w) + std::size_t(x)] = r && t ? 1 : 0;
+      }
+    }
+    const compare::Image a = rgbImage(truth), b = rgbImage(fb);
+    const compare::NonFinite nonFinite = compare::findNonFiniteMismatches(a, b, both);
+    const double thresholds[] = {1.0 / 255.0, 8.0 / 255.0};
+    const compare::ImageStats stats = compare::computeStats(a, b, both, nonFinite, thresholds);
+    m.msMedian = summary.msMedian;
+    m.msMin = summary.msMin;
+    m.compared = stats.comparedPixels;
+    m.rmse = stats.overall.rmse;
+    m.maxAbs = stats.overall.maxAbs;
+    m.psnr = stats.overall.psnr;
+    m.over1 = stats.overThreshold[0].share;
+    m.over8 = stats.overThreshold[1].share;
+    m.nonFinite = nonFinite.count;
+
+    const std::string name = c.path + "," + c.model + "," + std::to_string(c.t.stacks) + "x" +
+                             std::to_string(c.t.slices) + "," + c.precision;
+    if (args.heatCase && *args.heatCase == name) {
+      std::ofstream heat(*args.heatFile, std::ios::binary);
+      heat << w << " " << h << "\n";
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const bool r = fb.primitiveId(x, y) != raster::kNoPrimitive;
+          const bool t = truthCovers(truth, x, y);
+          float e = -2.0f;
+          if (r != t) {
+            e = -1.0f;
+          } else if (r) {
+            const glm::vec4 d = glm::abs(fb.color(x, y) - truth.color(x, y));
+            e = std::max(d.r, std::max(d.g, d.b));
+          }
+          heat.write(reinterpret_cast<const char*>(&e), sizeof e);
+        }
+      }
+      if (!heat) throw std::runtime_error(args.heatFile->string() + ": cannot write");
+    }
+    const std::string key = rowKey(sceneName, w, h, threads, args.repeat, c.path, c.model, c.t, c.precision);
+    if (present.count(key)) continue;  // measured before; only the heat map was wanted
+    std::ostringstream row;
+    row << sceneName << ',' << w << ',' << h << ',' << threads << ',' << args.repeat << ',' << c.path << ','
+        << c.model << ',' << c.t.stacks << ',' << c.t.slices << ',' << scenes::triangleCount(scene) << ','
+        << c.precision << ',' << formatDouble(m.msMedian, 6) << ',' << formatDouble(m.msMin, 6) << ',' << m.compared
+        << ',' << formatDouble(m.rmse, 6) << ',' << formatDouble(m.maxAbs, 6) << ',' << formatDouble(m.psnr, 6)
+        << ',' << formatDouble(m.over1, 6) << ',' << formatDouble(m.over8, 6) << ',' << m.coverageDiff << ','
+        << m.nonFinite;
+    csv << row.str() << "\n" << std::flush;
+    if (!csv) throw std::runtime_error(args.csv->string() + ": write failed");
+    present.insert(key);
+  }
+  progress(err, todo.size(), todo.size(), elapsed(), "done");
+  err << "\n";
+  if (args.markdown) writeMarkdown(*args.csv, *args.markdown);
+  char line[256];
+  std::snprintf(line, sizeof line, "tessera: %s: %zu case(s) measured at %dx%d, %d thread(s), %d frame(s) each\n",
+                args.csv->string().c_str(), todo.size(), w, h, threads, args.repeat);
+  err << line;
+  return 0;
+}
+
+}  // namespace
+
+int runAccuracyCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  try {
+    const AccuracyArgs parsed = parseArgs(args);
+    if (parsed.help) {
+      out << kAccuracyHelp;
+      return 0;
+    }
+    return run(parsed, err);
+  } catch (const UsageError& e) {
+    err << "tessera: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "tessera: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tessera::reference
