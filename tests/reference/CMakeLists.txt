@@ -1,6 +1,8 @@
 # tessera_reference_tests: the ground-truth renderer against hand-computed
 # pixels and against Tessera's own rasterizer (a second implementation).
 add_executable(tessera_reference_tests
+  accuracy_command_test.cpp
+  stiff_truth_test.cpp
   intersect_test.cpp
   truth_command_test.cpp
   truth_pixels_test.cpp

@@ -222,10 +222,14 @@ TEST(StiffLight, HalfVectorOfOppositeLightAndViewIsZero) {
 
 // --- normals --------------------------------------------------------------------
 
-// Zero, denormal and NaN normals: safeNormalize's `dot(n, n) > 0` (G1)
-// turns each into the zero vector (a denormal's square underflows to 0 in
-// float; NaN fails the comparison), so the point gets the ambient constant.
-// Without it: 0 * inf or NaN.
+// Zero, denormal and NaN normals give the ambient constant. A zero or
+// denormal normal (whose square underflows to 0 in float) becomes the zero
+// vector in safeNormalize (G1); a NaN normal stays NaN through it (NaN * 0),
+// and it is lanesMax's `a > b ? a : b`, which returns 0 for max(NaN, 0)
+// (G7), together with the `l.n > 0` select (G5, false for NaN), that keeps
+// the result finite. Checked by removing them: without G7 the NaN case gives
+// NaN; without G1 and G7 the zero and denormal cases do too (G1 alone is
+// redundant with G7 in this equation; docs/numerics.md).
 TEST(StiffNormals, ZeroDenormalAndNaNNormalsGiveTheAmbientConstant) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   Light l = point({1.0f, 1.0f, 0.0f});
@@ -245,6 +249,21 @@ TEST(StiffNormals, ZeroDenormalAndNaNNormalsGiveTheAmbientConstant) {
   // The float denormal 1e-40 is a real direction in double (its square 1e-80 is a normal double).
   const LaneVec4<double> d = evalDouble(env1(l), m, {0, 0, -3}, {0, 0, 1e-40});
   EXPECT_GT(d.x, 0.125);
+}
+
+// safeNormalize itself (G1): zero and float-denormal vectors give exactly
+// the zero vector (without the `dot(a, a) > 0` select: 0 * inf = NaN); a
+// unit vector is unchanged; a NaN vector stays NaN (G7 handles it later).
+TEST(StiffNormals, SafeNormalizeGivesZeroForZeroAndDenormalVectors) {
+  for (LaneVec3<float> a : {LaneVec3<float>{0.0f, 0.0f, 0.0f}, LaneVec3<float>{1e-40f, 0.0f, -1e-41f}}) {
+    const LaneVec3<float> n = safeNormalize(a);
+    EXPECT_EQ(n.x, 0.0f);
+    EXPECT_EQ(n.y, 0.0f);
+    EXPECT_EQ(n.z, 0.0f);
+  }
+  const LaneVec3<float> unit = safeNormalize(LaneVec3<float>{0.0f, 0.0f, 1.0f});
+  EXPECT_EQ(unit.z, 1.0f);
+  EXPECT_TRUE(std::isnan(safeNormalize(LaneVec3<float>{std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f}).x));
 }
 
 // A mesh with NaN and zero normals renders without NaN on the Phong and

@@ -1,0 +1,87 @@
+// `tessera accuracy` in-process: the CSV it appends, resuming, the markdown
+// table, the heat map, and usage errors.
+#include "reference/accuracy_command.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/temp_dir.h"
+
+namespace tessera::reference {
+namespace {
+
+namespace fs = std::filesystem;
+using tessera::testing::TempDir;
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int status = runAccuracyCommand(args, out, err);
+  return {status, out.str(), err.str()};
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+constexpr const char* kScene = R"({
+  "image": {"width": 48, "height": 36, "background": [0.1, 0.1, 0.1, 1]},
+  "camera": {"type": "perspective", "eye": [0, 0, 4], "target": [0, 0, 0], "fovy": 45},
+  "lights": [{"position": [1, 2, 3, 1], "ambient": [0.1, 0.1, 0.1]}],
+  "materials": {"m": {"diffuse": [1, 0.8, 0], "specular": [1, 1, 1], "shininess": 100}},
+  "objects": [{"mesh": {"sphere": {"radius": 1}}, "material": "m"}]
+})";
+
+TEST(AccuracyCommand, AppendsRowsResumesAndWritesTheTable) {
+  TempDir dir("accuracy");
+  const fs::path scene = dir.path() / "s.json", csv = dir.path() / "a.csv", md = dir.path() / "a.md",
+                 heat = dir.path() / "h.f32";
+  std::ofstream(scene) << kScene;
+  const std::vector<std::string> args = {scene.string(),      "--csv",        csv.string(), "--markdown",
+                                         md.string(),         "--threads",    "1",          "--repeat",
+                                         "1",                 "--paths",      "flat,phong", "--models",
+                                         "blinn",             "--tessellations", "4x8,32x64", "--heat-map",
+                                         "phong,blinn,32x64,double=" + heat.string()};
+  Result r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("8/8"), std::string::npos) << r.err;  // the progress bar's last state
+  std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 9u);  // header + 2 paths x 2 tessellations x 2 precisions
+  EXPECT_EQ(rows[0].substr(0, 12), "scene,width,");
+  for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i].substr(rows[i].size() - 2), ",0") << rows[i];
+  EXPECT_EQ(lines(md).size(), 10u);
+  ASSERT_TRUE(fs::exists(heat));
+  EXPECT_EQ(fs::file_size(heat), std::string("48 36\n").size() + 48u * 36u * 4u);
+
+  // Resume: nothing new is measured or appended.
+  fs::remove(heat);
+  r = run(std::vector<std::string>(args.begin(), args.end() - 2));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(csv).size(), 9u);
+  EXPECT_NE(r.err.find("0 case(s) measured"), std::string::npos) << r.err;
+}
+
+TEST(AccuracyCommand, UsageErrors) {
+  EXPECT_EQ(run({}).status, 2);
+  EXPECT_EQ(run({"s.json"}).status, 2);  // no --csv
+  EXPECT_EQ(run({"s.json", "--csv", "a.csv", "--paths", "gourad"}).status, 2);
+  EXPECT_EQ(run({"s.json", "--csv", "a.csv", "--tessellations", "8"}).status, 2);
+  const Result help = run({"--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("usage: tessera accuracy"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tessera::reference
