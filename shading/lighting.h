@@ -104,9 +104,11 @@ extern template BasicPreparedLighting<float> prepareLighting<float>(const Lighti
 extern template BasicPreparedLighting<double> prepareLighting<double>(const LightingEnvironment&, const glm::dmat4&,
                                                                       const Material&, const std::optional<Material>&);
 
-// Smallest denominator a + b d + c d^2 used. Only reachable with a = 0 at
-// d = 0 (a light on the surface): there l is the zero vector, so diffuse and
-// specular are 0 and a finite f(d) keeps 0 * f(d) from becoming NaN.
+// Smallest denominator a + b d + c d^2 used. Reached with a = 0 at d = 0 (a
+// light on the surface: there l is the zero vector, so diffuse and specular
+// are 0 and a finite f(d) keeps 0 * f(d) from becoming NaN) and with tiny
+// accepted attenuations such as a = 1e-40, whose 1/a is inf in float
+// (docs/numerics.md G4, test StiffLight.ExtremeAttenuations).
 inline constexpr float kMinAttenuationDenominator = 1e-30f;
 
 // The lighting equation at eye-space point `posEye` with unit eye-space
