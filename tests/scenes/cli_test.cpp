@@ -9,6 +9,7 @@
 
 #include <csignal>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -213,7 +214,7 @@ TEST(Cli, HelpDescribesCommands) {
   const CliResult render = runCli(dir, {"render", "--help"});
   EXPECT_EQ(render.exitCode, 0);
   for (const char* option : {"-o", "--threads", "--tile-size", "--size", "--repeat", "--stats", "--primitive-ids",
-                             "--srgb"}) {
+                             "--srgb", "--precision"}) {
     EXPECT_TRUE(contains(render.out, option)) << option;
   }
 }
@@ -241,7 +242,7 @@ TEST(Cli, InvalidOptionValuesAreUsageErrorsNamingTheOption) {
   // check; the parser's other branches are the same code.
   const std::vector<std::vector<std::string>> cases = {
       {"--threads", "0"}, {"--threads", "2000"}, {"--size", "0x0"},       {"--size", "100000x1"},
-      {"--repeat", "0"},  {"--frobnicate"},
+      {"--repeat", "0"},  {"--frobnicate"}, {"--precision", "quad"},
       // A repeated option: which value was meant is unknown, so none is taken.
       {"--output", "b.png"}, {"--threads", "2", "--threads=3"},
   };
@@ -287,6 +288,19 @@ TEST(Cli, MalformedSceneNamesFileAndFieldAndWritesNothing) {
     EXPECT_FALSE(fs::exists(dir / "out.png")) << c.name;
     EXPECT_FALSE(fs::exists(dir / "ids.tif")) << c.name;
   }
+}
+
+// --precision double renders the same coverage (primitive IDs) as float.
+TEST(Cli, PrecisionDoubleRendersTheSameCoverage) {
+  TempDir dir("cli_precision");
+  for (const char* precision : {"float", "double"}) {
+    const CliResult r = runCli(dir, {"render", "-o", std::string(precision) + ".png", "--size", "64x48", "--precision",
+                                     precision, "--primitive-ids", std::string(precision) + ".tif"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const PrimitiveIdImage a = readPrimitiveIds(dir / "float.tif"), b = readPrimitiveIds(dir / "double.tif");
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_GT(std::count_if(a.ids.begin(), a.ids.end(), [](std::uint32_t id) { return id != 0xFFFFFFFFu; }), 100);
 }
 
 TEST(Cli, MissingSceneFileIsInputError) {
