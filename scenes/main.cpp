@@ -27,6 +27,7 @@
 #include "raster/isa.h"
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
+#include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
@@ -45,6 +46,7 @@ constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s eac
 constexpr std::string_view kUsage =
     "usage: tessera render [SCENE.json] -o OUT [options]\n"
     "       tessera truth [SCENE.json] -o OUT [options]\n"
+    "       tessera accuracy SCENE.json --csv OUT.csv [options]\n"
     "       tessera diff A B [options]\n"
     "       tessera glsl SCENE.json -o DIR [--size WxH]\n"
     "       tessera --help | --version\n";
@@ -77,6 +79,9 @@ constexpr std::string_view kRenderHelp =
     "                         function; alpha stays linear\n"
     "  --png-compression N    PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
     "                         default 1 (fastest that compresses), \"up\" row filter\n"
+    "  --precision P          float (default) or double: the vertex and fragment\n"
+    "                         lighting of every path in double, same coverage;\n"
+    "                         varyings are still interpolated in float\n"
     "  -h, --help             show this help\n"
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
@@ -89,6 +94,10 @@ constexpr std::string_view kTopHelp =
     "       tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
     "                                 the analytic ground truth (exact shapes, lighting in double)\n"
     "       tessera truth --help      options of the truth command\n"
+    "       tessera accuracy SCENE.json --csv OUT.csv [options]\n"
+    "                                 error against the truth and run time, per path,\n"
+    "                                 specular model, tessellation and precision\n"
+    "       tessera accuracy --help   options of the accuracy command\n"
     "       tessera diff A B [options] compare two images (exit 0 pass, 1 fail, 2 error)\n"
     "       tessera diff --help       options of the diff command\n"
     "       tessera glsl SCENE.json -o DIR  the scene's lighting as GLSL 330/450 shaders + uniforms\n"
@@ -113,6 +122,7 @@ struct RenderArgs {
   std::optional<fs::path> primitiveIds;
   bool srgb = false;
   std::optional<int> pngCompression;
+  shading::Precision precision = shading::Precision::Float;
   bool help = false;
 };
 
@@ -206,6 +216,15 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       r.srgb = true;
     } else if (arg == "--png-compression") {
       r.pngCompression = parseInt(arg, value(), 0, scenes::kMaxPngCompression);
+    } else if (arg == "--precision") {
+      const std::string_view p = value();
+      if (p == "float") {
+        r.precision = shading::Precision::Float;
+      } else if (p == "double") {
+        r.precision = shading::Precision::Double;
+      } else {
+        throw UsageError("--precision: '" + std::string(p) + "' is not float or double");
+      }
     } else if (arg.starts_with("-") && arg != "-") {
       throw UsageError("unknown option '" + std::string(arg) + "' (see tessera render --help)");
     } else if (!r.scene) {
@@ -248,6 +267,7 @@ int runRender(const RenderArgs& args) {
   const auto runStart = std::chrono::steady_clock::now();
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
+  for (scenes::SceneObject& object : scene.objects) object.surface.precision = args.precision;
   scenes::prepareObjects(scene);  // once per scene, not per frame
   std::vector<scenes::PathRole> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -351,6 +371,10 @@ int run(int argc, char** argv) {
   if (command == "--version" || command == "version") {
     std::printf("tessera %s\n", TESSERA_VERSION);
     return 0;
+  }
+  if (command == "accuracy") {  // reference/accuracy_command.h
+    const std::vector<std::string> accuracyArgs(args.begin() + 1, args.end());
+    return reference::runAccuracyCommand(accuracyArgs, std::cout, std::cerr);
   }
   if (command == "truth") {  // reference/truth_command.h
     const std::vector<std::string> truthArgs(args.begin() + 1, args.end());

@@ -49,7 +49,9 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
     try {
-      if (object.prepared && object.prepared->matches(object.mesh)) {
+      // Double precision (the reference path) draws from the Mesh itself.
+      if (object.prepared && object.prepared->matches(object.mesh) &&
+          object.surface.precision == shading::Precision::Float) {
         shading::drawLitMesh(renderer, fb, scene.raster, *object.prepared, object.worldFromModel, scene.camera,
                              scene.lighting, object.surface, firstPrimitiveId);
       } else {  // prepares the mesh for this draw only (timed as application-side work)

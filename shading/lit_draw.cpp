@@ -95,6 +95,13 @@ bool PreparedMesh::matches(const Mesh& mesh) const {
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
+  if (surface.precision == Precision::Double) {
+    // The double-precision reference path builds its own double inputs
+    // per draw (lit_draw_double.cpp); PreparedMesh validates the mesh.
+    const PreparedMesh validated(mesh);
+    drawLitMeshDouble(renderer, fb, state, mesh, worldFromModel, camera, lighting, surface, firstPrimitiveId);
+    return;
+  }
   raster::StageTimer timer;
   const PreparedMesh prepared(mesh);
   renderer.addApplicationMs(timer.lapMs());
@@ -104,6 +111,9 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const PreparedMesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
+  if (surface.precision == Precision::Double) {
+    throw std::invalid_argument("double precision draws take the Mesh (not a PreparedMesh)");
+  }
   raster::StageTimer timer;
   DrawTransforms transforms;
   transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
