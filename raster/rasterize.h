@@ -125,6 +125,7 @@ struct BlockEdge {
 };
 
 inline constexpr MaskVector kLaneBits = {1, 2, 4, 8, 16, 32, 64, 128};
+inline constexpr DoubleVector kLaneIndices = {0, 1, 2, 3, 4, 5, 6, 7};
 
 // Lanes whose bit is set in `bits`.
 inline BoolLanes lanesFromBits(LaneMask bits) { return BoolLanes{(kLaneBits & std::int32_t(bits)) != 0}; }
@@ -165,10 +166,8 @@ struct DepthOrderings {
 inline void weightsOfRow(const SetupTriangle& t, int xs, int y, const BoolLanes& on, FloatLanes (&weights)[3]) {
   for (int k = 0; k < 3; ++k) {
     const EdgeFunction& e = t.edge[k];
-    const double step = double(e.a * kSubpixelOne);
-    DoubleVector value;
-    const double first = double(edgeValueAt(e, xs, y));
-    for (int l = 0; l < kLanes; ++l) value[l] = first + step * double(l);
+    // step * l and the sum are integers below 2^49: exact.
+    const DoubleVector value = double(edgeValueAt(e, xs, y)) + double(e.a * kSubpixelOne) * kLaneIndices;
     const FloatLanes w = FloatLanes(__builtin_convertvector(value, FloatVector)) * t.invDoubleArea;
     weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
   }
@@ -391,10 +390,17 @@ void shadePacket(const TriangleVaryings<kVaryings>& t, const FloatLanes (&weight
   const FloatLanes rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
   if (ctx.mask == kAllLanes && ctx.y[0] == ctx.y[kLanes - 1] && ctx.x[kLanes - 1] - ctx.x[0] == kLanes - 1) {
     // A whole run of one row: one contiguous store of 8 RGBA pixels.
-    float* out = &fb.color(ctx.x[0], ctx.y[0]).r;
-    for (int l = 0; l < kLanes; ++l) {
-      for (int c = 0; c < 4; ++c) out[4 * l + c] = rgba[c][l];
-    }
+    // Transposed from 4 planes of 8 lanes to 8 RGBA pixels with shuffles
+    // (pure data movement: the same bits as storing lane by lane).
+    const FloatVector rgLow = __builtin_shufflevector(rgba[0].v, rgba[1].v, 0, 8, 1, 9, 2, 10, 3, 11);
+    const FloatVector rgHigh = __builtin_shufflevector(rgba[0].v, rgba[1].v, 4, 12, 5, 13, 6, 14, 7, 15);
+    const FloatVector baLow = __builtin_shufflevector(rgba[2].v, rgba[3].v, 0, 8, 1, 9, 2, 10, 3, 11);
+    const FloatVector baHigh = __builtin_shufflevector(rgba[2].v, rgba[3].v, 4, 12, 5, 13, 6, 14, 7, 15);
+    const FloatVector pixels[4] = {__builtin_shufflevector(rgLow, baLow, 0, 1, 8, 9, 2, 3, 10, 11),
+                                   __builtin_shufflevector(rgLow, baLow, 4, 5, 12, 13, 6, 7, 14, 15),
+                                   __builtin_shufflevector(rgHigh, baHigh, 0, 1, 8, 9, 2, 3, 10, 11),
+                                   __builtin_shufflevector(rgHigh, baHigh, 4, 5, 12, 13, 6, 7, 14, 15)};
+    std::memcpy(&fb.color(ctx.x[0], ctx.y[0]), pixels, sizeof pixels);
     if (writePrimitiveIds) {
       std::uint32_t* ids = &fb.primitiveId(ctx.x[0], ctx.y[0]);
       for (int l = 0; l < kLanes; ++l) ids[l] = t.primitiveId;
