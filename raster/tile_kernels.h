@@ -27,13 +27,21 @@
 // Target attributes of the kernel entries. No "fma": SSE4 has none, so FMA
 // on wider targets alone would break bit identity (and -ffp-contract=off
 // keeps the compiler from forming it where AVX-512F makes it available).
-#define TESSERA_TARGET_SSE4 __attribute__((target("sse4.2,popcnt"), flatten))
-#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,bmi,bmi2,lzcnt,popcnt,f16c"), flatten))
+// Sanitizer builds leave out `flatten`: inlining every shader into each
+// entry under ASan takes GCC more than ten minutes per file, and without it
+// the entries call the same (baseline-compiled) code, so results are the same.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TESSERA_KERNEL_FLATTEN
+#else
+#define TESSERA_KERNEL_FLATTEN flatten
+#endif
+#define TESSERA_TARGET_SSE4 __attribute__((target("sse4.2,popcnt"), TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN))
 #define TESSERA_TARGET_AVX512                                                                         \
   __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
                         "prefer-vector-width=512"),                                                   \
-                 flatten))
-#define TESSERA_TARGET_SCALAR __attribute__((flatten))
+                 TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_SCALAR __attribute__((TESSERA_KERNEL_FLATTEN))
 
 namespace tessera::raster {
 
