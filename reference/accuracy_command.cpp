@@ -23,6 +23,7 @@
 #include "raster/parallel.h"
 #include "raster/pipeline.h"
 #include "reference/truth_renderer.h"
+#include "scenes/cli_args.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 #include "scenes/shapes.h"
@@ -33,9 +34,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using scenes::UsageError;
 
 struct Tessellation {
   int stacks = 0, slices = 0;
@@ -58,18 +57,6 @@ struct AccuracyArgs {
   bool help = false;
 };
 
-int parseInt(std::string_view option, std::string_view text, int lo, int hi) {
-  long long value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not an integer");
-  }
-  if (value < lo || value > hi) {
-    throw UsageError(std::string(option) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
-                     ".." + std::to_string(hi));
-  }
-  return int(value);
-}
 
 std::vector<std::string> splitList(std::string_view text) {
   std::vector<std::string> out;
@@ -96,8 +83,8 @@ std::vector<std::string> parseChoices(std::string_view option, std::string_view 
 Tessellation parseTessellation(std::string_view option, std::string_view text) {
   const std::size_t x = text.find('x');
   if (x == std::string_view::npos) throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not STACKSxSLICES");
-  return {parseInt(option, text.substr(0, x), 2, scenes::kMaxShapeSegments),
-          parseInt(option, text.substr(x + 1), 3, scenes::kMaxShapeSegments)};
+  return {scenes::parseIntOption(option, text.substr(0, x), 2, scenes::kMaxShapeSegments),
+          scenes::parseIntOption(option, text.substr(x + 1), 3, scenes::kMaxShapeSegments)};
 }
 
 AccuracyArgs parseArgs(std::span<const std::string> args) {
@@ -123,15 +110,11 @@ AccuracyArgs parseArgs(std::span<const std::string> args) {
     } else if (arg == "--markdown") {
       r.markdown = fs::path(value());
     } else if (arg == "--size") {
-      const std::string_view text = value();
-      const std::size_t x = text.find('x');
-      if (x == std::string_view::npos) throw UsageError("--size: '" + std::string(text) + "' is not WIDTHxHEIGHT");
-      r.size = {parseInt("--size width", text.substr(0, x), 1, raster::kMaxFramebufferDimension),
-                parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
+      r.size = scenes::parseSizeOption(value());
     } else if (arg == "--threads") {
-      r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+      r.threads = scenes::parseIntOption(arg, value(), 1, raster::kMaxThreads);
     } else if (arg == "--repeat") {
-      r.repeat = parseInt(arg, value(), 1, 1000);
+      r.repeat = scenes::parseIntOption(arg, value(), 1, 1000);
     } else if (arg == "--paths") {
       r.paths = parseChoices(arg, value(), {"flat_constant", "flat", "gouraud", "phong"});
     } else if (arg == "--models") {

@@ -13,6 +13,7 @@
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
 #include "reference/truth_renderer.h"
+#include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
 #include "scenes/render.h"
@@ -23,9 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using scenes::UsageError;
 
 struct TruthArgs {
   std::optional<fs::path> scene;
@@ -35,18 +34,6 @@ struct TruthArgs {
   bool help = false;
 };
 
-int parseInt(std::string_view option, std::string_view text, int lo, int hi) {
-  long long value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not an integer");
-  }
-  if (value < lo || value > hi) {
-    throw UsageError(std::string(option) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
-                     ".." + std::to_string(hi));
-  }
-  return int(value);
-}
 
 TruthArgs parseArgs(std::span<const std::string> args) {
   TruthArgs r;
@@ -70,15 +57,9 @@ TruthArgs parseArgs(std::span<const std::string> args) {
       r.output = fs::path(value());
       if (r.output->empty()) throw UsageError("-o: empty file name");
     } else if (arg == "--size") {
-      const std::string_view text = value();
-      const std::size_t x = text.find('x');
-      if (x == std::string_view::npos) {
-        throw UsageError("--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (for example 1920x1080)");
-      }
-      r.size = {parseInt("--size width", text.substr(0, x), 1, raster::kMaxFramebufferDimension),
-                parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
+      r.size = scenes::parseSizeOption(value());
     } else if (arg == "--threads") {
-      r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+      r.threads = scenes::parseIntOption(arg, value(), 1, raster::kMaxThreads);
     } else if (arg.starts_with("-") && arg != "-") {
       throw UsageError("unknown option '" + std::string(arg) + "' (see tessera truth --help)");
     } else if (!r.scene) {

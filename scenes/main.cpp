@@ -29,6 +29,7 @@
 #include "raster/pipeline.h"
 #include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
+#include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
 #include "scenes/output_file.h"
@@ -105,10 +106,7 @@ constexpr std::string_view kTopHelp =
     "       tessera --help            this help\n"
     "       tessera --version         print the version\n";
 
-// A bad command line: exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using scenes::UsageError;
 
 struct RenderArgs {
   std::optional<fs::path> scene;
@@ -126,29 +124,6 @@ struct RenderArgs {
   bool help = false;
 };
 
-// The whole of `text` as a decimal integer in [lo, hi], or a UsageError
-// naming the option.
-int parseInt(std::string_view option, std::string_view text, int lo, int hi) {
-  long long value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not an integer");
-  }
-  if (value < lo || value > hi) {
-    throw UsageError(std::string(option) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
-                     ".." + std::to_string(hi));
-  }
-  return int(value);
-}
-
-std::pair<int, int> parseSize(std::string_view text) {
-  const std::size_t x = text.find('x');
-  if (x == std::string_view::npos) {
-    throw UsageError("--size: '" + std::string(text) + "' is not WIDTHxHEIGHT (for example 1920x1080)");
-  }
-  return {parseInt("--size width", text.substr(0, x), 1, raster::kMaxFramebufferDimension),
-          parseInt("--size height", text.substr(x + 1), 1, raster::kMaxFramebufferDimension)};
-}
 
 // The files `args` asks to write, each with the option that names it.
 std::vector<scenes::PathRole> outputPaths(const RenderArgs& args) {
@@ -194,19 +169,19 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
     } else if (arg == "-o" || arg == "--output") {
       r.output = fs::path(value());
     } else if (arg == "--threads") {
-      r.threads = parseInt(arg, value(), 1, raster::kMaxThreads);
+      r.threads = scenes::parseIntOption(arg, value(), 1, raster::kMaxThreads);
     } else if (arg == "--isa") {
       r.isa = std::string(value());
     } else if (arg == "--tile-size") {
-      r.tileSize = parseInt(arg, value(), 8, 1024);
+      r.tileSize = scenes::parseIntOption(arg, value(), 8, 1024);
       if (r.tileSize % raster::kLanes != 0) {
         throw UsageError("--tile-size: " + std::to_string(r.tileSize) + " is not a multiple of " +
                          std::to_string(raster::kLanes));
       }
     } else if (arg == "--size") {
-      r.size = parseSize(value());
+      r.size = scenes::parseSizeOption(value());
     } else if (arg == "--repeat") {
-      r.repeat = parseInt(arg, value(), 1, kMaxRepeat);
+      r.repeat = scenes::parseIntOption(arg, value(), 1, kMaxRepeat);
     } else if (arg == "--stats") {
       r.stats = std::string(value());
     } else if (arg == "--primitive-ids") {
@@ -215,7 +190,7 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       flag();
       r.srgb = true;
     } else if (arg == "--png-compression") {
-      r.pngCompression = parseInt(arg, value(), 0, scenes::kMaxPngCompression);
+      r.pngCompression = scenes::parseIntOption(arg, value(), 0, scenes::kMaxPngCompression);
     } else if (arg == "--precision") {
       const std::string_view p = value();
       if (p == "float") {
