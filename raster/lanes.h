@@ -25,23 +25,61 @@
 
 namespace tessera::raster {
 
-// Pixels per fragment packet: a horizontal run of 8 pixels of one row.
+// Pixels per fragment packet: a horizontal run of 8 pixels of one row. The
+// deferred pass 2 on AVX-512 shades packets of kWideLanes (two such runs, or
+// 16 gathered pixels) in one BasicFloatLanes<16>: the lighting is a long
+// dependency chain per packet, and 16 lanes give the core two independent
+// chains per instruction stream (measured on the development machine's Zen 4:
+// a full-screen Blinn-Phong layer's lighting 1.7x faster with 16 lanes in
+// zmm registers than with 8 in ymm; with AVX2, 16 lanes in pairs of ymm
+// registers are slower than 8, for want of registers). A lane computes the
+// same operations in the same order whatever the width, so both widths give
+// the same bits.
 inline constexpr int kLanes = 8;
+inline constexpr int kWideLanes = 16;
 
 // Bit i set = lane i active.
 using LaneMask = std::uint32_t;
 inline constexpr LaneMask kAllLanes = (1u << kLanes) - 1u;
+template <int N>
+inline constexpr LaneMask kAllLanesOf = N >= 32 ? ~LaneMask{0} : (LaneMask{1} << N) - 1u;
 
-using FloatVector = float __attribute__((vector_size(kLanes * sizeof(float))));
-using MaskVector = std::int32_t __attribute__((vector_size(kLanes * sizeof(float))));
+// GCC/Clang generic vectors of N floats / int32 (an alias template cannot
+// carry vector_size, so one specialization per width).
+template <int N>
+struct LaneVectorTypes;
+template <>
+struct LaneVectorTypes<8> {
+  typedef float Float __attribute__((vector_size(8 * sizeof(float))));
+  typedef std::int32_t Mask __attribute__((vector_size(8 * sizeof(float))));
+};
+template <>
+struct LaneVectorTypes<16> {
+  typedef float Float __attribute__((vector_size(16 * sizeof(float))));
+  typedef std::int32_t Mask __attribute__((vector_size(16 * sizeof(float))));
+};
+template <int N>
+using BasicFloatVector = typename LaneVectorTypes<N>::Float;
+template <int N>
+using BasicMaskVector = typename LaneVectorTypes<N>::Mask;
+using FloatVector = BasicFloatVector<kLanes>;
+using MaskVector = BasicMaskVector<kLanes>;
 
-struct FloatLanes {
-  FloatVector v;
+// alignas: a generic vector's natural alignment depends on the instruction
+// set a translation unit is compiled for (GCC caps it at 16 bytes without
+// AVX), and the kernels are compiled for several; stating it makes the type's
+// layout the same everywhere, so memory allocated by baseline code is
+// aligned as the AVX kernels' aligned loads expect.
+template <int N>
+struct alignas(N * sizeof(float)) BasicFloatLanes {
+  using Vector = BasicFloatVector<N>;
+  static constexpr int kWidth = N;
+  Vector v;
 
-  FloatLanes() = default;
+  BasicFloatLanes() = default;
   // Broadcast: implicit, so scalar constants mix with packets as in GLSL.
-  constexpr FloatLanes(float s) : v{s, s, s, s, s, s, s, s} {}
-  explicit constexpr FloatLanes(FloatVector lanes) : v(lanes) {}
+  constexpr BasicFloatLanes(float s) : v(Vector{} + s) {}
+  explicit constexpr BasicFloatLanes(Vector lanes) : v(lanes) {}
 
   // Lane access (a subscripted generic vector is an lvalue in GCC; clang
   // does not bind a reference to one, so the clang build used for fuzzing,
@@ -53,19 +91,21 @@ struct FloatLanes {
 #endif
   float operator[](int i) const { return v[i]; }
 
-#define TESSERA_LANES_BINARY(op)                                               \
-  friend FloatLanes operator op(const FloatLanes& a, const FloatLanes& b) {    \
-    return FloatLanes(a.v op b.v);                                             \
-  }                                                                            \
-  FloatLanes& operator op##=(const FloatLanes& b) { return *this = *this op b; }
+#define TESSERA_LANES_BINARY(op)                                                          \
+  friend BasicFloatLanes operator op(const BasicFloatLanes& a, const BasicFloatLanes& b) { \
+    return BasicFloatLanes(a.v op b.v);                                                   \
+  }                                                                                       \
+  BasicFloatLanes& operator op##=(const BasicFloatLanes& b) { return *this = *this op b; }
   TESSERA_LANES_BINARY(+)
   TESSERA_LANES_BINARY(-)
   TESSERA_LANES_BINARY(*)
   TESSERA_LANES_BINARY(/)
 #undef TESSERA_LANES_BINARY
 
-  friend FloatLanes operator-(const FloatLanes& a) { return FloatLanes(-a.v); }
+  friend BasicFloatLanes operator-(const BasicFloatLanes& a) { return BasicFloatLanes(-a.v); }
 };
+using FloatLanes = BasicFloatLanes<kLanes>;
+using WideFloatLanes = BasicFloatLanes<kWideLanes>;
 
 // Lane-generic helpers. Each has a float overload with the same semantics so
 // shading code written once as a template on F in {float, FloatLanes} (and
@@ -91,14 +131,17 @@ inline double lanesPow(double a, double b) { return std::pow(a, b); }
 // Lane mask of a comparison: all ones (-1) where it holds, 0 elsewhere, one
 // 32-bit integer per float lane, so comparisons, && and selects are the
 // target's vector compare, and and blend.
-struct BoolLanes {
-  MaskVector v;
+template <int N>
+struct alignas(N * sizeof(float)) BasicBoolLanes {
+  BasicMaskVector<N> v;
   bool operator[](int i) const { return v[i] != 0; }
 };
+using BoolLanes = BasicBoolLanes<kLanes>;
 
-#define TESSERA_LANES_COMPARE(op)                                              \
-  inline BoolLanes operator op(const FloatLanes& a, const FloatLanes& b) {     \
-    return BoolLanes{a.v op b.v};                                              \
+#define TESSERA_LANES_COMPARE(op)                                                              \
+  template <int N>                                                                             \
+  inline BasicBoolLanes<N> operator op(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) { \
+    return BasicBoolLanes<N>{a.v op b.v};                                                      \
   }
 TESSERA_LANES_COMPARE(<)
 TESSERA_LANES_COMPARE(<=)
@@ -106,41 +149,61 @@ TESSERA_LANES_COMPARE(>)
 TESSERA_LANES_COMPARE(>=)
 #undef TESSERA_LANES_COMPARE
 
-inline BoolLanes operator&&(const BoolLanes& a, const BoolLanes& b) { return BoolLanes{a.v & b.v}; }
+template <int N>
+inline BasicBoolLanes<N> operator&&(const BasicBoolLanes<N>& a, const BasicBoolLanes<N>& b) {
+  return BasicBoolLanes<N>{a.v & b.v};
+}
 
 // select(c, a, b) as a bitwise blend: exactly a's or b's bits per lane.
-inline FloatLanes lanesSelect(const BoolLanes& c, const FloatLanes& a, const FloatLanes& b) {
-  const MaskVector bits = (c.v & std::bit_cast<MaskVector>(a.v)) | (~c.v & std::bit_cast<MaskVector>(b.v));
-  return FloatLanes(std::bit_cast<FloatVector>(bits));
+template <int N>
+inline BasicFloatLanes<N> lanesSelect(const BasicBoolLanes<N>& c, const BasicFloatLanes<N>& a,
+                                      const BasicFloatLanes<N>& b) {
+  using Mask = BasicMaskVector<N>;
+  const Mask bits = (c.v & std::bit_cast<Mask>(a.v)) | (~c.v & std::bit_cast<Mask>(b.v));
+  return BasicFloatLanes<N>(std::bit_cast<BasicFloatVector<N>>(bits));
 }
 
 // Same semantics as the scalar overloads: max(a,b) = a > b ? a : b, so a NaN
 // in `a` yields `b` (max(NaN, 0) == 0 keeps NaN out of clamped terms).
-inline FloatLanes lanesMax(const FloatLanes& a, const FloatLanes& b) { return lanesSelect(a > b, a, b); }
-inline FloatLanes lanesMin(const FloatLanes& a, const FloatLanes& b) { return lanesSelect(a < b, a, b); }
+template <int N>
+inline BasicFloatLanes<N> lanesMax(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+  return lanesSelect(a > b, a, b);
+}
+template <int N>
+inline BasicFloatLanes<N> lanesMin(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+  return lanesSelect(a < b, a, b);
+}
 
 // Per-lane functions over a plain array, which the compiler vectorizes as a
 // loop (the kernels are branch-free; lane_exp_log.h).
-template <class Fn>
-inline FloatLanes lanesApply(const FloatLanes& a, Fn fn) {
-  float in[kLanes], out[kLanes];
+template <int N, class Fn>
+inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, Fn fn) {
+  float in[N], out[N];
   std::memcpy(in, &a.v, sizeof in);
-  for (int i = 0; i < kLanes; ++i) out[i] = fn(in[i]);
-  FloatLanes r;
+  for (int i = 0; i < N; ++i) out[i] = fn(in[i]);
+  BasicFloatLanes<N> r;
   std::memcpy(&r.v, out, sizeof out);
   return r;
 }
-inline FloatLanes lanesSqrt(const FloatLanes& a) {
+template <int N>
+inline BasicFloatLanes<N> lanesSqrt(const BasicFloatLanes<N>& a) {
   return lanesApply(a, [](float x) { return std::sqrt(x); });
 }
-inline FloatLanes lanesExp2(const FloatLanes& a) { return lanesApply(a, exp2Lane); }
-inline FloatLanes lanesLog2(const FloatLanes& a) { return lanesApply(a, log2Lane); }
-inline FloatLanes lanesPow(const FloatLanes& a, const FloatLanes& b) {
-  float base[kLanes], exponent[kLanes], out[kLanes];
+template <int N>
+inline BasicFloatLanes<N> lanesExp2(const BasicFloatLanes<N>& a) {
+  return lanesApply(a, exp2Lane);
+}
+template <int N>
+inline BasicFloatLanes<N> lanesLog2(const BasicFloatLanes<N>& a) {
+  return lanesApply(a, log2Lane);
+}
+template <int N>
+inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+  float base[N], exponent[N], out[N];
   std::memcpy(base, &a.v, sizeof base);
   std::memcpy(exponent, &b.v, sizeof exponent);
-  for (int i = 0; i < kLanes; ++i) out[i] = powLane(base[i], exponent[i]);
-  FloatLanes r;
+  for (int i = 0; i < N; ++i) out[i] = powLane(base[i], exponent[i]);
+  BasicFloatLanes<N> r;
   std::memcpy(&r.v, out, sizeof out);
   return r;
 }

@@ -68,8 +68,10 @@ inline constexpr int kBlockSize = kLanes;
 // Clamp to [0, 1] for the framebuffer write; NaN maps to 0 (both comparisons
 // are false), so nothing in the framebuffer is ever NaN.
 inline float clampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
-inline FloatLanes clampUnit(const FloatLanes& v) {
-  return lanesSelect(v > FloatLanes(0.0f), lanesSelect(v < FloatLanes(1.0f), v, FloatLanes(1.0f)), FloatLanes(0.0f));
+template <int N>
+inline BasicFloatLanes<N> clampUnit(const BasicFloatLanes<N>& v) {
+  using L = BasicFloatLanes<N>;
+  return lanesSelect(v > L(0.0f), lanesSelect(v < L(1.0f), v, L(1.0f)), L(0.0f));
 }
 
 // Exact edge value of pixel (x, y)'s centre.
@@ -172,8 +174,7 @@ inline void weightsOfRow(const SetupTriangle& t, int xs, int y, const BoolLanes&
     weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
   }
 }
-inline void weightsOfPixels(const SetupTriangle& t, const int (&x)[kLanes], const int (&y)[kLanes],
-                            FloatLanes (&weights)[3]) {
+inline void weightsOfPixels(const SetupTriangle& t, const int* x, const int* y, FloatLanes (&weights)[3]) {
   DoubleVector px, py;
   for (int l = 0; l < kLanes; ++l) {
     px[l] = double(std::int64_t(x[l]) * kSubpixelOne + kSubpixelHalf);
@@ -367,62 +368,103 @@ struct TriangleVaryings {
   }
 };
 
-// Interpolates the triangle's varyings at the packet's lanes (screen weights
-// in `weights`), runs the fragment shader and writes the masked lanes.
-template <int kVaryings, class FS>
-void shadePacket(const TriangleVaryings<kVaryings>& t, const FloatLanes (&weights)[3], const FragmentContext& ctx,
-                 const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
-  typename FS::template Varyings<FloatLanes> packet;
+// The N lanes of a packet from its N / kLanes runs of 8 (N = 8 or 16).
+template <int N>
+inline BasicFloatLanes<N> concatLanes(const FloatLanes (&parts)[N / kLanes]) {
+  static_assert(N == kLanes || N == 2 * kLanes);
+  if constexpr (N == kLanes) {
+    return parts[0];
+  } else {
+    return BasicFloatLanes<N>(
+        __builtin_shufflevector(parts[0].v, parts[1].v, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  }
+}
+
+// Lanes [8 s, 8 s + 8) of a packet.
+template <int N>
+inline FloatLanes segmentLanes(const BasicFloatLanes<N>& a, int s) {
+  FloatLanes r;
+  std::memcpy(&r.v, reinterpret_cast<const float*>(&a.v) + s * kLanes, sizeof r.v);
+  return r;
+}
+
+// Writes 8 RGBA pixels of one row, given as 4 planes of 8 lanes, with one
+// contiguous store: transposed with shuffles (pure data movement: the same
+// bits as storing lane by lane).
+inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
+  const FloatVector rgLow = __builtin_shufflevector(rgba[0].v, rgba[1].v, 0, 8, 1, 9, 2, 10, 3, 11);
+  const FloatVector rgHigh = __builtin_shufflevector(rgba[0].v, rgba[1].v, 4, 12, 5, 13, 6, 14, 7, 15);
+  const FloatVector baLow = __builtin_shufflevector(rgba[2].v, rgba[3].v, 0, 8, 1, 9, 2, 10, 3, 11);
+  const FloatVector baHigh = __builtin_shufflevector(rgba[2].v, rgba[3].v, 4, 12, 5, 13, 6, 14, 7, 15);
+  const FloatVector pixels[4] = {__builtin_shufflevector(rgLow, baLow, 0, 1, 8, 9, 2, 3, 10, 11),
+                                 __builtin_shufflevector(rgLow, baLow, 4, 5, 12, 13, 6, 7, 14, 15),
+                                 __builtin_shufflevector(rgHigh, baHigh, 0, 1, 8, 9, 2, 3, 10, 11),
+                                 __builtin_shufflevector(rgHigh, baHigh, 4, 5, 12, 13, 6, 7, 14, 15)};
+  std::memcpy(destination, pixels, sizeof pixels);
+}
+
+// Interpolates the triangle's varyings at the packet's N lanes (screen
+// weights in `weights`), runs the fragment shader and writes the masked
+// lanes, run of 8 by run of 8.
+template <int N, int kVaryings, class FS>
+void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
+                 const BasicFragmentContext<N>& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
+  using L = BasicFloatLanes<N>;
+  typename FS::template Varyings<L> packet;
   if constexpr (kVaryings > 0) {
     const auto& vary = t.vary;
     // Perspective-correct weights: b_k = (l_k / w_k) / sum_j (l_j / w_j).
-    const FloatLanes f0 = weights[0] * t.invW[0], f1 = weights[1] * t.invW[1], f2 = weights[2] * t.invW[2];
-    const FloatLanes inv = FloatLanes(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
-    const FloatLanes b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
-    FloatLanes soa[kVaryings];
+    const L f0 = weights[0] * t.invW[0], f1 = weights[1] * t.invW[1], f2 = weights[2] * t.invW[2];
+    const L inv = L(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
+    const L b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
+    L soa[kVaryings];
     for (int j = 0; j < kVaryings; ++j) soa[j] = b0 * vary[0][j] + b1 * vary[1][j] + b2 * vary[2][j];
     static_assert(sizeof(packet) == sizeof(soa));
     std::memcpy(&packet, soa, sizeof(soa));
   } else {
     (void)weights;
   }
-  const LaneVec4<FloatLanes> shaded = fs.shadeFragments(packet, ctx);
-  const FloatLanes rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
-  if (ctx.mask == kAllLanes && ctx.y[0] == ctx.y[kLanes - 1] && ctx.x[kLanes - 1] - ctx.x[0] == kLanes - 1) {
-    // A whole run of one row: one contiguous store of 8 RGBA pixels.
-    // Transposed from 4 planes of 8 lanes to 8 RGBA pixels with shuffles
-    // (pure data movement: the same bits as storing lane by lane).
-    const FloatVector rgLow = __builtin_shufflevector(rgba[0].v, rgba[1].v, 0, 8, 1, 9, 2, 10, 3, 11);
-    const FloatVector rgHigh = __builtin_shufflevector(rgba[0].v, rgba[1].v, 4, 12, 5, 13, 6, 14, 7, 15);
-    const FloatVector baLow = __builtin_shufflevector(rgba[2].v, rgba[3].v, 0, 8, 1, 9, 2, 10, 3, 11);
-    const FloatVector baHigh = __builtin_shufflevector(rgba[2].v, rgba[3].v, 4, 12, 5, 13, 6, 14, 7, 15);
-    const FloatVector pixels[4] = {__builtin_shufflevector(rgLow, baLow, 0, 1, 8, 9, 2, 3, 10, 11),
-                                   __builtin_shufflevector(rgLow, baLow, 4, 5, 12, 13, 6, 7, 14, 15),
-                                   __builtin_shufflevector(rgHigh, baHigh, 0, 1, 8, 9, 2, 3, 10, 11),
-                                   __builtin_shufflevector(rgHigh, baHigh, 4, 5, 12, 13, 6, 7, 14, 15)};
-    std::memcpy(&fb.color(ctx.x[0], ctx.y[0]), pixels, sizeof pixels);
-    if (writePrimitiveIds) {
-      std::uint32_t* ids = &fb.primitiveId(ctx.x[0], ctx.y[0]);
-      for (int l = 0; l < kLanes; ++l) ids[l] = t.primitiveId;
+  const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
+  const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
+  for (int s = 0; s < N / kLanes; ++s) {
+    const LaneMask mask = (ctx.mask >> (s * kLanes)) & kAllLanes;
+    if (mask == 0) continue;
+    const int* x = ctx.x + s * kLanes;
+    const int* y = ctx.y + s * kLanes;
+    const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
+                               segmentLanes(rgba[3], s)};
+    // Lanes are filled in scan order (x increasing within a row), so 8 lanes
+    // on one row spanning 8 columns are one whole run.
+    if (mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1) {
+      storeRgbaRun(run, &fb.color(x[0], y[0]));
+      if (writePrimitiveIds) {
+        std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
+        for (int l = 0; l < kLanes; ++l) ids[l] = t.primitiveId;
+      }
+      continue;
     }
-    return;
-  }
-  for (int l = 0; l < kLanes; ++l) {
-    if (!((ctx.mask >> l) & 1u)) continue;
-    fb.color(ctx.x[l], ctx.y[l]) = glm::vec4(rgba[0][l], rgba[1][l], rgba[2][l], rgba[3][l]);
-    if (writePrimitiveIds) fb.primitiveId(ctx.x[l], ctx.y[l]) = t.primitiveId;
+    for (int l = 0; l < kLanes; ++l) {
+      if (!((mask >> l) & 1u)) continue;
+      fb.color(x[l], y[l]) = glm::vec4(run[0][l], run[1][l], run[2][l], run[3][l]);
+      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = t.primitiveId;
+    }
   }
 }
 
-// Deferred order, pass 2: shades each visible pixel once, in packets of 8
-// pixels of one triangle: per triangle, its box's block rows are scanned for
-// the pixels it owns; a block row owned whole is one contiguous packet, the
-// rest are gathered 8 at a time (a pixel's result does not depend on its
-// packet). Weights are recomputed exactly (weightsOfRow / weightsOfPixels).
-// Returns the number of fragments shaded.
-template <class FS>
+// Deferred order, pass 2: shades each visible pixel once, in packets of N
+// pixels of one triangle (N = 8, or 16 where the target has 16-lane
+// registers and the shader takes WideFloatLanes): per triangle, its box's
+// block rows are scanned for the pixels it owns; block rows owned whole
+// become runs of contiguous lanes (N / 8 runs per packet), the rest are
+// gathered N at a time (a pixel's result does not depend on its packet, its
+// lane or N). Weights are recomputed exactly (weightsOfRow /
+// weightsOfPixels). Returns the number of fragments shaded.
+template <class FS, int N = kLanes>
 std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb) {
+  static_assert(N == kLanes || N == 2 * kLanes);
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  constexpr int kRuns = N / kLanes;
+  using L = BasicFloatLanes<N>;
   const TileRect& rect = job.rect;
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
@@ -437,20 +479,47 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     const int bx0 = x0 - x0 % kBlockSize;
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
     const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
-    FragmentContext pending{t.primitiveId, t.frontFacing, 0, {}, {}};
+
+    // Whole owned block rows, kRuns per packet.
+    BasicFragmentContext<N> runs{t.primitiveId, t.frontFacing, 0, {}, {}};
+    FloatLanes runWeights[3][kRuns];
+    int runCount = 0;
+    auto flushRuns = [&] {
+      for (int r = runCount; r < kRuns; ++r) {  // unused runs repeat the first: finite, never written
+        for (int l = 0; l < kLanes; ++l) {
+          runs.x[r * kLanes + l] = runs.x[l];
+          runs.y[r * kLanes + l] = runs.y[l];
+        }
+        for (int k = 0; k < 3; ++k) runWeights[k][r] = runWeights[k][0];
+      }
+      runs.mask = kAllLanesOf<N> >> (N - runCount * kLanes);
+      const L weights[3] = {concatLanes<N>(runWeights[0]), concatLanes<N>(runWeights[1]), concatLanes<N>(runWeights[2])};
+      shadePacket<N, kVaryings, FS>(interpolation, weights, runs, fs, fb, job.writePrimitiveIds);
+      shaded += std::uint64_t(runCount * kLanes);
+      runCount = 0;
+    };
+
+    // Pixels of partly owned block rows, gathered N at a time.
+    BasicFragmentContext<N> pending{t.primitiveId, t.frontFacing, 0, {}, {}};
     int pendingCount = 0;
     auto flushPending = [&] {
-      for (int l = pendingCount; l < kLanes; ++l) {  // unused lanes repeat the first pixel: finite, never written
+      for (int l = pendingCount; l < N; ++l) {  // unused lanes repeat the first pixel: finite, never written
         pending.x[l] = pending.x[0];
         pending.y[l] = pending.y[0];
       }
-      pending.mask = LaneMask((1u << pendingCount) - 1u);
-      FloatLanes weights[3];
-      weightsOfPixels(t, pending.x, pending.y, weights);
-      shadePacket<kVaryings, FS>(interpolation, weights, pending, fs, fb, job.writePrimitiveIds);
+      pending.mask = kAllLanesOf<N> >> (N - pendingCount);
+      FloatLanes parts[3][kRuns];
+      for (int r = 0; r < kRuns; ++r) {
+        FloatLanes w[3];
+        weightsOfPixels(t, pending.x + r * kLanes, pending.y + r * kLanes, w);
+        for (int k = 0; k < 3; ++k) parts[k][r] = w[k];
+      }
+      const L weights[3] = {concatLanes<N>(parts[0]), concatLanes<N>(parts[1]), concatLanes<N>(parts[2])};
+      shadePacket<N, kVaryings, FS>(interpolation, weights, pending, fs, fb, job.writePrimitiveIds);
       shaded += std::uint64_t(pendingCount);
       pendingCount = 0;
     };
+
     for (int y = y0; y <= y1; ++y) {
       const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
       for (int xs = bx0; xs <= x1; xs += kBlockSize) {
@@ -460,25 +529,25 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         if (!anyLane(mine)) continue;
         const LaneMask bits = bitsFromLanes(mine);
         if (bits == kAllLanes) {
-          FragmentContext ctx{t.primitiveId, t.frontFacing, kAllLanes, {}, {}};
           for (int l = 0; l < kLanes; ++l) {
-            ctx.x[l] = xs + l;
-            ctx.y[l] = y;
+            runs.x[runCount * kLanes + l] = xs + l;
+            runs.y[runCount * kLanes + l] = y;
           }
-          FloatLanes weights[3];
-          weightsOfRow(t, xs, y, mine, weights);
-          shadePacket<kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
-          shaded += kLanes;
+          FloatLanes w[3];
+          weightsOfRow(t, xs, y, mine, w);
+          for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];
+          if (++runCount == kRuns) flushRuns();
           continue;
         }
         for (int l = 0; l < kLanes; ++l) {
           if (!((bits >> l) & 1u)) continue;
           pending.x[pendingCount] = xs + l;
           pending.y[pendingCount] = y;
-          if (++pendingCount == kLanes) flushPending();
+          if (++pendingCount == N) flushPending();
         }
       }
     }
+    if (runCount > 0) flushRuns();
     if (pendingCount > 0) flushPending();
   }
   return shaded;
@@ -501,7 +570,7 @@ std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuff
           ctx.x[l] = xs + l;
           ctx.y[l] = y;
         }
-        shadePacket<kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
+        shadePacket<kLanes, kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
         shaded += std::uint64_t(std::popcount(mask));
       });
     }

@@ -2,7 +2,8 @@
 //
 // A shader pair is two const, stateless-per-call functors:
 //   vertex stage:   Vertex -> ShadedVertex{posClip, Varyings<float>}
-//   fragment stage: Varyings<FloatLanes> (8 pixels, structure of arrays)
+//   fragment stage: Varyings<FloatLanes> (8 pixels, structure of arrays; 16
+//                   for shaders that also take WideFloatLanes, see below)
 //                   + FragmentContext -> linear RGBA per lane.
 // Varyings are a class template over the lane type, declared by the shader:
 //   template <class F> struct PhongVaryings { LaneVec3<F> normalEye, posEye; };
@@ -35,12 +36,14 @@ struct ShadedVertex {
 
 // Per-packet facts the fragment stage may use. All lanes of a packet belong
 // to one triangle; they need not be adjacent pixels (see rasterize.h).
-struct FragmentContext {
+template <int N>
+struct BasicFragmentContext {
   std::uint32_t primitiveId;  // input triangle index, counted across the frame's draws
   bool frontFacing;           // counter-clockwise in NDC (the lecture's right-hand rule)
   LaneMask mask;              // lanes that will be written (covered, depth-passed)
-  int x[kLanes], y[kLanes];   // window pixel of each lane (y counts rows top-down)
+  int x[N], y[N];             // window pixel of each lane (y counts rows top-down)
 };
+using FragmentContext = BasicFragmentContext<kLanes>;
 
 // A fragment shader normally sees only the fragments that end up visible
 // (rasterize.h shades after the tile's depth test is resolved). One that must
@@ -78,6 +81,24 @@ concept FragmentShader =
     requires(const FS& fs, const typename FS::template Varyings<FloatLanes>& in,
              const FragmentContext& ctx) {
       { fs.shadeFragments(in, ctx) } -> std::same_as<LaneVec4<FloatLanes>>;
+    };
+
+// A fragment shader may also shade packets of kWideLanes pixels (the
+// deferred pass 2 uses them where the instruction set has 16-lane registers,
+// raster/lanes.h): it then declares shadeFragments as a template on the
+// width, e.g.
+//   template <int N>
+//   LaneVec4<BasicFloatLanes<N>> shadeFragments(const Varyings<BasicFloatLanes<N>>&,
+//                                               const BasicFragmentContext<N>&) const;
+// computing every lane exactly as the 8-lane packet does.
+template <class FS>
+concept WideFragmentShader =
+    FragmentShader<FS> &&
+    (std::is_empty_v<typename FS::template Varyings<float>> ||
+     sizeof(typename FS::template Varyings<WideFloatLanes>) == sizeof(typename FS::template Varyings<float>) * kWideLanes) &&
+    requires(const FS& fs, const typename FS::template Varyings<WideFloatLanes>& in,
+             const BasicFragmentContext<kWideLanes>& ctx) {
+      { fs.shadeFragments(in, ctx) } -> std::same_as<LaneVec4<WideFloatLanes>>;
     };
 
 // The two stages agree on what travels between them.

@@ -58,13 +58,14 @@ using ShadeKernelTable = std::array<raster::ShadeDeferredFn, kBuiltinFragmentSha
 
 // Defines `const ShadeKernelTable& shadeKernels()` in namespace NS whose
 // entries run the portable pass-2 body under the target attribute TARGET.
-#define TESSERA_DEFINE_SHADE_KERNELS(NS, TARGET)                                                           \
+#define TESSERA_DEFINE_SHADE_KERNELS(NS, TARGET, WIDTH)                                                    \
   namespace tessera::shading::NS {                                                                         \
   namespace {                                                                                              \
   template <class FS>                                                                                      \
   TARGET std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch, const void* fs, \
                              raster::Framebuffer& fb) {                                                    \
-    return raster::shadeDeferredBody<FS>(job, scratch, *static_cast<const FS*>(fs), fb);                   \
+    constexpr int kWidth = raster::WideFragmentShader<FS> ? (WIDTH) : raster::kLanes;                      \
+    return raster::shadeDeferredBody<FS, kWidth>(job, scratch, *static_cast<const FS*>(fs), fb);           \
   }                                                                                                        \
   template <class... FS>                                                                                   \
   constexpr ShadeKernelTable table(TypeList<FS...>) {                                                      \

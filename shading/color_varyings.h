@@ -41,8 +41,10 @@ struct ColorFragmentShader {
 
 
 
-  raster::LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>& in,
-                                                      const raster::FragmentContext& ctx) const {
+  // Any packet width N (raster/shader_api.h: WideFragmentShader).
+  template <int N>
+  raster::LaneVec4<raster::BasicFloatLanes<N>> shadeFragments(const Varyings<raster::BasicFloatLanes<N>>& in,
+                                                              const raster::BasicFragmentContext<N>& ctx) const {
     if constexpr (kTwoSided) {
       return ctx.frontFacing ? in.front : in.back;
     } else {

@@ -83,11 +83,14 @@ struct FlatConstantFragmentShader {
 
 
 
-  LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>&,
-                                              const raster::FragmentContext& ctx) const {
+  // Any packet width N (raster/shader_api.h: WideFragmentShader).
+  template <int N>
+  LaneVec4<raster::BasicFloatLanes<N>> shadeFragments(const Varyings<raster::BasicFloatLanes<N>>&,
+                                                      const raster::BasicFragmentContext<N>& ctx) const {
+    using FloatLanes = raster::BasicFloatLanes<N>;
     const std::uint32_t face = ctx.primitiveId - firstPrimitiveId;
     const glm::vec4& c = (kTwoSided && !ctx.frontFacing) ? backColors[face] : frontColors[face];
-    return {raster::FloatLanes(c.r), raster::FloatLanes(c.g), raster::FloatLanes(c.b), raster::FloatLanes(c.a)};
+    return {FloatLanes(c.r), FloatLanes(c.g), FloatLanes(c.b), FloatLanes(c.a)};
   }
 };
 

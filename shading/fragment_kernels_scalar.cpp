@@ -2,4 +2,4 @@
 // Compiled without auto-vectorization (shading/CMakeLists.txt).
 #include "shading/builtin_shaders.h"
 
-TESSERA_DEFINE_SHADE_KERNELS(scalar, TESSERA_TARGET_SCALAR)
+TESSERA_DEFINE_SHADE_KERNELS(scalar, TESSERA_TARGET_SCALAR, raster::kLanes)

@@ -63,9 +63,11 @@ struct PhongFragmentShader {
 
 
 
-  LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>& in,
-                                              const raster::FragmentContext& ctx) const {
-    using raster::FloatLanes;
+  // Any packet width N (raster/shader_api.h: WideFragmentShader).
+  template <int N>
+  LaneVec4<raster::BasicFloatLanes<N>> shadeFragments(const Varyings<raster::BasicFloatLanes<N>>& in,
+                                                      const raster::BasicFragmentContext<N>& ctx) const {
+    using FloatLanes = raster::BasicFloatLanes<N>;
     // The lecture's NN = normalize(N): interpolation shortens unit normals.
     const LaneVec3<FloatLanes> n = safeNormalize(in.normalEye);
     if constexpr (kTwoSided) {
