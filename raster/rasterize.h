@@ -396,11 +396,18 @@ inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
   const FloatVector rgHigh = __builtin_shufflevector(rgba[0].v, rgba[1].v, 4, 12, 5, 13, 6, 14, 7, 15);
   const FloatVector baLow = __builtin_shufflevector(rgba[2].v, rgba[3].v, 0, 8, 1, 9, 2, 10, 3, 11);
   const FloatVector baHigh = __builtin_shufflevector(rgba[2].v, rgba[3].v, 4, 12, 5, 13, 6, 14, 7, 15);
-  const FloatVector pixels[4] = {__builtin_shufflevector(rgLow, baLow, 0, 1, 8, 9, 2, 3, 10, 11),
-                                 __builtin_shufflevector(rgLow, baLow, 4, 5, 12, 13, 6, 7, 14, 15),
-                                 __builtin_shufflevector(rgHigh, baHigh, 0, 1, 8, 9, 2, 3, 10, 11),
-                                 __builtin_shufflevector(rgHigh, baHigh, 4, 5, 12, 13, 6, 7, 14, 15)};
-  std::memcpy(destination, pixels, sizeof pixels);
+  const FloatVector pixels01 = __builtin_shufflevector(rgLow, baLow, 0, 1, 8, 9, 2, 3, 10, 11);
+  const FloatVector pixels23 = __builtin_shufflevector(rgLow, baLow, 4, 5, 12, 13, 6, 7, 14, 15);
+  const FloatVector pixels45 = __builtin_shufflevector(rgHigh, baHigh, 0, 1, 8, 9, 2, 3, 10, 11);
+  const FloatVector pixels67 = __builtin_shufflevector(rgHigh, baHigh, 4, 5, 12, 13, 6, 7, 14, 15);
+  // One store per register, straight to the framebuffer: copying an array of
+  // the four through memory made GCC store them to the stack as 32-byte
+  // halves and reload them as 64-byte zmm words, a store-forwarding stall
+  // that took a third of a flat layer's pass 2 (perf annotate).
+  std::memcpy(destination + 0, &pixels01, sizeof pixels01);
+  std::memcpy(destination + 2, &pixels23, sizeof pixels23);
+  std::memcpy(destination + 4, &pixels45, sizeof pixels45);
+  std::memcpy(destination + 6, &pixels67, sizeof pixels67);
 }
 
 // Interpolates the triangle's varyings at the packet's N lanes (screen
