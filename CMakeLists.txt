@@ -17,9 +17,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR etc., for the install rules
 
-option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(TESSERA_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# On when Tessera is the top-level project, off when another project pulls it
+# in with add_subdirectory (it then wants the libraries only).
+option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(TESSERA_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
 set(TESSERA_SANITIZE "" CACHE STRING "Sanitizer set: '', 'asan-ubsan' or 'tsan'")
 
 # Warnings and floating-point rules shared by every target (linked PRIVATE).
@@ -53,6 +56,9 @@ add_subdirectory(scenes)
 add_subdirectory(reference)
 add_subdirectory(compare)
 add_subdirectory(glsl)
+# cmake --install: headers, libraries, the CLI and the Tessera package config
+# (find_package(Tessera) gives Tessera::raster, Tessera::shading, ...).
+include(cmake/TesseraPackage.cmake)
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

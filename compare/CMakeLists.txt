@@ -7,5 +7,6 @@ add_library(tessera_compare
   image_compare.cpp
   image_files.cpp
 )
-target_include_directories(tessera_compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(tessera_compare PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
 target_link_libraries(tessera_compare PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json tessera_warnings)

@@ -10,11 +10,11 @@ target_link_libraries(tessera_glsl PUBLIC tessera_scenes PRIVATE nlohmann_json::
 
 # tessera_glsl_osmesa: the emitted 330 shaders run by Mesa's llvmpipe through
 # OSMesa, for tests/glsl and bench/tessera-vs-llvmpipe. Built only when
-# osmesa (libosmesa6-dev) is found.
+# osmesa (libosmesa6-dev) is found and tests or benchmarks are built.
 pkg_check_modules(OSMesa IMPORTED_TARGET osmesa)
-if(OSMesa_FOUND)
+if(OSMesa_FOUND AND (TESSERA_BUILD_TESTS OR TESSERA_BUILD_BENCH))
   add_library(tessera_glsl_osmesa osmesa_renderer.cpp cross_check.cpp)
   target_link_libraries(tessera_glsl_osmesa PUBLIC tessera_glsl tessera_compare PRIVATE PkgConfig::OSMesa tessera_warnings)
 else()
-  message(STATUS "osmesa not found: tessera_glsl_osmesa, its tests and tessera-vs-llvmpipe are not built")
+  message(STATUS "osmesa not found (or no tests/benchmarks): tessera_glsl_osmesa, its tests and tessera-vs-llvmpipe are not built")
 endif()

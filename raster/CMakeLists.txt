@@ -11,7 +11,9 @@ add_library(tessera_raster
   tile_kernels.cpp
   tile_kernels_scalar.cpp
 )
-target_include_directories(tessera_raster PUBLIC ${PROJECT_SOURCE_DIR})
+# Headers are included as "raster/pipeline.h"; installed under include/tessera/.
+target_include_directories(tessera_raster PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
 target_link_libraries(tessera_raster PUBLIC glm::glm PRIVATE TBB::tbb tessera_warnings)
 # -fno-math-errno: sqrt never sets errno, so it compiles to one (vector)
 # sqrt instruction instead of a libm call for negative inputs; its result is

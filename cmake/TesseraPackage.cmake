@@ -1,0 +1,67 @@
+# TesseraPackage.cmake — Tessera as a library: the namespaced targets, the
+# install rules and the package config that find_package(Tessera) reads.
+#
+#   cmake --install build --prefix P   puts
+#     P/include/tessera/<room>/*.h      headers, included as "raster/pipeline.h"
+#                                       (P/include/tessera is the targets' include directory)
+#     P/lib/libtessera_<room>.a         static libraries
+#     P/bin/tessera                     the command-line tool (Tessera::tessera)
+#     P/lib/cmake/Tessera/              TesseraConfig.cmake, its version file, the export
+#
+# Targets, in- and outside the build tree (Tessera::x is an ALIAS of tessera_x here):
+#   Tessera::raster     the pipeline and the shader contract; glm (public), oneTBB (private)
+#   Tessera::shading    the lecture's lighting and the built-in shader paths; -> raster
+#   Tessera::scenes     scene files, meshes, shapes, image I/O; -> shading; OpenImageIO,
+#                       assimp and nlohmann_json privately
+#   Tessera::compare    image comparison (`tessera diff`); OpenImageIO, nlohmann_json privately
+#   Tessera::reference  the analytic ground truth (`tessera truth`); -> scenes, compare
+#   Tessera::glsl       the lighting as GLSL (`tessera glsl`); -> scenes
+# Which headers are API and which are internal: docs/api.md.
+# Not installed: tessera_glsl_osmesa (a test and benchmark helper), the tests,
+# the benchmarks and the test support library.
+
+include(CMakePackageConfigHelpers)
+
+set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_scenes tessera_compare tessera_reference tessera_glsl)
+foreach(library IN LISTS TESSERA_LIBRARIES)
+  string(REPLACE "tessera_" "" name ${library})
+  set_target_properties(${library} PROPERTIES EXPORT_NAME ${name})
+  add_library(Tessera::${name} ALIAS ${library})
+endforeach()
+add_executable(Tessera::tessera ALIAS tessera)
+# The shared warning flags are linked PRIVATE everywhere; a static library's
+# private dependencies still appear (as $<LINK_ONLY:...>, which carries no
+# compile options and links nothing) in its exported interface, so the
+# interface target must be exported too. It is internal.
+set_target_properties(tessera_warnings PROPERTIES EXPORT_NAME internal_warnings)
+
+set(TESSERA_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/Tessera)
+
+install(TARGETS ${TESSERA_LIBRARIES} tessera_warnings tessera
+  EXPORT TesseraTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Every header of the installed rooms, in its room's directory, so the
+# installed tree includes exactly as the source tree does. Left out: headers
+# of targets that are not installed, and compare/oiio_threads.h (private to
+# compare/, it includes OpenImageIO).
+install(DIRECTORY
+    ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/shading ${PROJECT_SOURCE_DIR}/scenes
+    ${PROJECT_SOURCE_DIR}/compare ${PROJECT_SOURCE_DIR}/reference ${PROJECT_SOURCE_DIR}/glsl
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera
+  FILES_MATCHING PATTERN "*.h"
+  PATTERN "oiio_threads.h" EXCLUDE
+  PATTERN "osmesa_renderer.h" EXCLUDE
+  PATTERN "cross_check.h" EXCLUDE)
+
+install(EXPORT TesseraTargets NAMESPACE Tessera:: DESTINATION ${TESSERA_INSTALL_CMAKEDIR})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/TesseraConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/TesseraConfig.cmake
+  INSTALL_DESTINATION ${TESSERA_INSTALL_CMAKEDIR})
+# 0.x: a minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/TesseraConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/TesseraConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/TesseraConfigVersion.cmake
+  DESTINATION ${TESSERA_INSTALL_CMAKEDIR})
