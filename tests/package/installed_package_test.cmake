@@ -1,0 +1,101 @@
+# installed_package_test.cmake — the body of InstalledPackageBuildsTheExample
+# (tests/package/CMakeLists.txt passes the variables):
+#   1. cmake --install BUILD_DIR into WORK_DIR/prefix;
+#   2. the exported Tessera::raster and Tessera::shading link no image, mesh
+#      or JSON library;
+#      (the export's interface, and the link line of a consumer that asks
+#      for the raster and shading components only), and an unknown
+#      component is refused by name;
+#   3. examples/ configured with CMAKE_PREFIX_PATH=WORK_DIR/prefix, built, run;
+#   4. CHECKER passes on the image it wrote.
+foreach(var BUILD_DIR EXAMPLE_DIR WORK_DIR GENERATOR CXX_COMPILER CHECKER)
+  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
+    message(FATAL_ERROR "installed_package_test.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  message("${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${step} failed (${rc}): ${ARGN}")
+  endif()
+endfunction()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+
+run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+
+# 2. The export file as installed; each target's properties are one
+# set_target_properties(Tessera::x PROPERTIES ...) call ending in ")".
+file(GLOB exports ${prefix}/lib*/cmake/Tessera/TesseraTargets.cmake)
+if(NOT exports)
+  message(FATAL_ERROR "no TesseraTargets.cmake under ${prefix}/lib*/cmake/Tessera")
+endif()
+file(READ ${exports} text)
+foreach(target raster shading)
+  string(REGEX MATCH "set_target_properties\\(Tessera::${target} PROPERTIES[^)]*\\)" block "${text}")
+  string(REGEX MATCH "INTERFACE_LINK_LIBRARIES \"[^\"]*\"" links "${block}")
+  if(links STREQUAL "")
+    message(FATAL_ERROR "${exports}: no INTERFACE_LINK_LIBRARIES for Tessera::${target}")
+  endif()
+  if(links MATCHES "OpenImageIO|assimp|nlohmann")
+    message(FATAL_ERROR "${exports}: Tessera::${target} drags in an I/O library: ${links}")
+  endif()
+  message("Tessera::${target}: ${links}")
+endforeach()
+
+set(launcher "")
+if(CXX_COMPILER_LAUNCHER)
+  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER})
+endif()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
+
+# A consumer of the raster and shading components only, configured (not
+# built): the config must not look for the I/O libraries, and the generated
+# link line of a program using Tessera::shading must not name them.
+set(core ${WORK_DIR}/core-consumer)
+file(WRITE ${core}/main.cpp "int main() { return 0; }\n")
+file(WRITE ${core}/CMakeLists.txt [=[
+cmake_minimum_required(VERSION 3.22)
+project(CoreConsumer LANGUAGES CXX)
+find_package(Tessera REQUIRED COMPONENTS raster shading)
+if(TARGET PkgConfig::OpenImageIO OR TARGET assimp::assimp OR TARGET nlohmann_json::nlohmann_json)
+  message(FATAL_ERROR "find_package(Tessera COMPONENTS raster shading) looked for the I/O libraries")
+endif()
+add_executable(core main.cpp)
+target_link_libraries(core PRIVATE Tessera::shading)
+]=])
+run("configure a raster+shading consumer" ${CMAKE_COMMAND} -S ${core} -B ${core}/build -G Ninja
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix})
+file(READ ${core}/build/build.ninja ninja)
+if(NOT ninja MATCHES "libtessera_raster\\.a")
+  message(FATAL_ERROR "${core}/build/build.ninja: the consumer does not link libtessera_raster.a")
+endif()
+if(ninja MATCHES "OpenImageIO|assimp|nlohmann")
+  message(FATAL_ERROR "${core}/build/build.ninja: a Tessera::shading consumer links an I/O library")
+endif()
+file(WRITE ${core}/CMakeLists.txt [=[
+cmake_minimum_required(VERSION 3.22)
+project(BadComponent LANGUAGES NONE)
+find_package(Tessera REQUIRED COMPONENTS rastr)
+]=])
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${core} -B ${core}/build-bad -DCMAKE_PREFIX_PATH=${prefix}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(rc EQUAL 0 OR NOT out MATCHES "unknown component 'rastr'")
+  message(FATAL_ERROR "find_package(Tessera COMPONENTS rastr): expected a refusal naming 'rastr', got (${rc}):\n${out}")
+endif()
+
+# 3. The example, as a user outside the source tree builds it.
+run("configure examples/" ${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
+    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${launcher}
+    -DCMAKE_PREFIX_PATH=${prefix})
+run("build examples/" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run("run the example" ${WORK_DIR}/build/tessera-example-normals ${WORK_DIR}/normals.png)
+
+# 4. Its pixels against the exact sphere.
+run("check the image" ${CHECKER} ${WORK_DIR}/normals.png)
