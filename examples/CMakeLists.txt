@@ -1,6 +1,6 @@
 # A program outside Tessera's build that uses the installed package:
 #   cmake --install build --prefix /tmp/tessera
-#   cmake -S examples -B build-example -DCMAKE_PREFIX_PATH=/tmp/tessera && cmake --build build-example
+#   cmake -S examples -B build-example -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=/tmp/tessera && cmake --build build-example
 #   build-example/tessera-example-normals normals.png
 cmake_minimum_required(VERSION 3.22)
 project(TesseraExample LANGUAGES CXX)

@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
         double dy = (1.0 - 2.0 * (y + 0.5) / kHeight) * tanHalf;
         double dz = -1.0;
         const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
-        dx /= len, dy /= len, dz /= len;
+        dx /= len;
+        dy /= len;
+        dz /= len;
         // Origin o = (0, 0, kEyeZ): distance of the ray's line to the centre, |o x d|.
         const double along = -kEyeZ * dz;  // -(o . d), the closest approach
         const double distance = std::sqrt(std::max(0.0, kEyeZ * kEyeZ - along * along));
