@@ -7,6 +7,7 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 #   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
 #   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
+#   tessera_scenes, tessera_compare -> tessera_cli (CLI11 option parsing, UsageError)
 #   tessera_raster uses TBB privately; only tessera_scenes and tessera_compare see
 #   OpenImageIO and JSON (privately), only tessera_scenes assimp.
 
@@ -42,11 +43,13 @@ find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # libcli11-dev, header-only: the subcommands' option parsing
 # Debian 12's OpenImageIOConfig.cmake names /usr/include/opencv4 and fails
 # without libopencv-dev; its pkg-config file works on its own.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
+add_subdirectory(cli)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)

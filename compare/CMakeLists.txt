@@ -8,4 +8,4 @@ add_library(tessera_compare
   image_files.cpp
 )
 target_include_directories(tessera_compare PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_compare PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json tessera_warnings)
+target_link_libraries(tessera_compare PUBLIC tessera_cli PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json tessera_warnings)

@@ -1,5 +1,7 @@
 #include "compare/diff_command.h"
 
+#include "cli/command_line.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -534,69 +536,50 @@ DiffTest parseDiffTest(std::string_view spec) {
   return t;
 }
 
-DiffOptions parseDiffArgs(const std::vector<std::string>& args) {
+DiffOptions parseDiffArguments(std::span<const std::string> args) {
+  const std::unique_ptr<CLI::App> app = cli::makeApp("diff");
+  std::vector<std::string> files;
+  std::optional<std::string> test, thresholds, mask, json, diffImage;
+  std::pair<std::string, std::string> maskIds;
   DiffOptions o;
-  std::vector<fs::path> files;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string_view arg = args[i];
-    // "--name=value" and "--name value" are both accepted.
-    std::optional<std::string_view> inlineValue;
-    if (arg.starts_with("--")) {
-      if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
-        inlineValue = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-      }
-    }
-    auto value = [&]() -> std::string {
-      std::string v;
-      if (inlineValue) {
-        v = std::string(*inlineValue);
-      } else {
-        if (i + 1 >= args.size()) throw DiffUsageError(usageMessage(std::string(arg) + " needs a value"));
-        v = args[++i];
-      }
-      if (v.empty()) throw DiffUsageError(std::string(arg) + ": empty value");
-      return v;
-    };
-    auto flag = [&] {
-      if (inlineValue) throw DiffUsageError(std::string(arg) + " takes no value");
-    };
-    if (arg == "-h" || arg == "--help") {
-      flag();
-      o.help = true;
-    } else if (arg == "--test") {
-      o.test = parseDiffTest(value());
-      o.testGiven = true;
-    } else if (arg == "--threshold") {
-      o.thresholds.clear();
-      o.thresholdTexts.clear();
-      const std::string list = value();  // outlives the views into it (a temporary would not)
-      for (std::string_view part : splitCommas(list)) {
-        o.thresholds.push_back(parseThreshold(part));
-        o.thresholdTexts.emplace_back(part);
-      }
-    } else if (arg == "--mask") {
-      const std::string v = value();
-      if (v != "alpha") throw DiffUsageError(usageMessage("--mask: '" + v + "' is not a mask (use --mask alpha)"));
-      o.maskAlpha = true;
-    } else if (arg == "--mask-ids") {
-      if (inlineValue) throw DiffUsageError("--mask-ids takes two files: --mask-ids A_IDS B_IDS");
-      if (i + 2 >= args.size()) throw DiffUsageError(usageMessage("--mask-ids needs two files: A_IDS B_IDS"));
-      o.maskIds = std::pair{fs::path(args[i + 1]), fs::path(args[i + 2])};
-      i += 2;
-    } else if (arg == "--ids") {
-      flag();
-      o.ids = true;
-    } else if (arg == "--json") {
-      o.json = value();
-    } else if (arg == "--diff-image") {
-      o.diffImage = fs::path(value());
-    } else if (arg.starts_with("-") && arg != "-") {
-      throw DiffUsageError(usageMessage("unknown option '" + std::string(arg) + "'"));
-    } else {
-      files.emplace_back(arg);
+  app->add_option("files", files);
+  cli::addValue(*app, "--test", test);
+  cli::addValue(*app, "--threshold", thresholds);
+  cli::addValue(*app, "--mask", mask);
+  const CLI::Option* maskIdsOption = app->add_option("--mask-ids", maskIds);
+  cli::addFlag(*app, "--ids", o.ids);
+  cli::addValue(*app, "--json", json);
+  cli::addValue(*app, "--diff-image", diffImage);
+  cli::addFlag(*app, "-h,--help", o.help);
+  cli::parse(*app, args);
+
+  for (const auto& [option, value] : {std::pair{"--test", &test}, std::pair{"--threshold", &thresholds},
+                                      std::pair{"--mask", &mask}, std::pair{"--json", &json},
+                                      std::pair{"--diff-image", &diffImage}}) {
+    if (*value && (*value)->empty()) throw DiffUsageError(std::string(option) + ": empty value");
+  }
+  if (test) {
+    o.test = parseDiffTest(*test);
+    o.testGiven = true;
+  }
+  if (thresholds) {
+    o.thresholds.clear();
+    o.thresholdTexts.clear();
+    for (std::string_view part : splitCommas(*thresholds)) {
+      o.thresholds.push_back(parseThreshold(part));
+      o.thresholdTexts.emplace_back(part);
     }
   }
+  if (mask) {
+    if (*mask != "alpha") throw DiffUsageError(usageMessage("--mask: '" + *mask + "' is not a mask (use --mask alpha)"));
+    o.maskAlpha = true;
+  }
+  if (maskIdsOption->count() > 0) {
+    if (maskIds.first.empty() || maskIds.second.empty()) throw DiffUsageError("--mask-ids: empty file name");
+    o.maskIds = std::pair{fs::path(maskIds.first), fs::path(maskIds.second)};
+  }
+  o.json = json;
+  if (diffImage) o.diffImage = fs::path(*diffImage);
   if (o.help) return o;
   if (files.size() != 2) {
     throw DiffUsageError(usageMessage("want two images A B, got " + std::to_string(files.size())));
@@ -623,7 +606,7 @@ std::string_view diffHelp() { return kHelp; }
 
 int runDiff(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
-    const DiffOptions options = parseDiffArgs(args);
+    const DiffOptions options = parseDiffArguments(args);
     if (options.help) {
       out << kHelp;
       return kDiffPass;

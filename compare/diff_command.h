@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
-#include <stdexcept>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "cli/usage_error.h"
 
 namespace tessera::compare {
 
@@ -23,10 +25,8 @@ inline constexpr int kDiffPass = 0;
 inline constexpr int kDiffFail = 1;
 inline constexpr int kDiffError = 2;
 
-// A bad command line (exit status 2).
-struct DiffUsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// A bad command line (exit status 2): the one usage error of every command.
+using DiffUsageError = cli::UsageError;
 
 // The pass/fail test, from --test SPEC.
 struct DiffTest {
@@ -58,8 +58,9 @@ struct DiffOptions {
   bool help = false;
 };
 
-// Parses the arguments after `diff`; throws DiffUsageError.
-DiffOptions parseDiffArgs(const std::vector<std::string>& args);
+// Parses the arguments after `diff`; throws DiffUsageError naming the option
+// (a bad or repeated option, not two images, an output naming an input).
+DiffOptions parseDiffArguments(std::span<const std::string> args);
 
 // `tessera diff --help`.
 std::string_view diffHelp();

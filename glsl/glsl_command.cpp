@@ -1,13 +1,14 @@
 // glsl_command.cpp — option parsing and file output of `tessera glsl`.
 #include "glsl/glsl_command.h"
 
-#include <charconv>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "cli/command_line.h"
 #include "glsl/emitter.h"
+#include "scenes/cli_args.h"
 #include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
@@ -39,75 +40,59 @@ constexpr const char* kHelp =
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-int parseDimension(std::string_view text) {
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || value < 1 ||
-      value > scenes::kMaxImageSize) {
-    throw UsageError("--size: '" + std::string(text) + "' is not a size in 1.." + std::to_string(scenes::kMaxImageSize));
-  }
-  return value;
-}
+using cli::UsageError;
 
 }  // namespace
 
+GlslOptions parseGlslArguments(std::span<const std::string> args) {
+  const std::unique_ptr<CLI::App> app = cli::makeApp("glsl");
+  std::optional<std::string> scene, output, size;
+  GlslOptions r;
+  cli::addValue(*app, "scene", scene);
+  cli::addValue(*app, "-o,--output", output);
+  cli::addValue(*app, "--size", size);
+  cli::addFlag(*app, "-h,--help", r.help);
+  cli::parse(*app, args);
+  if (scene) r.scene = fs::path(*scene);
+  if (output) {
+    r.output = fs::path(*output);
+    if (r.output->empty()) throw UsageError("-o: empty directory name");
+  }
+  if (size) r.size = scenes::parseSizeOption(*size);
+  if (r.help) return r;
+  if (!r.scene) throw UsageError("missing SCENE.json");
+  if (!r.output) throw UsageError("missing -o DIR (the output directory)");
+  return r;
+}
+
 int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   try {
-    std::optional<fs::path> scene, output;
-    std::optional<std::pair<int, int>> size;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& arg = args[i];
-      auto value = [&]() -> const std::string& {
-        if (i + 1 >= args.size()) throw UsageError(arg + " needs a value");
-        return args[++i];
-      };
-      if (arg == "-h" || arg == "--help") {
-        out << kHelp;
-        return 0;
-      } else if (arg == "-o" || arg == "--output") {
-        if (output) throw UsageError("-o/--output is given more than once");
-        output = fs::path(value());
-        if (output->empty()) throw UsageError("-o: empty directory name");
-      } else if (arg == "--size") {
-        if (size) throw UsageError("--size is given more than once");
-        const std::string& text = value();
-        const std::size_t x = text.find('x');
-        if (x == std::string::npos) throw UsageError("--size: '" + text + "' is not WIDTHxHEIGHT");
-        size = {parseDimension(std::string_view(text).substr(0, x)), parseDimension(std::string_view(text).substr(x + 1))};
-      } else if (arg.starts_with("-")) {
-        throw UsageError("unknown option '" + arg + "' (see tessera glsl --help)");
-      } else if (!scene) {
-        scene = fs::path(arg);
-      } else {
-        throw UsageError("unexpected argument '" + arg + "': one scene file");
-      }
+    const GlslOptions options = parseGlslArguments(args);
+    if (options.help) {
+      out << kHelp;
+      return 0;
     }
-    if (!scene) throw UsageError("missing SCENE.json");
-    if (!output) throw UsageError("missing -o DIR (the output directory)");
-
-    scenes::Scene loaded = scenes::loadSceneFile(*scene);
-    if (size) scenes::setImageSize(loaded, size->first, size->second);
+    const fs::path& scene = *options.scene;
+    const fs::path& output = *options.output;
+    scenes::Scene loaded = scenes::loadSceneFile(scene);
+    if (options.size) scenes::setImageSize(loaded, options.size->first, options.size->second);
     std::vector<GlslProgram> programs;
     try {
       programs = emitScene(loaded);
     } catch (const std::invalid_argument& e) {
-      throw scenes::InputError(scene->string(), "lights", e.what());
+      throw scenes::InputError(scene.string(), "lights", e.what());
     }
 
     std::error_code ec;
-    fs::create_directories(*output, ec);
-    if (ec || !fs::is_directory(*output)) {
-      err << "tessera glsl: " << output->string() << ": cannot create directory" << (ec ? ": " + ec.message() : "") << "\n";
+    fs::create_directories(output, ec);
+    if (ec || !fs::is_directory(output)) {
+      err << "tessera glsl: " << output.string() << ": cannot create directory" << (ec ? ": " + ec.message() : "") << "\n";
       return 1;
     }
     // All files staged first, renamed only once all are written.
     std::vector<scenes::StagedFile> files;
     auto stage = [&](const std::string& name, const std::string& text) {
-      files.emplace_back(*output / name);
+      files.emplace_back(output / name);
       files.back().write(text);
     };
     for (const GlslProgram& p : programs) {
@@ -119,7 +104,7 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
     }
     stage("uniforms.json", uniformsJson(loaded, programs));
     for (scenes::StagedFile& f : files) f.commit();
-    err << "tessera glsl: " << output->string() << ": " << programs.size() << " program(s), " << files.size()
+    err << "tessera glsl: " << output.string() << ": " << programs.size() << " program(s), " << files.size()
         << " files\n";
     return 0;
   } catch (const UsageError& e) {

@@ -6,12 +6,28 @@
 // Does not: compile or run the shaders.
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string>
+#include <utility>
 
 namespace tessera::glsl {
 
+// What `tessera glsl` was asked for; unset optionals were not given.
+struct GlslOptions {
+  std::optional<std::filesystem::path> scene;   // required unless help
+  std::optional<std::filesystem::path> output;  // -o DIR; required unless help
+  std::optional<std::pair<int, int>> size;
+  bool help = false;
+};
+
+// Parses the words after "glsl"; throws cli::UsageError naming the option.
+GlslOptions parseGlslArguments(std::span<const std::string> args);
+
+// `args` are the words after "glsl". Returns 0, 1 (input or output error) or
+// 2 (usage error); messages as "tessera glsl: ..." on `err`, the help on `out`.
 int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace tessera::glsl

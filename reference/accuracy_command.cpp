@@ -1,7 +1,6 @@
 // accuracy_command.cpp — `tessera accuracy`; see accuracy_command.h.
 #include "reference/accuracy_command.h"
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "cli/command_line.h"
 #include "compare/image_compare.h"
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
@@ -35,28 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 
 using scenes::UsageError;
-
-struct Tessellation {
-  int stacks = 0, slices = 0;
-};
-
-struct AccuracyArgs {
-  std::optional<fs::path> scene;
-  std::optional<fs::path> csv;
-  std::optional<fs::path> markdown;
-  std::optional<std::pair<int, int>> size;
-  int threads = 0;
-  int repeat = 5;
-  std::vector<std::string> paths{"flat_constant", "flat", "gouraud", "phong"};
-  std::vector<std::string> models{"phong", "blinn"};
-  std::vector<Tessellation> tessellations{{8, 16},    {16, 32},    {32, 64},    {64, 128},
-                                          {128, 256}, {256, 512}, {512, 1024}, {1024, 2048}};
-  std::vector<std::string> precisions{"float", "double"};
-  std::optional<std::string> heatCase;
-  std::optional<fs::path> heatFile;
-  bool help = false;
-};
-
 
 std::vector<std::string> splitList(std::string_view text) {
   std::vector<std::string> out;
@@ -87,64 +65,56 @@ Tessellation parseTessellation(std::string_view option, std::string_view text) {
           scenes::parseIntOption(option, text.substr(x + 1), 3, scenes::kMaxShapeSegments)};
 }
 
-AccuracyArgs parseArgs(std::span<const std::string> args) {
-  AccuracyArgs r;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string_view arg = args[i];
-    std::optional<std::string_view> inlineValue;
-    if (arg.starts_with("--")) {
-      if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
-        inlineValue = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-      }
+}  // namespace
+
+AccuracyOptions parseAccuracyArguments(std::span<const std::string> args) {
+  const std::unique_ptr<CLI::App> app = cli::makeApp("accuracy");
+  std::optional<std::string> scene, csv, markdown, size, threads, repeat, paths, models, precisions, tessellations,
+      heatMap;
+  AccuracyOptions r;
+  cli::addValue(*app, "scene", scene);
+  cli::addValue(*app, "--csv", csv);
+  cli::addValue(*app, "--markdown", markdown);
+  cli::addValue(*app, "--size", size);
+  cli::addValue(*app, "--threads", threads);
+  cli::addValue(*app, "--repeat", repeat);
+  cli::addValue(*app, "--paths", paths);
+  cli::addValue(*app, "--models", models);
+  cli::addValue(*app, "--precisions", precisions);
+  cli::addValue(*app, "--tessellations", tessellations);
+  cli::addValue(*app, "--heat-map", heatMap);
+  cli::addFlag(*app, "-h,--help", r.help);
+  cli::parse(*app, args);
+
+  if (scene) r.scene = fs::path(*scene);
+  if (csv) r.csv = fs::path(*csv);
+  if (markdown) r.markdown = fs::path(*markdown);
+  if (size) r.size = scenes::parseSizeOption(*size);
+  if (threads) r.threads = scenes::parseIntOption("--threads", *threads, 1, raster::kMaxThreads);
+  if (repeat) r.repeat = scenes::parseIntOption("--repeat", *repeat, 1, 1000);
+  if (paths) r.paths = parseChoices("--paths", *paths, {"flat_constant", "flat", "gouraud", "phong"});
+  if (models) r.models = parseChoices("--models", *models, {"phong", "blinn"});
+  if (precisions) r.precisions = parseChoices("--precisions", *precisions, {"float", "double"});
+  if (tessellations) {
+    r.tessellations.clear();
+    for (const std::string& t : splitList(*tessellations)) r.tessellations.push_back(parseTessellation("--tessellations", t));
+  }
+  if (heatMap) {
+    const std::string& text = *heatMap;
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+      throw UsageError("--heat-map: '" + text + "' is not PATH,MODEL,STACKSxSLICES,PRECISION=FILE");
     }
-    auto value = [&]() -> std::string_view {
-      if (inlineValue) return *inlineValue;
-      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a value");
-      return args[++i];
-    };
-    if (arg == "-h" || arg == "--help") {
-      r.help = true;
-    } else if (arg == "--csv") {
-      r.csv = fs::path(value());
-    } else if (arg == "--markdown") {
-      r.markdown = fs::path(value());
-    } else if (arg == "--size") {
-      r.size = scenes::parseSizeOption(value());
-    } else if (arg == "--threads") {
-      r.threads = scenes::parseIntOption(arg, value(), 1, raster::kMaxThreads);
-    } else if (arg == "--repeat") {
-      r.repeat = scenes::parseIntOption(arg, value(), 1, 1000);
-    } else if (arg == "--paths") {
-      r.paths = parseChoices(arg, value(), {"flat_constant", "flat", "gouraud", "phong"});
-    } else if (arg == "--models") {
-      r.models = parseChoices(arg, value(), {"phong", "blinn"});
-    } else if (arg == "--precisions") {
-      r.precisions = parseChoices(arg, value(), {"float", "double"});
-    } else if (arg == "--tessellations") {
-      r.tessellations.clear();
-      for (const std::string& t : splitList(value())) r.tessellations.push_back(parseTessellation(arg, t));
-    } else if (arg == "--heat-map") {
-      const std::string_view text = value();
-      const std::size_t eq = text.find('=');
-      if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) {
-        throw UsageError("--heat-map: '" + std::string(text) + "' is not PATH,MODEL,STACKSxSLICES,PRECISION=FILE");
-      }
-      r.heatCase = std::string(text.substr(0, eq));
-      r.heatFile = fs::path(text.substr(eq + 1));
-    } else if (arg.starts_with("-") && arg != "-") {
-      throw UsageError("unknown option '" + std::string(arg) + "' (see tessera accuracy --help)");
-    } else if (!r.scene) {
-      r.scene = fs::path(arg);
-    } else {
-      throw UsageError("unexpected argument '" + std::string(arg) + "'");
-    }
+    r.heatCase = text.substr(0, eq);
+    r.heatFile = fs::path(text.substr(eq + 1));
   }
   if (r.help) return r;
   if (!r.scene) throw UsageError("missing SCENE.json");
   if (!r.csv) throw UsageError("missing --csv OUT.csv");
   return r;
 }
+
+namespace {
 
 shading::ShadingPath pathOf(const std::string& name) {
   if (name == "flat_constant") return shading::ShadingPath::FlatConstant;
@@ -252,7 +222,7 @@ void progress(std::ostream& err, std::size_t done, std::size_t total, double ela
   err << line << std::flush;
 }
 
-int run(const AccuracyArgs& args, std::ostream& err) {
+int run(const AccuracyOptions& args, std::ostream& err) {
   scenes::Scene base = scenes::loadSceneFile(*args.scene);
   if (args.size) scenes::setImageSize(base, args.size->first, args.size->second);
   const int w = base.image.width, h = base.image.height;
@@ -419,7 +389,7 @@ int run(const AccuracyArgs& args, std::ostream& err) {
 
 int runAccuracyCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   try {
-    const AccuracyArgs parsed = parseArgs(args);
+    const AccuracyOptions parsed = parseAccuracyArguments(args);
     if (parsed.help) {
       out << kAccuracyHelp;
       return 0;

@@ -11,10 +11,14 @@
 // than spheres (cubes, planes, tori are drawn as the scene gives them).
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace tessera::reference {
 
@@ -47,6 +51,34 @@ inline constexpr std::string_view kAccuracyHelp =
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
 
+struct Tessellation {
+  int stacks = 0, slices = 0;
+};
+
+// What `tessera accuracy` was asked for: the sweep's axes (defaults: all of
+// each) and the files. Unset optionals were not given.
+struct AccuracyOptions {
+  std::optional<std::filesystem::path> scene;  // required unless help
+  std::optional<std::filesystem::path> csv;    // required unless help
+  std::optional<std::filesystem::path> markdown;
+  std::optional<std::pair<int, int>> size;
+  int threads = 0;  // 0: all hardware threads
+  int repeat = 5;
+  std::vector<std::string> paths{"flat_constant", "flat", "gouraud", "phong"};
+  std::vector<std::string> models{"phong", "blinn"};
+  std::vector<Tessellation> tessellations{{8, 16},    {16, 32},    {32, 64},    {64, 128},
+                                          {128, 256}, {256, 512}, {512, 1024}, {1024, 2048}};
+  std::vector<std::string> precisions{"float", "double"};
+  std::optional<std::string> heatCase;  // --heat-map CASE=FILE
+  std::optional<std::filesystem::path> heatFile;
+  bool help = false;
+};
+
+// Parses the words after "accuracy"; throws cli::UsageError naming the option.
+AccuracyOptions parseAccuracyArguments(std::span<const std::string> args);
+
+// `args` are the words after "accuracy". Returns 0, 1 (input or output
+// error) or 2 (usage error); messages as "tessera: ..." on `err`.
 int runAccuracyCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
 }  // namespace tessera::reference

@@ -1,7 +1,6 @@
 // truth_command.cpp — `tessera truth`; see truth_command.h.
 #include "reference/truth_command.h"
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -10,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cli/command_line.h"
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
 #include "reference/truth_renderer.h"
@@ -20,54 +20,28 @@
 #include "scenes/scene_file.h"
 
 namespace tessera::reference {
-namespace {
 
 namespace fs = std::filesystem;
-
 using scenes::UsageError;
 
-struct TruthArgs {
-  std::optional<fs::path> scene;
-  std::optional<fs::path> output;
-  std::optional<std::pair<int, int>> size;
-  int threads = 0;
-  bool help = false;
-};
+TruthOptions parseTruthArguments(std::span<const std::string> args) {
+  const std::unique_ptr<CLI::App> app = cli::makeApp("truth");
+  std::optional<std::string> scene, output, size, threads;
+  TruthOptions r;
+  cli::addValue(*app, "scene", scene);
+  cli::addValue(*app, "-o,--output", output);
+  cli::addValue(*app, "--size", size);
+  cli::addValue(*app, "--threads", threads);
+  cli::addFlag(*app, "-h,--help", r.help);
+  cli::parse(*app, args);
 
-
-TruthArgs parseArgs(std::span<const std::string> args) {
-  TruthArgs r;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string_view arg = args[i];
-    std::optional<std::string_view> inlineValue;  // "--name=value"
-    if (arg.starts_with("--")) {
-      if (const std::size_t eq = arg.find('='); eq != std::string_view::npos) {
-        inlineValue = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-      }
-    }
-    auto value = [&]() -> std::string_view {
-      if (inlineValue) return *inlineValue;
-      if (i + 1 >= args.size()) throw UsageError(std::string(arg) + " needs a value");
-      return args[++i];
-    };
-    if (arg == "-h" || arg == "--help") {
-      r.help = true;
-    } else if (arg == "-o" || arg == "--output") {
-      r.output = fs::path(value());
-      if (r.output->empty()) throw UsageError("-o: empty file name");
-    } else if (arg == "--size") {
-      r.size = scenes::parseSizeOption(value());
-    } else if (arg == "--threads") {
-      r.threads = scenes::parseIntOption(arg, value(), 1, raster::kMaxThreads);
-    } else if (arg.starts_with("-") && arg != "-") {
-      throw UsageError("unknown option '" + std::string(arg) + "' (see tessera truth --help)");
-    } else if (!r.scene) {
-      r.scene = fs::path(arg);
-    } else {
-      throw UsageError("unexpected argument '" + std::string(arg) + "': only one scene file is rendered");
-    }
+  if (scene) r.scene = fs::path(*scene);
+  if (output) {
+    r.output = fs::path(*output);
+    if (r.output->empty()) throw UsageError("-o: empty file name");
   }
+  if (size) r.size = scenes::parseSizeOption(*size);
+  if (threads) r.threads = scenes::parseIntOption("--threads", *threads, 1, raster::kMaxThreads);
   if (r.help) return r;
   if (!r.output) throw UsageError("missing -o OUT (the image file to write)");
   try {
@@ -78,7 +52,9 @@ TruthArgs parseArgs(std::span<const std::string> args) {
   return r;
 }
 
-int render(const TruthArgs& args, std::ostream& err) {
+namespace {
+
+int render(const TruthOptions& args, std::ostream& err) {
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
   const auto start = std::chrono::steady_clock::now();
@@ -100,7 +76,7 @@ int render(const TruthArgs& args, std::ostream& err) {
 
 int runTruthCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   try {
-    const TruthArgs parsed = parseArgs(args);
+    const TruthOptions parsed = parseTruthArguments(args);
     if (parsed.help) {
       out << kTruthHelp;
       return 0;

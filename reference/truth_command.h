@@ -6,10 +6,13 @@
 // Does not: rasterize, or parse scene files itself.
 #pragma once
 
+#include <filesystem>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace tessera::reference {
 
@@ -31,6 +34,19 @@ inline constexpr std::string_view kTruthHelp =
     "  -h, --help         show this help\n"
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
+
+// What `tessera truth` was asked for; unset optionals were not given.
+struct TruthOptions {
+  std::optional<std::filesystem::path> scene;   // unset: the built-in default scene
+  std::optional<std::filesystem::path> output;  // -o; required unless help
+  std::optional<std::pair<int, int>> size;
+  int threads = 0;  // 0: all hardware threads
+  bool help = false;
+};
+
+// Parses the words after "truth"; throws cli::UsageError naming the option
+// (a bad or repeated option, a missing -o, an unsupported extension).
+TruthOptions parseTruthArguments(std::span<const std::string> args);
 
 // `args` are the words after "truth". Prints "tessera: ..." lines on `err`,
 // the help on `out`. Returns 0, 1 (input or output error) or 2 (usage error).

@@ -8,11 +8,12 @@ add_library(tessera_scenes
   mesh_loader.cpp
   output_file.cpp
   render.cpp
+  render_command.cpp
   scene_file.cpp
   shapes.cpp
 )
 target_link_libraries(tessera_scenes
-  PUBLIC tessera_shading
+  PUBLIC tessera_shading tessera_cli
   PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
 target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 

@@ -1,18 +1,18 @@
-// cli_args.h — the pieces of command-line parsing every `tessera`
-// subcommand shares: the usage-error type (exit status 2) and the integer
-// and WIDTHxHEIGHT option values.
+// cli_args.h — option values the scene commands (render, truth, accuracy,
+// glsl) share: integers in a range and WIDTHxHEIGHT, checked with messages
+// naming the option; and the usage-error type (cli/usage_error.h, exit
+// status 2) under its scenes name.
 #pragma once
 
-#include <stdexcept>
 #include <string_view>
 #include <utility>
+
+#include "cli/usage_error.h"
 
 namespace tessera::scenes {
 
 // A bad command line: exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using UsageError = cli::UsageError;
 
 // The whole of `text` as a decimal integer in [lo, hi], or a UsageError
 // naming `option`.

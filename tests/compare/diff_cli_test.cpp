@@ -1,57 +1,19 @@
 // `tessera diff` end to end through the built binary (TESSERA_CLI): images
 // rendered by `tessera render` compared with each other, and the help texts.
-#include <sys/wait.h>
-
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "tests/support/cli_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
 
+using tessera::testing::CliResult;
+using tessera::testing::runCli;
 using tessera::testing::TempDir;
-
-struct CliResult {
-  int exitCode;
-  std::string out, err;
-};
-
-std::string readFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs `tessera ARGS...` in `dir`.
-CliResult runCli(const TempDir& dir, const std::vector<std::string>& args) {
-  std::string command = "cd ";
-  command += shellQuote(dir.path().string());
-  command += " && ";
-  command += shellQuote(TESSERA_CLI);
-  for (const std::string& a : args) {
-    command += ' ';
-    command += shellQuote(a);
-  }
-  command += " >cli.stdout 2>cli.stderr";
-  const int status = std::system(command.c_str());
-  CliResult r{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), readFile(dir / "cli.stdout"),
-              readFile(dir / "cli.stderr")};
-  std::filesystem::remove(dir / "cli.stdout");
-  std::filesystem::remove(dir / "cli.stderr");
-  return r;
-}
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;

@@ -1,24 +1,37 @@
-// `tessera glsl` end to end: the files it writes, byte-identical output for
-// the same scene, help and usage errors.
-#include <cstdlib>
+// `tessera glsl`: the files it writes, byte-identical output for the same
+// scene, help and usage errors — in-process (runGlslCommand,
+// parseGlslArguments), and once through the built binary.
+#include "glsl/glsl_command.h"
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/usage_error.h"
+
+#include "tests/support/cli_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using tessera::testing::TempDir;
 
-int runCli(const std::string& arguments, const fs::path& log) {
-  const std::string command = std::string(TESSERA_CLI) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int status = tessera::glsl::runGlslCommand(args, out, err);
+  return {status, out.str(), err.str()};
 }
 
 std::string readFile(const fs::path& path) {
@@ -27,10 +40,12 @@ std::string readFile(const fs::path& path) {
 }
 
 TEST(GlslCommand, WritesShadersAndUniformsByteIdenticallyEachRun) {
-  tessera::testing::TempDir dir("glsl_command");
+  TempDir dir("glsl_command");
   const std::string scene = std::string(TESSERA_SOURCE_DIR) + "/scenes/multi-object.json";
-  ASSERT_EQ(runCli("glsl " + scene + " -o " + (dir / "a").string(), dir / "log"), 0) << readFile(dir / "log");
-  ASSERT_EQ(runCli("glsl " + scene + " -o " + (dir / "b").string(), dir / "log"), 0) << readFile(dir / "log");
+  Result r = run({scene, "-o", (dir / "a").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run({scene, "--output=" + (dir / "b").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir / "a")) {
     EXPECT_EQ(readFile(entry.path()), readFile(dir / "b" / entry.path().filename())) << entry.path();
@@ -48,15 +63,47 @@ TEST(GlslCommand, WritesShadersAndUniformsByteIdenticallyEachRun) {
   EXPECT_TRUE(readFile(dir / "a" / "object0.450.frag").starts_with("#version 450\n"));
 }
 
-TEST(GlslCommand, HelpAndUsageErrors) {
-  tessera::testing::TempDir dir("glsl_command_usage");
-  EXPECT_EQ(runCli("glsl --help", dir / "log"), 0);
-  EXPECT_NE(readFile(dir / "log").find("usage: tessera glsl SCENE.json -o DIR"), std::string::npos);
-  EXPECT_EQ(runCli("glsl", dir / "log"), 2);
-  EXPECT_EQ(runCli("glsl " + std::string(TESSERA_SOURCE_DIR) + "/scenes/default.json", dir / "log"), 2);
-  EXPECT_EQ(runCli("glsl " + (dir / "missing.json").string() + " -o " + (dir / "out").string(), dir / "log"), 1);
-  EXPECT_EQ(runCli("--help", dir / "log"), 0);
-  EXPECT_NE(readFile(dir / "log").find("tessera glsl"), std::string::npos);
+TEST(GlslArguments, OptionsAndUsageErrors) {
+  const tessera::glsl::GlslOptions o =
+      tessera::glsl::parseGlslArguments(std::vector<std::string>{"s.json", "-o", "dir", "--size", "64x48"});
+  EXPECT_EQ(o.scene, fs::path("s.json"));
+  EXPECT_EQ(o.output, fs::path("dir"));
+  EXPECT_EQ(o.size, (std::pair{64, 48}));
+  auto message = [](const std::vector<std::string>& args) -> std::string {
+    try {
+      tessera::glsl::parseGlslArguments(args);
+    } catch (const tessera::cli::UsageError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message({}), "missing SCENE.json");
+  EXPECT_EQ(message({"s.json"}), "missing -o DIR (the output directory)");
+  EXPECT_EQ(message({"s.json", "-o", "a", "-o", "b"}), "-o/--output is given more than once");
+  EXPECT_EQ(message({"s.json", "-o", "a", "--size", "64x48", "--size", "64x48"}), "--size is given more than once");
+  EXPECT_EQ(message({"s.json", "t.json", "-o", "a"}), "unexpected argument 't.json' (see tessera glsl --help)");
+  EXPECT_EQ(message({"s.json", "-o", "a", "--size", "0x1"}), "--size width: 0 is out of range 1..16384");
+}
+
+TEST(GlslCommand, HelpAndErrorsInProcess) {
+  TempDir dir("glsl_command_usage");
+  const Result help = run({"--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("usage: tessera glsl SCENE.json -o DIR"), std::string::npos);
+  EXPECT_EQ(run({}).status, 2);
+  EXPECT_EQ(run({std::string(TESSERA_SOURCE_DIR) + "/scenes/default.json"}).status, 2);
+  const Result missing = run({(dir / "missing.json").string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("missing.json"), std::string::npos) << missing.err;
+}
+
+// The binary hands `glsl` to runGlslCommand: its help and exit status.
+TEST(GlslCommand, TheTesseraBinaryDispatchesToIt) {
+  TempDir dir("glsl_command_cli");
+  const tessera::testing::CliResult help = tessera::testing::runCli(dir, {"glsl", "--help"});
+  EXPECT_EQ(help.exitCode, 0);
+  EXPECT_TRUE(help.out.starts_with("usage: tessera glsl SCENE.json -o DIR")) << help.out;
+  EXPECT_EQ(tessera::testing::runCli(dir, {"glsl"}).exitCode, 2);
 }
 
 }  // namespace

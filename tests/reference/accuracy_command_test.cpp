@@ -73,6 +73,28 @@ TEST(AccuracyCommand, AppendsRowsResumesAndWritesTheTable) {
   EXPECT_NE(r.err.find("0 case(s) measured"), std::string::npos) << r.err;
 }
 
+TEST(AccuracyArguments, ListsAndRepeats) {
+  const AccuracyOptions o = parseAccuracyArguments(std::vector<std::string>{
+      "s.json", "--csv", "a.csv", "--paths", "phong,flat", "--models=blinn", "--tessellations", "8x16,16x32",
+      "--precisions", "double", "--repeat", "2", "--heat-map", "phong,blinn,8x16,double=h.bin"});
+  EXPECT_EQ(o.paths, (std::vector<std::string>{"phong", "flat"}));
+  EXPECT_EQ(o.models, (std::vector<std::string>{"blinn"}));
+  ASSERT_EQ(o.tessellations.size(), 2u);
+  EXPECT_EQ(o.tessellations[1].stacks, 16);
+  EXPECT_EQ(o.tessellations[1].slices, 32);
+  EXPECT_EQ(o.precisions, (std::vector<std::string>{"double"}));
+  EXPECT_EQ(o.repeat, 2);
+  EXPECT_EQ(o.heatCase, "phong,blinn,8x16,double");
+  EXPECT_EQ(o.heatFile, std::filesystem::path("h.bin"));
+  const AccuracyOptions d = parseAccuracyArguments(std::vector<std::string>{"s.json", "--csv", "a.csv"});
+  EXPECT_EQ(d.repeat, 5);
+  EXPECT_EQ(d.paths.size(), 4u);
+  EXPECT_EQ(d.tessellations.size(), 8u);
+  const Result repeated = run({"s.json", "--csv", "a.csv", "--paths", "phong", "--paths", "flat"});
+  EXPECT_EQ(repeated.status, 2);
+  EXPECT_EQ(repeated.err, "tessera: --paths is given more than once\n");
+}
+
 TEST(AccuracyCommand, UsageErrors) {
   EXPECT_EQ(run({}).status, 2);
   EXPECT_EQ(run({"s.json"}).status, 2);  // no --csv

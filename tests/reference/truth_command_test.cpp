@@ -89,6 +89,23 @@ TEST(TruthCommand, UsageErrorsAndHelp) {
   EXPECT_EQ(run({"missing.json", "-o", "x.exr"}).status, 1);
 }
 
+TEST(TruthArguments, OptionsDefaultsAndRepeats) {
+  const TruthOptions d = parseTruthArguments(std::vector<std::string>{"-o", "t.exr"});
+  EXPECT_FALSE(d.scene);
+  EXPECT_FALSE(d.size);
+  EXPECT_EQ(d.threads, 0);
+  const TruthOptions o =
+      parseTruthArguments(std::vector<std::string>{"s.json", "--output=t.png", "--size", "16x12", "--threads", "2"});
+  EXPECT_EQ(o.scene, fs::path("s.json"));
+  EXPECT_EQ(o.output, fs::path("t.png"));
+  EXPECT_EQ(o.size, (std::pair{16, 12}));
+  EXPECT_EQ(o.threads, 2);
+  const Result repeated = run({"-o", "a.exr", "--threads", "1", "--threads", "2"});
+  EXPECT_EQ(repeated.status, 2);
+  EXPECT_EQ(repeated.err, "tessera: --threads is given more than once\n");
+  EXPECT_EQ(run({"-o", "a.exr", "--size"}).err, "tessera: --size needs a value (see tessera truth --help)\n");
+}
+
 TEST(TruthCommand, TheTesseraBinaryDispatchesToIt) {
   TempDir dir("truth_command_cli");
   const std::string cli = TESSERA_CLI;

@@ -1,0 +1,7 @@
+# tessera_cli: the command-line conventions of every `tessera` subcommand
+# (CLI11 glue, UsageError). Depends on CLI11 only; used by the rooms that
+# have a command (scenes, reference, compare, glsl), never by raster or
+# shading.
+add_library(tessera_cli command_line.cpp)
+target_include_directories(tessera_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tessera_cli PUBLIC CLI11::CLI11 PRIVATE tessera_warnings)

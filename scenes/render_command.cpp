@@ -1,0 +1,270 @@
+// render_command.cpp — `tessera render`; see render_command.h.
+#include "scenes/render_command.h"
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <exception>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+#include "cli/command_line.h"
+#include "raster/framebuffer.h"
+#include "raster/isa.h"
+#include "raster/parallel.h"
+#include "scenes/cli_args.h"
+#include "scenes/default_scene.h"
+#include "scenes/image_io.h"
+#include "scenes/output_file.h"
+#include "scenes/render.h"
+#include "scenes/scene.h"
+#include "scenes/scene_file.h"
+
+namespace tessera::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kRenderHelp =
+    "usage: tessera render [SCENE.json] -o OUT [options]\n"
+    "\n"
+    "Renders SCENE.json (without one: the built-in default scene, a lit sphere)\n"
+    "and writes the image to OUT.\n"
+    "\n"
+    "  -o, --output OUT       image file, format by extension:\n"
+    "                           .png          8-bit RGBA, linear (round(clamp(c,0,1)*255))\n"
+    "                                         unless --srgb\n"
+    "                           .exr          32-bit float RGBA, linear\n"
+    "                           .tif, .tiff   32-bit float RGBA, linear\n"
+    "  --threads N            worker threads, 1..1024 (default: all hardware threads)\n"
+    "  --tile-size T          tile edge in pixels, a multiple of 8 in 8..1024 (default 64)\n"
+    "  --isa I                back-end instruction set: auto (default: TESSERA_ISA from the\n"
+    "                         environment if set, else the widest this CPU has), scalar,\n"
+    "                         sse4, avx2 or avx512; every choice gives identical bytes\n"
+    "  --size WxH             image size in pixels, 1..16384 each; overrides the scene's\n"
+    "                         (the vertical field of view is kept)\n"
+    "  --repeat K             render K frames, 1..100000 (default 1), and report the\n"
+    "                         median and minimum frame time\n"
+    "  --stats PATH|-         write statistics as JSON to PATH, or to stdout with '-'\n"
+    "  --primitive-ids FILE   write each pixel's input triangle index (uint32, counted\n"
+    "                         across the scene's objects in order; 4294967295 = none)\n"
+    "                         as .tif/.tiff or .exr\n"
+    "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
+    "                         function; alpha stays linear\n"
+    "  --png-compression N    PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
+    "                         default 1 (fastest that compresses), \"up\" row filter\n"
+    "  --precision P          float (default) or double: the vertex and fragment\n"
+    "                         lighting of every path in double, same coverage;\n"
+    "                         varyings are still interpolated in float\n"
+    "  -h, --help             show this help\n"
+    "\n"
+    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
+
+// printf into a stream.
+[[gnu::format(printf, 2, 3)]] void printTo(std::ostream& stream, const char* format, ...) {
+  char line[1024];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  stream << line;
+}
+
+// The files `args` asks to write, each with the option that names it.
+std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
+  std::vector<PathRole> outputs;
+  if (args.output) outputs.push_back({"-o", *args.output});
+  if (args.primitiveIds) outputs.push_back({"--primitive-ids", *args.primitiveIds});
+  if (args.stats && *args.stats != "-") outputs.push_back({"--stats", fs::path(*args.stats)});
+  return outputs;
+}
+
+}  // namespace
+
+RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
+  const std::unique_ptr<CLI::App> app = cli::makeApp("render");
+  std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, pngCompression,
+      precision;
+  RenderCommandOptions r;
+  cli::addValue(*app, "scene", scene);
+  cli::addValue(*app, "-o,--output", output);
+  cli::addValue(*app, "--threads", threads);
+  cli::addValue(*app, "--tile-size", tileSize);
+  cli::addValue(*app, "--isa", isa);
+  cli::addValue(*app, "--size", size);
+  cli::addValue(*app, "--repeat", repeat);
+  cli::addValue(*app, "--stats", stats);
+  cli::addValue(*app, "--primitive-ids", primitiveIds);
+  cli::addFlag(*app, "--srgb", r.srgb);
+  cli::addValue(*app, "--png-compression", pngCompression);
+  cli::addValue(*app, "--precision", precision);
+  cli::addFlag(*app, "-h,--help", r.help);
+  cli::parse(*app, args);
+
+  if (scene) r.scene = fs::path(*scene);
+  if (output) r.output = fs::path(*output);
+  if (threads) r.threads = parseIntOption("--threads", *threads, 1, raster::kMaxThreads);
+  if (tileSize) {
+    r.tileSize = parseIntOption("--tile-size", *tileSize, 8, 1024);
+    if (r.tileSize % raster::kLanes != 0) {
+      throw UsageError("--tile-size: " + std::to_string(r.tileSize) + " is not a multiple of " +
+                       std::to_string(raster::kLanes));
+    }
+  }
+  r.isa = isa;
+  if (size) r.size = parseSizeOption(*size);
+  if (repeat) r.repeat = parseIntOption("--repeat", *repeat, 1, kMaxRepeat);
+  r.stats = stats;
+  if (primitiveIds) r.primitiveIds = fs::path(*primitiveIds);
+  if (pngCompression) r.pngCompression = parseIntOption("--png-compression", *pngCompression, 0, kMaxPngCompression);
+  if (precision) {
+    if (*precision == "float") {
+      r.precision = shading::Precision::Float;
+    } else if (*precision == "double") {
+      r.precision = shading::Precision::Double;
+    } else {
+      throw UsageError("--precision: '" + *precision + "' is not float or double");
+    }
+  }
+  if (r.output && r.output->empty()) throw UsageError("-o: empty file name");
+  if (r.stats && r.stats->empty()) throw UsageError("--stats: empty file name");
+  if (r.primitiveIds && r.primitiveIds->empty()) throw UsageError("--primitive-ids: empty file name");
+  if (r.help) return r;
+  if (!r.output) throw UsageError("missing -o OUT (the image file to write)");
+  // Check the extensions now, before a long render is wasted on them.
+  try {
+    const ImageFormat format = imageFormatFor(*r.output);
+    if (r.srgb && !isEightBit(format)) {
+      throw UsageError("--srgb applies to .png output only (" + r.output->string() +
+                       " is 32-bit float, always linear)");
+    }
+    if (r.primitiveIds) {
+      const ImageFormat idFormat = imageFormatFor(*r.primitiveIds);
+      if (idFormat == ImageFormat::Png) {
+        throw UsageError("--primitive-ids: " + r.primitiveIds->string() +
+                         ": use .tif, .tiff or .exr (PNG cannot hold 32-bit IDs)");
+      }
+    }
+  } catch (const ImageError& e) {
+    throw UsageError(e.what());
+  }
+  // No output may overwrite the scene file or another output (the meshes are
+  // checked once the scene names them, still before anything is written).
+  std::vector<PathRole> inputs;
+  if (r.scene) inputs.push_back({"the scene file", *r.scene});
+  if (auto conflict = findPathConflict(outputPaths(r), inputs)) throw UsageError(*conflict);
+  return r;
+}
+
+int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream& err) {
+  const auto runStart = std::chrono::steady_clock::now();
+  Scene scene = args.scene ? loadSceneFile(*args.scene) : defaultScene();
+  if (args.size) setImageSize(scene, args.size->first, args.size->second);
+  for (SceneObject& object : scene.objects) object.surface.precision = args.precision;
+  prepareObjects(scene);  // once per scene, not per frame
+  std::vector<PathRole> meshes;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const fs::path& mesh = scene.objects[i].meshFile;
+    if (!mesh.empty()) meshes.push_back({"the mesh of objects[" + std::to_string(i) + "]", mesh});
+  }
+  if (auto conflict = findPathConflict(outputPaths(args), meshes)) throw UsageError(*conflict);
+
+  // Every output goes to its temporary file first; all are renamed into
+  // place only once all are written, so when one fails no existing file is
+  // replaced. Staging checks the directories now, before the render.
+  StagedFile image(*args.output);
+  std::optional<StagedFile> ids;
+  if (args.primitiveIds) ids.emplace(*args.primitiveIds);
+  std::optional<StagedFile> statsFile;
+  if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
+
+  raster::RenderOptions options{args.threads, args.tileSize};
+  try {
+    options.isa = args.isa ? raster::resolveIsa(*args.isa, "--isa") : raster::defaultIsa();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  raster::Renderer renderer(options);
+  // Out of memory for the framebuffer or the render is reported with the
+  // scene and the image size, not as a bare std::bad_alloc.
+  auto outOfMemory = [&] {
+    return InputError(scene.file.empty() ? "(built-in scene)" : scene.file.string(), "image",
+                              "out of memory rendering " + std::to_string(scene.image.width) + "x" +
+                                  std::to_string(scene.image.height) + " pixels of " +
+                                  std::to_string(triangleCount(scene)) + " triangles");
+  };
+  std::optional<raster::Framebuffer> framebuffer;
+  std::vector<RenderResult> frames;
+  try {
+    // The primitive-ID plane only when it is written out: a frame without
+    // --primitive-ids does not pay for it.
+    framebuffer.emplace(scene.image.width, scene.image.height,
+                        args.primitiveIds ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No);
+    frames.reserve(std::size_t(args.repeat));
+    for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, renderer, *framebuffer));
+  } catch (const std::bad_alloc&) {
+    throw outOfMemory();
+  }
+  const raster::Framebuffer& fb = *framebuffer;
+
+  const auto outputStart = std::chrono::steady_clock::now();
+  stageImage(fb, image, args.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear,
+                     args.pngCompression.value_or(kDefaultPngCompression));
+  if (ids) stagePrimitiveIds(fb, *ids);
+  const double msOutput =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
+
+  StatsReport report;
+  report.sceneFile = scene.file;
+  report.objects = scene.objects.size();
+  report.width = fb.width();
+  report.height = fb.height();
+  report.threads = renderer.threads();
+  report.tileSize = renderer.tileSize();
+  report.isa = std::string(raster::isaName(renderer.isa()));
+  report.frames = summarizeFrames(frames);
+  report.msOutput = msOutput;
+  report.output = *args.output;
+  report.primitiveIds = args.primitiveIds.value_or(fs::path());
+  report.srgb = args.srgb;
+  const std::string json = args.stats ? statsJson(report) + "\n" : std::string();
+  if (statsFile) statsFile->write(json);
+  image.commit();
+  if (ids) ids->commit();
+  if (statsFile) statsFile->commit();
+  if (args.stats && *args.stats == "-") out << json << std::flush;
+
+  const raster::FrameStats& s = report.frames.stats;
+  printTo(err, "tessera: %s: %dx%d, %llu triangles (%llu rasterized), %d thread(s), %s, %.2f ms/frame",
+               args.output->string().c_str(), fb.width(), fb.height(), (unsigned long long)s.trianglesIn,
+               (unsigned long long)s.trianglesRasterized, renderer.threads(), report.isa.c_str(),
+               report.frames.msMedian);
+  if (args.repeat > 1) {
+    printTo(err, " (median of %d, min %.2f ms)", args.repeat, report.frames.msMin);
+  }
+  const double msTotal = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - runStart).count();
+  printTo(err, "; %.1f ms in all (load, %d frame(s), output %.1f ms)\n", msTotal, args.repeat, msOutput);
+  return 0;
+}
+
+int renderCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
+  try {
+    const RenderCommandOptions options = parseRenderArguments(args);
+    if (options.help) {
+      out << kRenderHelp;
+      return 0;
+    }
+    return runRender(options, out, err);
+  } catch (const UsageError& e) {
+    err << "tessera: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // InputError ("file: field: message"), FileError, ...
+    err << "tessera: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+std::string_view renderHelp() { return kRenderHelp; }
+
+}  // namespace tessera::scenes
