@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <system_error>
 
@@ -68,7 +69,10 @@ std::uint8_t quantize8(float c, bool srgb) {
 // The EXR and TIFF writers report such failures themselves; they write the
 // temporary directly (a float image can be 4 GiB, too large to double), and
 // StagedFile::sync then fsyncs it so that a write-back error counts too.
-void encodeInto(StagedFile& out, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* pixels) {
+void encodeInto(StagedFile& out, OIIO::ImageSpec spec, OIIO::TypeDesc type, const void* pixels) {
+  // Reproducible bytes: an empty DateTime keeps OpenImageIO's TIFF and EXR
+  // writers from stamping the current time (TIFF DateTime, EXR capDate).
+  spec.attribute("DateTime", "");
   const std::string destination = out.destination().string();
   auto fail = [&](const std::string& message) { throw ImageError(out.destination(), message); };
   configureImageLibrary();
@@ -138,12 +142,14 @@ bool isEightBit(ImageFormat format) { return format == ImageFormat::Png; }
 
 float srgbEncode(float c) { return float(srgbEncodeExact(c)); }
 
-void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncoding encoding, int pngCompression) {
+void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncoding encoding, int pngCompression,
+                ExrColor exrColor) {
   imageFormatFor(file);  // an unknown extension fails before any check of the directory
-  writeAlone(file, [&](StagedFile& out) { stageImage(fb, out, encoding, pngCompression); });
+  writeAlone(file, [&](StagedFile& out) { stageImage(fb, out, encoding, pngCompression, exrColor); });
 }
 
-void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding, int pngCompression) {
+void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding, int pngCompression,
+                ExrColor exrColor) {
   const ImageFormat format = imageFormatFor(out.destination());
   const int w = fb.width(), h = fb.height();
   const std::vector<glm::vec4>& colors = fb.colors();
@@ -170,8 +176,11 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   }
   // Float formats: the framebuffer's values, bit for bit (glm::vec4 is four
   // contiguous floats, so the colour vector is already interleaved RGBA).
+  // With ExrColor::Half the file's format is HALF and OpenImageIO converts
+  // the float data on the way (Imath's float-to-half, round to nearest even).
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
-  OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::FLOAT);
+  const bool half = format == ImageFormat::Exr && exrColor == ExrColor::Half;
+  OIIO::ImageSpec spec(w, h, 4, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
   spec.attribute("oiio:ColorSpace", "Linear");
   if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
   encodeInto(out, spec, OIIO::TypeDesc::FLOAT, colors.data());
@@ -190,6 +199,53 @@ void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out) {
   spec.channelnames = {"id"};
   if (ext == ".exr") spec.attribute("compression", "zip");
   encodeInto(out, spec, OIIO::TypeDesc::UINT32, fb.primitiveIds().data());
+}
+
+void checkDepthExtension(const fs::path& file) {
+  const std::string ext = lowerExtension(file);
+  if (ext != ".tif" && ext != ".tiff" && ext != ".exr") {
+    throw ImageError(file, "unsupported depth extension '" + file.extension().string() +
+                               "' (use .exr, .tif or .tiff: they store 32-bit floats)");
+  }
+}
+
+void stageDepth(const raster::Framebuffer& fb, StagedFile& out) {
+  checkDepthExtension(out.destination());
+  OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"Z"};
+  if (lowerExtension(out.destination()) == ".exr") spec.attribute("compression", "zip");
+  encodeInto(out, spec, OIIO::TypeDesc::FLOAT, fb.depths().data());
+}
+
+void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor color) {
+  const fs::path& file = out.destination();
+  if (lowerExtension(file) != ".exr") {
+    throw ImageError(file, "unsupported extension '" + file.extension().string() + "' for all layers (use .exr)");
+  }
+  if (!fb.hasPrimitiveIds()) throw ImageError(file, "the framebuffer holds no primitive IDs");
+  // One interleaved pixel per entry in each channel's own format (OpenEXR
+  // stores each channel in its own type; OpenImageIO writes such a buffer
+  // as is when given TypeDesc::UNKNOWN, "the file's formats").
+  const bool half = color == ExrColor::Half;
+  const OIIO::TypeDesc colorType = half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
+  const std::size_t colorBytes = half ? 2 : 4;
+  const std::size_t pixelBytes = 4 * colorBytes + sizeof(float) + sizeof(std::uint32_t);
+  const std::size_t pixels = fb.colors().size();
+  std::vector<unsigned char> data(pixels * pixelBytes);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    unsigned char* p = data.data() + i * pixelBytes;
+    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &fb.colors()[i], colorType, p, 4);
+    std::memcpy(p + 4 * colorBytes, &fb.depths()[i], sizeof(float));
+    std::memcpy(p + 4 * colorBytes + sizeof(float), &fb.primitiveIds()[i], sizeof(std::uint32_t));
+  }
+  OIIO::ImageSpec spec(fb.width(), fb.height(), 6, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
+  spec.channelformats = {colorType, colorType, colorType, colorType, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT32};
+  spec.alpha_channel = 3;
+  spec.z_channel = 4;
+  spec.attribute("oiio:ColorSpace", "Linear");
+  spec.attribute("compression", "zip");
+  encodeInto(out, spec, OIIO::TypeDesc::UNKNOWN, data.data());
 }
 
 Image readImage(const fs::path& file) {

@@ -29,11 +29,25 @@ using ImageError = FileError;
 // Alpha is never encoded: it is always written linearly.
 enum class ColorEncoding { Linear, Srgb };
 
+// Where an EXR stores colour: 32-bit float (exact) or, on request (--half),
+// 16-bit half float (OpenEXR's HALF: each value rounded to the nearest
+// half, ties to even; values beyond 65504 become infinity).
+enum class ExrColor { Float, Half };
+
+// Every file is reproducible: the same framebuffer gives the same bytes.
+// OpenImageIO's TIFF and EXR writers stamp the time of writing (TIFF
+// DateTime, EXR capDate) unless the spec's DateTime is empty, which is what
+// these writers set; none writes a Software tag or a host name.
+// Every file stores row 0 first, the top row of the image (y down, as the
+// framebuffer), in every format (PNG rows top to bottom, TIFF orientation
+// top-left, EXR increasing-y line order from data window row 0).
+//
 // What each extension (case-insensitive) writes:
 //   .png           RGBA, 8 bits per channel, with the chosen encoding; tagged
 //                  as linear (gAMA 1.0) or sRGB so viewers can display it.
-//   .exr           RGBA, 32-bit float per channel, always linear, exactly the
-//                  framebuffer's values (no half rounding), ZIP compression.
+//   .exr           RGBA, 32-bit float per channel (or half, ExrColor::Half),
+//                  always linear, exactly the framebuffer's values when
+//                  float, ZIP compression.
 //   .tif / .tiff   RGBA, 32-bit float per channel, always linear, exact.
 // Colour and alpha are written as they are in the framebuffer (never
 // premultiplied or un-premultiplied on the way).
@@ -60,13 +74,14 @@ inline constexpr int kMaxPngCompression = 9;
 
 // Writes the colour buffer. Throws ImageError naming `file` on failure.
 void writeImage(const raster::Framebuffer& fb, const std::filesystem::path& file,
-                ColorEncoding encoding = ColorEncoding::Linear, int pngCompression = kDefaultPngCompression);
+                ColorEncoding encoding = ColorEncoding::Linear, int pngCompression = kDefaultPngCompression,
+                ExrColor exrColor = ExrColor::Float);
 
 // Writes the colour buffer into `out`'s temporary file (format by the
 // destination's extension) without renaming it into place: the caller
 // commits it, possibly together with other outputs. Throws ImageError.
 void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding = ColorEncoding::Linear,
-                int pngCompression = kDefaultPngCompression);
+                int pngCompression = kDefaultPngCompression, ExrColor exrColor = ExrColor::Float);
 
 // Writes the primitive-ID buffer: one uint32 channel per pixel, the input
 // triangle index, raster::kNoPrimitive (0xFFFFFFFF) where none. Only .tif /
@@ -76,6 +91,23 @@ void writePrimitiveIds(const raster::Framebuffer& fb, const std::filesystem::pat
 
 // As writePrimitiveIds, into `out`'s temporary file, not yet committed.
 void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out);
+
+// Writes the depth buffer into `out`'s temporary file, not yet committed:
+// one 32-bit float channel named "Z" (.exr, ZIP) or one float sample per
+// pixel (.tif / .tiff), exactly the framebuffer's window depth, rows top to
+// bottom. Throws ImageError for another extension or on failure.
+void stageDepth(const raster::Framebuffer& fb, StagedFile& out);
+
+// Throws ImageError unless `file` ends in .exr, .tif or .tiff (the formats
+// of 32-bit float depth and 32-bit unsigned IDs).
+void checkDepthExtension(const std::filesystem::path& file);
+
+// Writes one EXR (ZIP) with every plane of the framebuffer, into `out`'s
+// temporary file, not yet committed: channels "R", "G", "B", "A" (float or
+// half, `color`), "Z" (float, the window depth) and "id" (OpenEXR UINT, the
+// primitive ID; raster::kNoPrimitive where none). The framebuffer must hold
+// primitive IDs. Throws ImageError for another extension than .exr or on failure.
+void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor color = ExrColor::Float);
 
 // A decoded image: channels interleaved, rows top to bottom.
 struct Image {

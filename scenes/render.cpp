@@ -156,7 +156,10 @@ std::string statsJson(const StatsReport& report) {
       {"clear", s.msClear}, {"application", s.msApplication}, {"vertex", s.msVertex}, {"setup", s.msSetup}, {"raster", s.msRaster}, {"output", report.msOutput}};
   j["output"] = report.output.string();
   j["primitive_ids"] = report.primitiveIds.empty() ? json(nullptr) : json(report.primitiveIds.string());
+  j["depth"] = report.depth.empty() ? json(nullptr) : json(report.depth.string());
+  j["exr_layers"] = report.exrLayers.empty() ? json(nullptr) : json(report.exrLayers.string());
   j["encoding"] = report.srgb ? "srgb" : "linear";
+  j["exr_color"] = report.halfFloat ? "half" : "float";
   return j.dump(2);
 }
 

@@ -73,7 +73,10 @@ struct StatsReport {
   double msOutput = 0;  // writing the image (and primitive-ID) files, once, after the last frame
   std::filesystem::path output;
   std::filesystem::path primitiveIds;  // empty: not written
+  std::filesystem::path depth;         // empty: not written
+  std::filesystem::path exrLayers;     // empty: not written
   bool srgb = false;
+  bool halfFloat = false;              // --half: EXR colour as half float
 };
 
 // The report as one JSON object, keys in this order:
@@ -81,7 +84,8 @@ struct StatsReport {
 //  "threads", "tile_size", "isa", "frames", "triangles_in", "triangles_rasterized",
 //  "fragments_shaded", "ms_median", "ms_min",
 //  "ms_per_stage": {"clear", "application", "vertex", "setup", "raster", "output"},
-//  "output", "primitive_ids" (string or null), "encoding" ("linear"|"srgb")}
+//  "output", "primitive_ids", "depth", "exr_layers" (each a string or null),
+//  "encoding" ("linear"|"srgb"), "exr_color" ("float"|"half")}
 std::string statsJson(const StatsReport& report);
 
 }  // namespace tessera::scenes

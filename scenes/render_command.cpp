@@ -50,6 +50,14 @@ constexpr std::string_view kRenderHelp =
     "  --primitive-ids FILE   write each pixel's input triangle index (uint32, counted\n"
     "                         across the scene's objects in order; 4294967295 = none)\n"
     "                         as .tif/.tiff or .exr\n"
+    "  --depth FILE           write the depth buffer as the framebuffer holds it: window\n"
+    "                         depth z_ndc*0.5+0.5 in [0, 1], 1 where nothing was drawn;\n"
+    "                         one 32-bit float channel Z, .exr or .tif/.tiff\n"
+    "  --exr-layers FILE      write every plane into one .exr: R, G, B, A (float, or\n"
+    "                         half with --half), Z (float, as --depth) and id (uint32,\n"
+    "                         as --primitive-ids)\n"
+    "  --half                 EXR colour (-o .exr, --exr-layers) as 16-bit half floats\n"
+    "                         (rounded to nearest even); Z and id stay 32-bit\n"
     "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
     "                         function; alpha stays linear\n"
     "  --png-compression N    PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
@@ -59,6 +67,8 @@ constexpr std::string_view kRenderHelp =
     "                         varyings are still interpolated in float\n"
     "  -h, --help             show this help\n"
     "\n"
+    "Every file stores the top row of the image first (row 0 at the top, y down).\n"
+    "The same scene and options give byte-identical files (no time stamps).\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
 
 // printf into a stream.
@@ -76,6 +86,8 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
   std::vector<PathRole> outputs;
   if (args.output) outputs.push_back({"-o", *args.output});
   if (args.primitiveIds) outputs.push_back({"--primitive-ids", *args.primitiveIds});
+  if (args.depth) outputs.push_back({"--depth", *args.depth});
+  if (args.exrLayers) outputs.push_back({"--exr-layers", *args.exrLayers});
   if (args.stats && *args.stats != "-") outputs.push_back({"--stats", fs::path(*args.stats)});
   return outputs;
 }
@@ -84,8 +96,8 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
 
 RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   const std::unique_ptr<CLI::App> app = cli::makeApp("render");
-  std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, pngCompression,
-      precision;
+  std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
+      pngCompression, precision;
   RenderCommandOptions r;
   cli::addValue(*app, "scene", scene);
   cli::addValue(*app, "-o,--output", output);
@@ -96,6 +108,9 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   cli::addValue(*app, "--repeat", repeat);
   cli::addValue(*app, "--stats", stats);
   cli::addValue(*app, "--primitive-ids", primitiveIds);
+  cli::addValue(*app, "--depth", depth);
+  cli::addValue(*app, "--exr-layers", exrLayers);
+  cli::addFlag(*app, "--half", r.halfFloat);
   cli::addFlag(*app, "--srgb", r.srgb);
   cli::addValue(*app, "--png-compression", pngCompression);
   cli::addValue(*app, "--precision", precision);
@@ -117,6 +132,8 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   if (repeat) r.repeat = parseIntOption("--repeat", *repeat, 1, kMaxRepeat);
   r.stats = stats;
   if (primitiveIds) r.primitiveIds = fs::path(*primitiveIds);
+  if (depth) r.depth = fs::path(*depth);
+  if (exrLayers) r.exrLayers = fs::path(*exrLayers);
   if (pngCompression) r.pngCompression = parseIntOption("--png-compression", *pngCompression, 0, kMaxPngCompression);
   if (precision) {
     if (*precision == "float") {
@@ -130,6 +147,8 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   if (r.output && r.output->empty()) throw UsageError("-o: empty file name");
   if (r.stats && r.stats->empty()) throw UsageError("--stats: empty file name");
   if (r.primitiveIds && r.primitiveIds->empty()) throw UsageError("--primitive-ids: empty file name");
+  if (r.depth && r.depth->empty()) throw UsageError("--depth: empty file name");
+  if (r.exrLayers && r.exrLayers->empty()) throw UsageError("--exr-layers: empty file name");
   if (r.help) return r;
   if (!r.output) throw UsageError("missing -o OUT (the image file to write)");
   // Check the extensions now, before a long render is wasted on them.
@@ -145,6 +164,16 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
         throw UsageError("--primitive-ids: " + r.primitiveIds->string() +
                          ": use .tif, .tiff or .exr (PNG cannot hold 32-bit IDs)");
       }
+    }
+    if (r.depth && imageFormatFor(*r.depth) == ImageFormat::Png) {
+      throw UsageError("--depth: " + r.depth->string() + ": use .exr, .tif or .tiff (PNG cannot hold 32-bit floats)");
+    }
+    if (r.exrLayers && imageFormatFor(*r.exrLayers) != ImageFormat::Exr) {
+      throw UsageError("--exr-layers: " + r.exrLayers->string() + ": use .exr (only EXR holds float and uint32 channels together)");
+    }
+    if (r.halfFloat && format != ImageFormat::Exr && !r.exrLayers) {
+      throw UsageError("--half applies to EXR colour only (-o .exr or --exr-layers; " + r.output->string() +
+                       " is not EXR)");
     }
   } catch (const ImageError& e) {
     throw UsageError(e.what());
@@ -176,6 +205,10 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   StagedFile image(*args.output);
   std::optional<StagedFile> ids;
   if (args.primitiveIds) ids.emplace(*args.primitiveIds);
+  std::optional<StagedFile> depth;
+  if (args.depth) depth.emplace(*args.depth);
+  std::optional<StagedFile> layers;
+  if (args.exrLayers) layers.emplace(*args.exrLayers);
   std::optional<StagedFile> statsFile;
   if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
 
@@ -198,9 +231,9 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   std::vector<RenderResult> frames;
   try {
     // The primitive-ID plane only when it is written out: a frame without
-    // --primitive-ids does not pay for it.
+    // --primitive-ids or --exr-layers does not pay for it.
     framebuffer.emplace(scene.image.width, scene.image.height,
-                        args.primitiveIds ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No);
+                        args.primitiveIds || args.exrLayers ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No);
     frames.reserve(std::size_t(args.repeat));
     for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, renderer, *framebuffer));
   } catch (const std::bad_alloc&) {
@@ -209,9 +242,12 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   const raster::Framebuffer& fb = *framebuffer;
 
   const auto outputStart = std::chrono::steady_clock::now();
+  const ExrColor exrColor = args.halfFloat ? ExrColor::Half : ExrColor::Float;
   stageImage(fb, image, args.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear,
-                     args.pngCompression.value_or(kDefaultPngCompression));
+                     args.pngCompression.value_or(kDefaultPngCompression), exrColor);
   if (ids) stagePrimitiveIds(fb, *ids);
+  if (depth) stageDepth(fb, *depth);
+  if (layers) stageExrLayers(fb, *layers, exrColor);
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
 
@@ -227,11 +263,16 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   report.msOutput = msOutput;
   report.output = *args.output;
   report.primitiveIds = args.primitiveIds.value_or(fs::path());
+  report.depth = args.depth.value_or(fs::path());
+  report.exrLayers = args.exrLayers.value_or(fs::path());
   report.srgb = args.srgb;
+  report.halfFloat = args.halfFloat;
   const std::string json = args.stats ? statsJson(report) + "\n" : std::string();
   if (statsFile) statsFile->write(json);
   image.commit();
   if (ids) ids->commit();
+  if (depth) depth->commit();
+  if (layers) layers->commit();
   if (statsFile) statsFile->commit();
   if (args.stats && *args.stats == "-") out << json << std::flush;
 

@@ -36,6 +36,9 @@ struct RenderCommandOptions {
   int repeat = 1;
   std::optional<std::string> stats;              // "-" = stdout
   std::optional<std::filesystem::path> primitiveIds;
+  std::optional<std::filesystem::path> depth;      // --depth: window depth, .exr/.tif
+  std::optional<std::filesystem::path> exrLayers;  // --exr-layers: R,G,B,A,Z,id in one .exr
+  bool halfFloat = false;                          // --half: EXR colour as half float
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
