@@ -87,6 +87,7 @@ void writeRgb8Image(const fs::path& file, const Rgb8Image& image) {
   if (!out) throw FileError(file, "no OpenImageIO writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
+  spec.attribute("DateTime", "");  // no time stamp (OpenImageIO's TIFF and EXR writers add one otherwise)
   static_assert(sizeof(Rgb8) == 3);
   if (!out->open(file.string(), spec)) throw FileError(file, "cannot open for writing: " + out->geterror());
   if (!out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data())) {
