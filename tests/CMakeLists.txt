@@ -6,6 +6,7 @@
 include(GoogleTest)
 
 add_subdirectory(support)
+add_subdirectory(cli)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)
