@@ -22,7 +22,7 @@
 
 include(CMakePackageConfigHelpers)
 
-set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_scenes tessera_compare tessera_reference tessera_glsl)
+set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_scenes tessera_compare tessera_reference tessera_glsl)
 foreach(library IN LISTS TESSERA_LIBRARIES)
   string(REPLACE "tessera_" "" name ${library})
   set_target_properties(${library} PROPERTIES EXPORT_NAME ${name})
@@ -50,6 +50,7 @@ install(TARGETS ${TESSERA_LIBRARIES} tessera_warnings tessera
 install(DIRECTORY
     ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/shading ${PROJECT_SOURCE_DIR}/scenes
     ${PROJECT_SOURCE_DIR}/compare ${PROJECT_SOURCE_DIR}/reference ${PROJECT_SOURCE_DIR}/glsl
+    ${PROJECT_SOURCE_DIR}/cli
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera
   FILES_MATCHING PATTERN "*.h"
   PATTERN "oiio_threads.h" EXCLUDE
