@@ -2,6 +2,7 @@
 add_library(tessera_raster
   bin.cpp
   clip.cpp
+  depth_convention.cpp
   framebuffer.cpp
   index_validation.cpp
   isa.cpp

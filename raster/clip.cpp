@@ -16,10 +16,11 @@ constexpr int kPlaneCount = 6;
 // Signed distance-like value of a vertex to each plane; inside when >= 0.
 struct Planes {
   float gx, gy;  // guard-band factors: |x| <= gx w, |y| <= gy w
+  bool zeroToOne;  // near plane z >= 0 (ClipDepthRange::ZeroToOne) instead of z >= -w
   float distance(int plane, const float* v) const {
     const float x = v[0], y = v[1], z = v[2], w = v[3];
     switch (plane) {
-      case 0: return w + z;        // near:  z >= -w
+      case 0: return zeroToOne ? z : w + z;  // near:  z >= -w, or z >= 0
       case 1: return w - z;        // far:   z <=  w
       case 2: return gx * w - x;   // right guard band
       case 3: return gx * w + x;   // left guard band
@@ -56,7 +57,7 @@ void cut(const Planes& planes, int p, const float* inside, const float* outside,
   auto distance = [&](const float* u) {
     const double x = u[0], y = u[1], z = u[2], w = u[3];
     switch (p) {
-      case 0: return w + z;
+      case 0: return planes.zeroToOne ? z : w + z;
       case 1: return w - z;
       case 2: return double(planes.gx) * w - x;
       case 3: return double(planes.gx) * w + x;
@@ -90,7 +91,8 @@ int clipToPolygon(const float* const corners[3], const Viewport& viewport, ClipS
   // x_win = (x_ndc + 1) W / 2 stays within kGuardBandPixels of W / 2 when
   // |x_ndc| <= 2 kGuardBandPixels / W.
   const Planes planes{2.0f * float(kGuardBandPixels) / float(viewport.width),
-                      2.0f * float(kGuardBandPixels) / float(viewport.height)};
+                      2.0f * float(kGuardBandPixels) / float(viewport.height),
+                      viewport.depthRange == ClipDepthRange::ZeroToOne};
   const unsigned c0 = planes.outcode(corners[0]), c1 = planes.outcode(corners[1]), c2 = planes.outcode(corners[2]);
   if ((c0 & c1 & c2) != 0) return 0;  // wholly outside one plane (behind the eye, beyond far, ...)
   if ((c0 | c1 | c2) == 0) {          // wholly inside: the common case, no copies

@@ -2,8 +2,8 @@
 //
 // Input: three clip-space vertices laid out as floats [x, y, z, w, varyings...].
 // Output: zero or more triangles (a fan of the clipped polygon) in the same
-// layout, passed to a callback. Planes (OpenGL clip volume): near z >= -w,
-// far z <= w, and x/y guard-band planes |x|, |y| <= g w whose g keeps every
+// layout, passed to a callback. Planes: near z >= -w (OpenGL's clip volume,
+// ClipDepthRange::NegativeOneToOne) or z >= 0 (ZeroToOne), far z <= w, and x/y guard-band planes |x|, |y| <= g w whose g keeps every
 // window coordinate within kGuardBandPixels of the viewport centre, so the
 // fixed-point setup can never overflow (bound derived in setup.h). Triangles
 // that only cross the viewport's edges inside the guard band are not clipped:
@@ -14,6 +14,8 @@
 
 #include <vector>
 
+#include "raster/raster_state.h"
+
 namespace tessera::raster {
 
 // Half-extent of the guard band in pixels around the viewport centre.
@@ -21,6 +23,7 @@ inline constexpr int kGuardBandPixels = 1 << 14;
 
 struct Viewport {
   int width, height;
+  ClipDepthRange depthRange = ClipDepthRange::NegativeOneToOne;  // the near plane and the window depth mapping
 };
 
 // Per-thread working memory of the clipper (no allocation per triangle).

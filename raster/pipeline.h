@@ -68,15 +68,18 @@ struct FrameStats {
 // directly gives the same bits; this only saves the call and the copies.
 struct TrivialAccept {
   float gx, gy;  // guard-band factors, as clip.cpp computes them
+  float nearW;    // the near plane is nearW * w + z >= 0: 1 for z >= -w, 0 for z >= 0 (ClipDepthRange)
   explicit TrivialAccept(const Viewport& viewport)
       : gx(2.0f * float(kGuardBandPixels) / float(viewport.width)),
-        gy(2.0f * float(kGuardBandPixels) / float(viewport.height)) {}
+        gy(2.0f * float(kGuardBandPixels) / float(viewport.height)),
+        nearW(viewport.depthRange == ClipDepthRange::ZeroToOne ? 0.0f : 1.0f) {}
   bool inside(const float* v) const {
     const float x = v[0], y = v[1], z = v[2], w = v[3];
     // Non-finite values fail: NaN compares false, and an infinite w or
     // coordinate makes some difference infinite of the wrong sign or NaN;
     // the explicit w < inf check covers the rest (finite x, y, z, w = +inf).
-    return w > 0.0f && w < std::numeric_limits<float>::infinity() && w + z >= 0.0f && w - z >= 0.0f &&
+    // nearW * w + z is exactly clip.cpp's w + z (nearW = 1) or z (nearW = 0, w finite).
+    return w > 0.0f && w < std::numeric_limits<float>::infinity() && nearW * w + z >= 0.0f && w - z >= 0.0f &&
            gx * w - x >= 0.0f && gx * w + x >= 0.0f && gy * w - y >= 0.0f && gy * w + y >= 0.0f;
   }
   bool operator()(const float* const corners[3]) const {
@@ -206,7 +209,7 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
   const std::size_t chunkCount = (triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   if (chunks_.size() < chunkCount) chunks_.resize(chunkCount);
-  const Viewport viewport{fb.width(), fb.height()};
+  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
   const std::size_t workers = std::size_t(arena_.threads());
   if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kStride)) {
     clipScratch_.assign(workers, ClipScratch(kVaryings));

@@ -23,7 +23,7 @@ SnappedVertex snap(const float* v, const Viewport& viewport) {
   const double xWindow = (xNdc * 0.5 + 0.5) * double(viewport.width);
   const double yWindow = (0.5 - yNdc * 0.5) * double(viewport.height);  // y down: NDC +1 is row 0's top
   return {roundHalfAwayFromZero(xWindow * double(kSubpixelOne)), roundHalfAwayFromZero(yWindow * double(kSubpixelOne)),
-          float(invW), float(zNdc * 0.5 + 0.5), v + 4};
+          float(invW), float(viewport.depthRange == ClipDepthRange::ZeroToOne ? zNdc : zNdc * 0.5 + 0.5), v + 4};
 }
 
 // Edge from vertex i to vertex j of a triangle wound so that E > 0 inside

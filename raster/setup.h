@@ -62,7 +62,7 @@ struct SetupTriangle {
   EdgeFunction edge[3];
   float invDoubleArea;  // 1 / (2 * area) in fixed-point units squared
   float invW[3];        // 1 / w_clip per vertex, for perspective-correct weights
-  float zWindow[3];     // window depth z_ndc * 0.5 + 0.5 per vertex
+  float zWindow[3];     // window depth per vertex: z_ndc * 0.5 + 0.5, or z_ndc (ClipDepthRange::ZeroToOne)
   int minX, minY, maxX, maxY;  // pixels whose centres may be covered, inclusive, inside the framebuffer
   std::uint32_t primitiveId;
   bool frontFacing;  // counter-clockwise in NDC
