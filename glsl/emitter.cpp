@@ -444,17 +444,25 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
                 {"height", scene.image.height},
                 {"background", {scene.image.background.r, scene.image.background.g, scene.image.background.b,
                                 scene.image.background.a}}};
+  const bool zeroToOne = scene.raster.clipDepth == raster::ClipDepthRange::ZeroToOne;
   j["raster"] = {{"front_face", "ccw"},
                  {"cull", cullName(scene.raster.cull)},
                  {"depth", {{"test", scene.raster.depth.test},
                             {"func", depthFuncName(scene.raster.depth.func)},
                             {"write", scene.raster.depth.write}}},
-                 {"clear_depth", 1.0}};
+                 {"clip_depth", zeroToOne ? "zero_to_one" : "negative_one_to_one"},
+                 {"reversed_z", scene.cameraSettings.depth.reversed},
+                 {"clear_depth", raster::clearDepth(scene.cameraSettings.depth)}};
   j["conventions"] = {
-      {"clip_space", "OpenGL: z in [-w, w], depth range [0, 1]; y up in NDC. Vulkan (the 450 shaders use the "
-                     "same clipFromModel): draw with a negative viewport height (VK_KHR_maintenance1, core in 1.1) "
-                     "so that y and the CCW front faces match, and premultiply clipFromModel by z' = (z + w) / 2 "
-                     "for Vulkan's [0, w] depth"},
+      {"clip_space",
+       zeroToOne ? "z in [0, w] (the camera's clip_depth zero_to_one: Vulkan's and Direct3D's; in OpenGL "
+                   "glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE)), depth range [0, 1]; y up in NDC. Vulkan (the "
+                   "450 shaders use the same clipFromModel): draw with a negative viewport height "
+                   "(VK_KHR_maintenance1, core in 1.1) so that y and the CCW front faces match"
+                 : "OpenGL: z in [-w, w], depth range [0, 1]; y up in NDC. Vulkan (the 450 shaders use the "
+                   "same clipFromModel): draw with a negative viewport height (VK_KHR_maintenance1, core in 1.1) "
+                   "so that y and the CCW front faces match, and premultiply clipFromModel by z' = (z + w) / 2 "
+                   "for Vulkan's [0, w] depth (or set the camera's clip_depth to zero_to_one)"},
       {"lighting_space", "eye space: positions by eyeFromModel, normals by normalMatrix (the cofactor "
                          "matrix of mat3(eyeFromModel) times sign(det), = inverse transpose * |det|; "
                          "normalized in the shader); viewer at the eye-space origin"},

@@ -63,6 +63,8 @@ struct OsmesaRenderer::Impl {
   GLuint fbo = 0, color = 0, depth = 0, ids = 0;
   OsmesaTarget target;
   raster::RasterState state;
+  float clearDepth = 1.0f;  // raster::clearDepth of the camera's depth convention
+  PFNGLCLIPCONTROLPROC clipControl = nullptr;  // glClipControl, looked up in prepare()
   glm::vec4 background{0.0f};
 
   void releaseTarget() {
@@ -131,6 +133,13 @@ void OsmesaRenderer::prepare(const scenes::Scene& scene, const OsmesaTarget& tar
   Impl& impl = *impl_;
   impl.releaseDraws();
   impl.state = scene.raster;
+  impl.clearDepth = raster::clearDepth(scene.cameraSettings.depth);
+  // Set in every frame where available (the context may be shared by
+  // scenes of different conventions); required only for zero_to_one.
+  impl.clipControl = reinterpret_cast<PFNGLCLIPCONTROLPROC>(OSMesaGetProcAddress("glClipControl"));
+  if (impl.clipControl == nullptr && scene.raster.clipDepth != raster::ClipDepthRange::NegativeOneToOne) {
+    throw std::runtime_error("OSMesa has no glClipControl: cannot draw with clip_depth zero_to_one");
+  }
   impl.background = scene.image.background;
   width_ = scene.image.width;
   height_ = scene.image.height;
@@ -226,6 +235,13 @@ void OsmesaRenderer::renderFrame() {
   glDisable(GL_SCISSOR_TEST);
   // The scene's state (raster/raster_state.h): CCW front faces, culling, depth.
   glFrontFace(GL_CCW);
+  // The clip-space depth range (GL 4.5 / ARB_clip_control, which libOSMesa
+  // does not export: looked up in prepare(); the origin stays OpenGL's lower
+  // left, as Tessera's NDC y is up).
+  if (impl.clipControl != nullptr) {
+    impl.clipControl(GL_LOWER_LEFT, impl.state.clipDepth == raster::ClipDepthRange::ZeroToOne ? GL_ZERO_TO_ONE
+                                                                                             : GL_NEGATIVE_ONE_TO_ONE);
+  }
   if (impl.state.cull == raster::CullMode::None) {
     glDisable(GL_CULL_FACE);
   } else {
@@ -245,8 +261,7 @@ void OsmesaRenderer::renderFrame() {
     const GLuint none[4] = {0xFFFFFFFFu, 0, 0, 0};
     glClearBufferuiv(GL_COLOR, 1, none);
   }
-  const GLfloat one = 1.0f;
-  glClearBufferfv(GL_DEPTH, 0, &one);
+  glClearBufferfv(GL_DEPTH, 0, &impl.clearDepth);
   glDepthMask(impl.state.depth.write ? GL_TRUE : GL_FALSE);
   for (const Impl::Draw& d : impl.draws) {
     glUseProgram(d.program);

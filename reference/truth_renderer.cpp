@@ -66,11 +66,20 @@ TruthRenderer::TruthRenderer(const scenes::Scene& scene)
       cull_(scene.raster.cull),
       background_(scene.image.background) {
   const raster::DepthState& depth = scene.raster.depth;
-  if (!(depth.test && depth.write && (depth.func == raster::DepthFunc::Less || depth.func == raster::DepthFunc::LEqual))) {
+  const raster::DepthConvention& convention = scene.cameraSettings.depth;
+  using raster::DepthFunc;
+  const bool nearest = convention.reversed ? depth.func == DepthFunc::Greater || depth.func == DepthFunc::GEqual
+                                           : depth.func == DepthFunc::Less || depth.func == DepthFunc::LEqual;
+  if (!(depth.test && depth.write && nearest)) {
     throw scenes::InputError(sceneName(scene), "depth",
-                             "ground truth shows the nearest surface only: needs test on, func \"less\" or "
-                             "\"lequal\" and write on");
+                             convention.reversed
+                                 ? "ground truth shows the nearest surface only: with reversed_z needs test on, func "
+                                   "\"greater\" or \"gequal\" and write on"
+                                 : "ground truth shows the nearest surface only: needs test on, func \"less\" or "
+                                   "\"lequal\" and write on");
   }
+  nearNdcZ_ = raster::nearNdcZ(convention);
+  farNdcZ_ = raster::farNdcZ(convention);
   // The rasterizer's own float matrices (scenes/render.cpp draws with
   // scene.camera), widened exactly to double and inverted in double, so the
   // truth lines up with the rasterized image pixel for pixel.
@@ -112,13 +121,14 @@ TruthSample TruthRenderer::trace(double xWindow, double yWindow) const {
   // Window -> NDC (inverse of raster/setup's viewport: y down, NDC +1 at row 0's top).
   const double xNdc = 2.0 * xWindow / double(width_) - 1.0;
   const double yNdc = 1.0 - 2.0 * yWindow / double(height_);
-  // The eye-space points of this pixel on the near (z_ndc = -1) and far
-  // (z_ndc = +1) planes. The segment o + t d, t in [0, 1], between them is
+  // The eye-space points of this pixel on the near (z_ndc = -1; 0 or 1 in
+  // the other depth conventions) and far (z_ndc = +1; -1 or 0) planes. The
+  // segment o + t d, t in [0, 1], between them is
   // exactly what survives near/far clipping, for perspective and
   // orthographic projections alike; t is kept through the affine change to
   // each model frame, so hits of different objects compare directly.
-  glm::dvec4 nearEye = eyeFromClip_ * glm::dvec4(xNdc, yNdc, -1.0, 1.0);
-  glm::dvec4 farEye = eyeFromClip_ * glm::dvec4(xNdc, yNdc, 1.0, 1.0);
+  glm::dvec4 nearEye = eyeFromClip_ * glm::dvec4(xNdc, yNdc, nearNdcZ_, 1.0);
+  glm::dvec4 farEye = eyeFromClip_ * glm::dvec4(xNdc, yNdc, farNdcZ_, 1.0);
   const glm::dvec3 origin = glm::dvec3(nearEye) / nearEye.w;
   const glm::dvec3 direction = glm::dvec3(farEye) / farEye.w - origin;
 

@@ -71,6 +71,7 @@ class TruthRenderer {
   raster::CullMode cull_;
   glm::dvec4 background_;
   glm::dmat4 eyeFromClip_;
+  double nearNdcZ_ = -1.0, farNdcZ_ = 1.0;  // the camera's depth convention (raster/depth_convention.h)
   std::vector<TracedObject> objects_;
 };
 

@@ -44,7 +44,7 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
   }
   renderer.resetStats();
   const auto start = std::chrono::steady_clock::now();
-  renderer.clear(fb, scene.image.background);
+  renderer.clear(fb, scene.image.background, raster::clearDepth(scene.cameraSettings.depth));
   std::uint32_t firstPrimitiveId = 0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];

@@ -21,7 +21,8 @@ struct RenderResult {
   double msFrame = 0;        // wall time of the whole frame: clear plus every draw
 };
 
-// Clears `fb` to the scene's background (depth 1, no primitive), then draws
+// Clears `fb` to the scene's background (depth 1, or 0 for reversed depth;
+// no primitive), then draws
 // each object with shading::drawLitMesh in scene order; object i's triangles
 // get primitive IDs starting at the number of triangles of objects 0..i-1.
 // `fb` may have any size (the camera maps to the whole framebuffer).

@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "raster/depth_convention.h"
 #include "raster/raster_state.h"
 #include "scenes/shapes.h"
 #include "shading/light.h"
@@ -55,6 +56,10 @@ struct CameraSettings {
   float zNear = 0.1f;         // distances along -z_eye, as in glFrustum/glOrtho
   float zFar = 100.0f;
   float left = -1.0f, right = 1.0f, bottom = -1.0f, top = 1.0f;  // orthographic only
+  // Clip-space depth range and reversed-Z ("clip_depth", "reversed_z"): the
+  // projection's depth row, Scene::raster.clipDepth, the clear depth and the
+  // default depth test follow it (raster/depth_convention.h).
+  raster::DepthConvention depth;
 };
 
 // The procedural shape (and its parameters) an object's mesh was built from,

@@ -428,9 +428,10 @@ CameraSettings parseCamera(const Field& f) {
   cam.type = f.require("type").choice<ProjectionType>(
       {{"perspective", ProjectionType::Perspective}, {"orthographic", ProjectionType::Orthographic}});
   if (cam.type == ProjectionType::Perspective) {
-    f.expectObject({"type", "eye", "target", "up", "fovy", "near", "far"});
+    f.expectObject({"type", "eye", "target", "up", "fovy", "near", "far", "clip_depth", "reversed_z"});
   } else {
-    f.expectObject({"type", "eye", "target", "up", "left", "right", "bottom", "top", "near", "far"});
+    f.expectObject(
+        {"type", "eye", "target", "up", "left", "right", "bottom", "top", "near", "far", "clip_depth", "reversed_z"});
     cam.zNear = -1.0f;  // glOrtho's usual unit cube, z_eye in [-1, 1]
     cam.zFar = 1.0f;
   }
@@ -454,6 +455,12 @@ CameraSettings parseCamera(const Field& f) {
   const float sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(unitScale(cam.up))));
   if (!(sine > 1e-6f)) (f.find("up") ? *f.find("up") : f).fail("up is parallel to the viewing direction");
 
+  if (auto c = f.find("clip_depth")) {
+    cam.depth.range = c->choice<raster::ClipDepthRange>(
+        {{"negative_one_to_one", raster::ClipDepthRange::NegativeOneToOne},
+         {"zero_to_one", raster::ClipDepthRange::ZeroToOne}});
+  }
+  if (auto r = f.find("reversed_z")) cam.depth.reversed = r->boolean();
   if (auto n = f.find("near")) cam.zNear = n->numberFloat();
   if (auto fa = f.find("far")) cam.zFar = fa->numberFloat();
   auto farField = [&] { return f.find("far") ? *f.find("far") : f; };
@@ -469,11 +476,21 @@ CameraSettings parseCamera(const Field& f) {
     // depth drops the fragment, once d passes ~near * 2^24; with near below
     // far * 2^-20 that happens inside [near, far] (2^-20, not 2^-24: 16 ulps
     // of margin for the rounding of interpolated depth; a near of 1e-45
-    // used to give an empty image).
-    if (!(double(cam.zNear) >= std::ldexp(double(cam.zFar), -20))) {
+    // used to give an empty image). Reversed depth in the OpenGL range has
+    // the same limit (its clip z is -d + 2 near, rounded to float).
+    // Reversed depth in [0, w] stores ~near / d instead, a float of full
+    // relative precision down to near / far: only that must stay a normal
+    // float (2^-100 leaves 2^26 of margin above FLT_MIN for the depth row's
+    // entry near / (far - near) and its products).
+    const bool reversedZeroToOne = cam.depth.reversed && cam.depth.range == raster::ClipDepthRange::ZeroToOne;
+    const int exponent = reversedZeroToOne ? -100 : -20;
+    if (!(double(cam.zNear) >= std::ldexp(double(cam.zFar), exponent))) {
       (f.find("near") ? *f.find("near") : f)
-          .fail("near must be >= far * 2^-20 = " + formatNumber(std::ldexp(double(cam.zFar), -20)) +
-                " (float depth cannot tell farther depths from the far plane)");
+          .fail("near must be >= far * 2^" + std::to_string(exponent) + " = " +
+                formatNumber(std::ldexp(double(cam.zFar), exponent)) +
+                (reversedZeroToOne ? " (near / far must be a normal float for reversed depth)"
+                                   : " (float depth cannot tell farther depths from the far plane; "
+                                     "\"reversed_z\": true with \"clip_depth\": \"zero_to_one\" allows near down to far * 2^-100)"));
     }
   } else {
     if (auto l = f.find("left")) cam.left = l->numberFloat();
@@ -525,10 +542,12 @@ CameraSettings parseCamera(const Field& f) {
   return cam;
 }
 
-raster::DepthState parseDepth(const Field& f) {
+// `nearer` is the default func: "less", or "greater" for reversed depth.
+raster::DepthState parseDepth(const Field& f, raster::DepthFunc nearer) {
   f.expectObject({"test", "func", "write"});
   using raster::DepthFunc;
   raster::DepthState depth;
+  depth.func = nearer;
   if (auto t = f.find("test")) depth.test = t->boolean();
   if (auto fn = f.find("func")) {
     depth.func = fn->choice<DepthFunc>({{"never", DepthFunc::Never},
@@ -693,10 +712,10 @@ shading::Camera cameraMatrices(const CameraSettings& s, int width, int height) {
   // direction, and the scaling is exact), for any length of up.
   camera.eyeFromWorld = glm::lookAt(s.eye, s.target, unitScale(s.up));
   if (s.type == ProjectionType::Perspective) {
-    camera.clipFromEye =
-        glm::perspective(glm::radians(s.fovyDegrees), float(width) / float(height), s.zNear, s.zFar);
+    camera.clipFromEye = raster::perspectiveProjection(glm::radians(s.fovyDegrees), float(width) / float(height),
+                                                       s.zNear, s.zFar, s.depth);
   } else {
-    camera.clipFromEye = glm::ortho(s.left, s.right, s.bottom, s.top, s.zNear, s.zFar);
+    camera.clipFromEye = raster::orthographicProjection(s.left, s.right, s.bottom, s.top, s.zNear, s.zFar, s.depth);
   }
   return camera;
 }
@@ -726,7 +745,9 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
     using raster::CullMode;
     scene.raster.cull = c->choice<CullMode>({{"back", CullMode::Back}, {"front", CullMode::Front}, {"none", CullMode::None}});
   }
-  if (auto d = top.find("depth")) scene.raster.depth = parseDepth(*d);
+  scene.raster.clipDepth = scene.cameraSettings.depth.range;
+  scene.raster.depth.func = raster::nearerPasses(scene.cameraSettings.depth);
+  if (auto d = top.find("depth")) scene.raster.depth = parseDepth(*d, scene.raster.depth.func);
 
   shading::ShadingPath scenePath = shading::ShadingPath::Phong;
   if (auto s = top.find("shading")) scenePath = parseShadingPath(*s);

@@ -16,7 +16,9 @@ namespace tessera::scenes {
 // error instead of an out-of-memory: 4096 x 4096 grid points is 16.8 M
 // vertices, about 0.8 GB with normals and indices, so the product is capped too.
 inline constexpr int kMaxShapeSegments = 4096;
-inline constexpr std::int64_t kMaxShapeVertices = std::int64_t(1) << 22;  // ~4.2 M vertices, ~200 MB
+// 2^23: a sphere of 10M triangles (2237 x 2237 stacks x slices, 5.0 M
+// vertices; docs/numerics.md, "Big cases") fits, at ~1.5 GB for one frame.
+inline constexpr std::int64_t kMaxShapeVertices = std::int64_t(1) << 23;  // ~8.4 M vertices, ~400 MB of mesh
 
 struct SphereParams {
   int stacks = 32;   // bands along u (latitude), 2..kMaxShapeSegments

@@ -146,6 +146,59 @@ INSTANTIATE_TEST_SUITE_P(Paths, LlvmpipeCrossCheckPaths,
                            return std::string(info.param.shading) + "_" + info.param.specularModel;
                          });
 
+// The depth conventions (camera clip_depth and reversed_z, FORMAT.md): a
+// sphere in front of a plane, so that depth decides the overlap, in each
+// convention; OSMesa draws with glClipControl, the convention's clear value
+// and depth test. The last case is the issue's near/far 1e-4/1e6, which only
+// reversed depth in [0, w] accepts.
+struct DepthCase {
+  const char* camera;
+  const char* name;
+};
+
+class LlvmpipeCrossCheckDepth : public ::testing::TestWithParam<DepthCase> {};
+
+TEST_P(LlvmpipeCrossCheckDepth, MatchesTessera) {
+#if defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "llvmpipe runs uninstrumented Mesa threads; not run under ThreadSanitizer";
+#endif
+  const DepthCase c = GetParam();
+  const std::string text = std::string(R"({"image": {"width": 160, "height": 120, "background": [0.1, 0.1, 0.1]},
+    "camera": {"type": "perspective", "eye": [0, 0.5, 4], "target": [0, 0, 0], "fovy": 45)") + c.camera + R"(},
+    "lights": [{"position": [1, 2, 3, 1], "ambient": [0.05, 0.05, 0.05]}],
+    "materials": {"m": {"diffuse": [0.9, 0.6, 0.2], "specular": [1, 1, 1], "shininess": 30}},
+    "objects": [{"mesh": {"plane": {"size": 3, "subdivisions": 4}}, "material": "m",
+                 "transform": {"translate": [0, 0, -0.5]}},
+                {"mesh": {"sphere": {"stacks": 24, "slices": 48}}, "material": "m",
+                 "transform": {"rotate": {"axis": [1, 0, 0], "degrees": -90}}}]})";
+  scenes::Scene scene = scenes::parseScene(text, "depth.json");
+  std::string why;
+  OsmesaRenderer* gl = sharedRenderer(why);
+  if (gl == nullptr) GTEST_SKIP() << "no OSMesa/llvmpipe context: " << why;
+  raster::Renderer renderer({.threads = 2});
+  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::Yes);
+  scenes::renderScene(scene, renderer, fb);
+  gl->prepare(scene);
+  gl->renderFrame();
+  const CrossCheck check =
+      crossCheck(scene, interleave(fb.colors()), fb.primitiveIds(), gl->readColor(), gl->readPrimitiveIds(), kEdgeTolerance);
+  std::printf("%-28s PSNR %7.2f dB  max abs %.6f  only-tessera %zu only-llvmpipe %zu different %zu\n", c.name,
+              check.color.overall.psnr, check.color.overall.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count,
+              check.ids.different.count);
+  EXPECT_GT(check.ids.sameTriangle, std::size_t(5000));
+  EXPECT_GE(check.color.overall.psnr, kMinPsnr);
+  EXPECT_EQ(check.coverageFar, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Conventions, LlvmpipeCrossCheckDepth,
+    ::testing::Values(DepthCase{"", "default"}, DepthCase{R"(, "clip_depth": "zero_to_one")", "zero_to_one"},
+                      DepthCase{R"(, "reversed_z": true)", "reversed"},
+                      DepthCase{R"(, "clip_depth": "zero_to_one", "reversed_z": true)", "zero_to_one_reversed"},
+                      DepthCase{R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": 1e-4, "far": 1e6)",
+                                "zero_to_one_reversed_1e4_1e6"}),
+    [](const ::testing::TestParamInfo<DepthCase>& info) { return std::string(info.param.name); });
+
 // crossCheck's edge rule on a hand-made case: one triangle; a pixel covered
 // in one image only counts as near when its centre is within the tolerance
 // of the triangle's projected edge, and as far otherwise.

@@ -2,6 +2,8 @@
 # pixels and against Tessera's own rasterizer (a second implementation).
 add_executable(tessera_reference_tests
   accuracy_command_test.cpp
+  depth_convention_truth_test.cpp
+  sliver_truth_test.cpp
   stiff_truth_test.cpp
   intersect_test.cpp
   truth_command_test.cpp

@@ -1,0 +1,163 @@
+// The camera's depth convention in scene files (scenes/FORMAT.md, camera
+// "clip_depth" and "reversed_z"): parsed into the projection, the raster
+// state, the default depth test and the clear value; near/far limits of
+// each convention on both sides; and a scene renders the same image in
+// every convention (depth decides only which surface is nearer).
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "raster/framebuffer.h"
+#include "raster/pipeline.h"
+#include "scenes/mesh_loader.h"
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
+
+namespace tessera::scenes {
+namespace {
+
+// One counter-clockwise triangle in the plane z = zPlane covering the view
+// from the origin looking down -z once s is large.
+std::string triangleObj(double s, double zPlane) {
+  std::ostringstream obj;
+  obj.precision(17);
+  obj << "v " << -s << ' ' << -s << ' ' << zPlane << "\nv " << s << ' ' << -s << ' ' << zPlane << "\nv 0 " << s
+      << ' ' << zPlane << "\nf 1 2 3\n";
+  return obj.str();
+}
+
+Scene parseWithMesh(const std::string& text, const std::string& obj) {
+  const MeshSource meshes = [&](const std::filesystem::path& file, const std::string& scene, const std::string& field) {
+    return loadMeshFromMemory({reinterpret_cast<const std::byte*>(obj.data()), obj.size()}, "obj", file.string(),
+                              scene, field);
+  };
+  return parseScene(text, "depth.json", meshes);
+}
+
+std::string sceneText(const std::string& cameraExtra, const std::string& top = "") {
+  return R"({"image": {"width": 32, "height": 24}, "camera": {"type": "perspective", "eye": [0, 0, 0], )"
+         R"("target": [0, 0, -1])" +
+         cameraExtra + "}" + top + R"(, "objects": [{"mesh": "tri.obj"}]})";
+}
+
+void expectRefused(const std::string& text, const std::string& field, const std::string& messagePart) {
+  try {
+    parseWithMesh(text, triangleObj(1, -5));
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field, field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(messagePart), std::string::npos) << e.what();
+  }
+}
+
+int coveredPixels(const Scene& scene, raster::Framebuffer& fb) {
+  raster::Renderer renderer({.threads = 2, .tileSize = 16});
+  renderScene(scene, renderer, fb);
+  int covered = 0;
+  for (std::uint32_t id : fb.primitiveIds()) covered += id != raster::kNoPrimitive ? 1 : 0;
+  return covered;
+}
+
+TEST(SceneDepthConvention, KeysSetTheProjectionStateFuncAndClearValue) {
+  const Scene standard = parseWithMesh(sceneText(""), triangleObj(100, -5));
+  EXPECT_EQ(standard.raster.clipDepth, raster::ClipDepthRange::NegativeOneToOne);
+  EXPECT_EQ(standard.raster.depth.func, raster::DepthFunc::Less);
+  EXPECT_FALSE(standard.cameraSettings.depth.reversed);
+
+  const Scene reversed =
+      parseWithMesh(sceneText(R"(, "clip_depth": "zero_to_one", "reversed_z": true)"), triangleObj(100, -5));
+  EXPECT_EQ(reversed.raster.clipDepth, raster::ClipDepthRange::ZeroToOne);
+  EXPECT_EQ(reversed.raster.depth.func, raster::DepthFunc::Greater);
+  EXPECT_TRUE(reversed.cameraSettings.depth.reversed);
+  // The depth row maps eye distance near (0.1) to 1 and far (100) to 0:
+  // z_ndc = (a z_eye + b) / -z_eye.
+  const glm::mat4& p = reversed.camera.clipFromEye;
+  auto ndcZ = [&](double d) { return (double(p[2][2]) * -d + double(p[3][2])) / d; };
+  EXPECT_NEAR(ndcZ(double(0.1f)), 1.0, 1e-6);
+  EXPECT_NEAR(ndcZ(100.0), 0.0, 1e-6);
+
+  // The depth buffer is cleared to 0 (no pixel is covered by a triangle
+  // behind the camera's view: nothing overwrites the clear).
+  const Scene empty =
+      parseWithMesh(sceneText(R"(, "clip_depth": "zero_to_one", "reversed_z": true)"), triangleObj(1, 5));
+  raster::Framebuffer fb(32, 24);
+  EXPECT_EQ(coveredPixels(empty, fb), 0);
+  for (float z : fb.depths()) ASSERT_EQ(z, 0.0f);
+
+  // An explicit func is kept as written.
+  const Scene explicitFunc = parseWithMesh(sceneText(R"(, "reversed_z": true)", R"(, "depth": {"func": "gequal"})"),
+                                           triangleObj(100, -5));
+  EXPECT_EQ(explicitFunc.raster.depth.func, raster::DepthFunc::GEqual);
+  const Scene writeOnly =
+      parseWithMesh(sceneText(R"(, "reversed_z": true)", R"(, "depth": {"write": true})"), triangleObj(100, -5));
+  EXPECT_EQ(writeOnly.raster.depth.func, raster::DepthFunc::Greater);
+
+  expectRefused(sceneText(R"(, "clip_depth": "minus_one_to_one")"), "camera.clip_depth", "zero_to_one");
+  expectRefused(sceneText(R"(, "reversed_z": 1)"), "camera.reversed_z", "true or false");
+}
+
+// Near 1e-4, far 1e6 (the issue's case): refused in every convention but
+// reversed depth in [0, w], which draws a triangle at distance 5e5 on every
+// pixel (standard depth there would round to 1, the far plane).
+TEST(SceneDepthConvention, NearFar1e4To1e6NeedsReversedZeroToOne) {
+  const std::string nearFar = R"(, "near": 1e-4, "far": 1e6)";
+  expectRefused(sceneText(nearFar), "camera.near", "far * 2^-20");
+  expectRefused(sceneText(nearFar + R"(, "reversed_z": true)"), "camera.near", "far * 2^-20");
+  expectRefused(sceneText(nearFar + R"(, "clip_depth": "zero_to_one")"), "camera.near", "far * 2^-20");
+  const Scene scene =
+      parseWithMesh(sceneText(nearFar + R"(, "clip_depth": "zero_to_one", "reversed_z": true)"), triangleObj(2e6, -5e5));
+  raster::Framebuffer fb(32, 24);
+  EXPECT_EQ(coveredPixels(scene, fb), 32 * 24);
+  // Window depth n (f - d) / ((f - n) d) = 1e-10, stored to float precision.
+  const double expected = 1e-4 * (1e6 - 5e5) / ((1e6 - 1e-4) * 5e5);
+  for (float z : fb.depths()) ASSERT_NEAR(z, expected, expected * 1e-5);
+}
+
+// Reversed depth in [0, w] allows near down to far * 2^-100 (near / far a
+// normal float with margin), on both sides of the limit.
+TEST(SceneDepthConvention, ReversedNearLimit) {
+  const double far = 1e6;
+  const double limit = std::ldexp(far, -100);
+  std::ostringstream ok, bad;
+  ok.precision(17);
+  bad.precision(17);
+  ok << R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": )" << limit * 1.01 << R"(, "far": )" << far;
+  bad << R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": )" << limit * 0.99 << R"(, "far": )" << far;
+  raster::Framebuffer fb(32, 24);
+  EXPECT_EQ(coveredPixels(parseWithMesh(sceneText(ok.str()), triangleObj(2e6, -5e5)), fb), 32 * 24);
+  expectRefused(sceneText(bad.str()), "camera.near", "far * 2^-100");
+}
+
+// Two overlapping triangles (the nearer drawn second in one object, first in
+// the other): the same primitive IDs and colours in all four conventions.
+TEST(SceneDepthConvention, EveryConventionRendersTheSameImage) {
+  const std::string twoPlanes = "v -40 -40 -20\nv 40 -40 -20\nv 0 40 -20\n"
+                                "v -3 -3 -10\nv 3 -3 -10\nv 0 3 -10\nf 1 2 3\nf 4 5 6\n";
+  const std::string twoPlanesReversed = "v -3 -3 -10\nv 3 -3 -10\nv 0 3 -10\n"
+                                        "v -40 -40 -20\nv 40 -40 -20\nv 0 40 -20\nf 1 2 3\nf 4 5 6\n";
+  for (const std::string& obj : {twoPlanes, twoPlanesReversed}) {
+    raster::Framebuffer reference(32, 24);
+    coveredPixels(parseWithMesh(sceneText(""), obj), reference);
+    for (const char* convention : {R"(, "clip_depth": "zero_to_one")", R"(, "reversed_z": true)",
+                                   R"(, "clip_depth": "zero_to_one", "reversed_z": true)"}) {
+      raster::Framebuffer fb(32, 24);
+      coveredPixels(parseWithMesh(sceneText(convention), obj), fb);
+      EXPECT_EQ(fb.primitiveIds(), reference.primitiveIds()) << convention;
+      EXPECT_EQ(fb.colors(), reference.colors()) << convention;
+    }
+    // Both triangles are visible: the test is not vacuous.
+    int near = 0, far = 0;
+    for (std::uint32_t id : reference.primitiveIds()) {
+      near += id == (obj == twoPlanes ? 1u : 0u) ? 1 : 0;
+      far += id == (obj == twoPlanes ? 0u : 1u) ? 1 : 0;
+    }
+    EXPECT_GT(near, 20);
+    EXPECT_GT(far, 100);
+  }
+}
+
+}  // namespace
+}  // namespace tessera::scenes
