@@ -220,6 +220,58 @@ TEST(StiffLight, HalfVectorOfOppositeLightAndViewIsZero) {
   EXPECT_EQ(c.x, 0.5f);  // diffuse 0.5 * l.n = 1, no specular
 }
 
+// A light closer to the point than sqrt(FLT_MIN) ~ 1.1e-19 in float: the
+// square of toLight = (1e-30, 1e-30, 1e-30) underflows to 0, so d = 0
+// although toLight is not zero. The `d > 0` select (G3) gives l = 0: no
+// diffuse, no specular, the colour is the ambient constant. Without it,
+// l = toLight / 0 = (inf, inf, inf) and l.n = +inf for a normal with three
+// positive components, which no max or select absorbs: the colour is inf.
+// (At d = 0 exactly l would be 0 * inf = NaN, which G7 and G5 do absorb:
+// that case does not single G3 out.) In double the square, 3e-60, is a
+// normal number: there the light is a real direction along the normal.
+TEST(StiffLight, CloserThanSqrtFltMinIsOnTheSurfaceInFloat) {
+  Light l = point({1e-30f, 1e-30f, 1e-30f});
+  l.ambient = glm::vec4(0.25f, 0.25f, 0.25f, 1.0f);
+  Material m = shiny(10.0f);
+  m.ambient = glm::vec4(1.0f);
+  const glm::vec3 n(1.0f, 1.0f, 1.0f);  // normalized by evalFloat
+  const LaneVec4<float> c = evalFloat(env1(l), m, {0.0f, 0.0f, 0.0f}, n);
+  EXPECT_EQ(c.x, 0.25f);
+  EXPECT_EQ(c.y, 0.25f);
+  EXPECT_EQ(c.z, 0.25f);
+  const PreparedLighting prepared = prepareLighting<float>(env1(l), glm::mat4(1.0f), m, std::nullopt);
+  const LaneVec4<FloatLanes> lanes = evaluateLighting<kAllLightingFeatures, FloatLanes>(
+      prepared, prepared.front, LaneVec3<FloatLanes>{FloatLanes(0.0f), FloatLanes(0.0f), FloatLanes(0.0f)},
+      safeNormalize(LaneVec3<FloatLanes>{FloatLanes(n.x), FloatLanes(n.y), FloatLanes(n.z)}));
+  for (int i = 0; i < kLanes; ++i) EXPECT_EQ(lanes.x[i], 0.25f);
+  // Double: l = n exactly (up to rounding), diffuse 0.5 * 1; the viewer at
+  // the point gives v = 0, so Blinn's h = l and n.h = 1: specular 1.
+  const LaneVec4<double> d = evalDouble(env1(l), m, {0.0, 0.0, 0.0}, glm::dvec3(n));
+  EXPECT_NEAR(d.x, 0.25 + 0.5 + 1.0, 1e-12);
+}
+
+// A point closer to the eye than sqrt(FLT_MIN): -posEye = (1e-30, 1e-30,
+// 1e-30) squares to 0 in float, and safeNormalize's `dot(a, a) > 0`
+// select (G1) gives v = 0 (no view direction) instead of (inf, inf, inf).
+// With the light along the normal n = (1, 1, 1)/sqrt(3): Phong's r = n, and
+// r.v = 0 gives no highlight (with G1) or +inf (without: pow(inf, 10) =
+// inf, which no max or select absorbs); Blinn's h = normalize(l + 0) = l
+// gives n.h = 1, the full highlight (without G1: h = NaN, highlight 0).
+// Hand values: constant 0.25, diffuse 0.5 * l.n = 0.5, specular 1 * 1.
+TEST(StiffLight, PointCloserToTheEyeThanSqrtFltMinHasNoViewDirection) {
+  const glm::vec3 p(-1e-30f, -1e-30f, -1e-30f);
+  const glm::vec3 n(1.0f, 1.0f, 1.0f);
+  Light l = point(glm::vec3(0.57735027f) * 4.0f);  // 4 units along n from the eye (p is 1.7e-30 from it)
+  l.ambient = glm::vec4(0.25f, 0.25f, 0.25f, 1.0f);
+  Material m = shiny(10.0f);
+  m.ambient = glm::vec4(1.0f);
+  // l.n = 1 within float rounding of the light's position and the normal: 1e-6.
+  const LaneVec4<float> phong = evalFloat(env1(l, SpecularModel::Phong), m, p, n);
+  EXPECT_NEAR(phong.x, 0.25f + 0.5f, 1e-6f);
+  const LaneVec4<float> blinn = evalFloat(env1(l, SpecularModel::Blinn), m, p, n);
+  EXPECT_NEAR(blinn.x, 0.25f + 0.5f + 1.0f, 1e-5f);  // pow(1 - 1e-7, 10): 10 times the cosine's error
+}
+
 // --- normals --------------------------------------------------------------------
 
 // Zero, denormal and NaN normals give the ambient constant. A zero or
