@@ -9,4 +9,8 @@ target_compile_definitions(tessera-bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_S
 if(TARGET tessera_glsl_osmesa)
   add_executable(tessera-vs-llvmpipe tessera_vs_llvmpipe.cpp)
   target_link_libraries(tessera-vs-llvmpipe PRIVATE tessera_glsl_osmesa tessera_warnings)
+  # llvmpipe-accuracy: llvmpipe's curve for docs/accuracy (the sweep of
+  # `tessera accuracy`, rendered through OSMesa, against the ground truth).
+  add_executable(llvmpipe-accuracy llvmpipe_accuracy.cpp)
+  target_link_libraries(llvmpipe-accuracy PRIVATE tessera_glsl_osmesa tessera_reference tessera_compare tessera_warnings)
 endif()

@@ -4,8 +4,9 @@
   tools/plot_accuracy.py curves CSV OUT.png [--title T] [--time ms_median|ms_min]
       error (RMSE over the pixels covered in both) against median frame time,
       log-log, one curve per shading path and precision (solid float, dashed
-      double), one panel per specular model; points labelled with the sphere's
-      stacks.
+      double; dotted with open squares: Mesa llvmpipe, rows of
+      bench/llvmpipe_accuracy.cpp), one panel per specular model; points
+      labelled with the sphere's stacks.
   tools/plot_accuracy.py heat HEATFILE OUT.png [--title T]
       a per-pixel error heat map written by `tessera accuracy --heat-map`
       (max abs error over R,G,B, log scale; coverage differences magenta).
@@ -37,15 +38,15 @@ def curves(args):
     r0 = rows[0]
     for ax, model in zip(axes[0], models):
         for path in PATHS:
-            for precision, style in (("float", "-"), ("double", "--")):
+            for precision, style, marker in (("float", "-", "o"), ("double", "--", "x"), ("llvmpipe", ":", "s")):
                 sel = [r for r in rows if r["model"] == model and r["path"] == path and r["precision"] == precision]
                 sel.sort(key=lambda r: int(r["stacks"]))
                 if not sel:
                     continue
                 t = [float(r[args.time]) for r in sel]
                 e = [max(float(r["rmse"]), 1e-9) for r in sel]
-                ax.plot(t, e, style, marker="o" if precision == "float" else "x", color=PATH_COLOURS[path],
-                        label=f"{path} {precision}", markersize=4)
+                ax.plot(t, e, style, marker=marker, color=PATH_COLOURS[path], label=f"{path} {precision}",
+                        markersize=4, markerfacecolor="none" if precision == "llvmpipe" else None)
                 if precision == "float":
                     for r, x, y in zip(sel, t, e):
                         ax.annotate(r["stacks"], (x, y), fontsize=6, xytext=(2, 2), textcoords="offset points",
@@ -56,7 +57,7 @@ def curves(args):
         ax.set_xlabel(("median" if args.time == "ms_median" else "minimum") + " frame time [ms]")
         ax.set_title(f"specular model: {model}")
     axes[0][0].set_ylabel("RMSE vs ground truth (pixels covered in both)")
-    axes[0][-1].legend(fontsize=7, ncol=2)
+    axes[0][-1].legend(fontsize=7, ncol=3)
     fig.suptitle(args.title or f"{r0['scene']}: {r0['width']}x{r0['height']}, {r0['threads']} thread(s), "
                  f"{'median' if args.time == 'ms_median' else 'minimum'} of {r0['repeat']} frames; labels: sphere stacks (slices = 2x)")
     fig.tight_layout()

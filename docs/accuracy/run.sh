@@ -1,10 +1,13 @@
 #!/bin/sh
 # Regenerates docs/accuracy/: the CSVs and tables (tessera accuracy; rows
-# already in a CSV are kept and skipped, so delete a CSV to re-measure it) and
-# the plots (tools/plot_accuracy.py). From the repository root, after
-# building bin/tessera:  docs/accuracy/run.sh [build/bin/tessera]
+# already in a CSV are kept and skipped, so delete a CSV to re-measure it),
+# llvmpipe's rows (bench/llvmpipe_accuracy.cpp, when bin/llvmpipe-accuracy is
+# built: needs libosmesa6-dev) and the plots (tools/plot_accuracy.py). From
+# the repository root, after building bin/tessera (and bin/llvmpipe-accuracy):
+#   docs/accuracy/run.sh [build/bin/tessera]
 set -eu
 TESSERA=${1:-build/bin/tessera}
+LLVMPIPE=${LLVMPIPE:-$(dirname "$TESSERA")/llvmpipe-accuracy}
 PYTHON=${PYTHON:-/usr/bin/python3}  # Debian's, with python3-matplotlib
 D=docs/accuracy
 COMMON="--size 480x360 --threads 2 --repeat 5"
@@ -18,6 +21,13 @@ for s in close-point-light spot-edge directional; do
   "$TESSERA" accuracy $D/scenes/$s.json --csv $D/$s.csv $COMMON \
     --tessellations 8x16,16x32,32x64,64x128,128x256,256x512,512x1024 \
     --heat-map "$HEAT=$D/$s-heat.f32"
+  # Mesa llvmpipe with the emitted GLSL, the same cases (before the markdown,
+  # so that the table has its rows too).
+  if [ -x "$LLVMPIPE" ]; then
+    "$LLVMPIPE" $D/scenes/$s.json --csv $D/$s.csv $COMMON \
+      --tessellations 8x16,16x32,32x64,64x128,128x256,256x512,512x1024
+    "$LLVMPIPE" $D/scenes/$s.json --csv $D/$s.csv $COMMON --paths gouraud,phong --tessellations 1024x2048
+  fi
   # ... and the per-vertex and per-fragment paths at 1024x2048 too.
   "$TESSERA" accuracy $D/scenes/$s.json --csv $D/$s.csv --markdown $D/$s.md $COMMON \
     --paths gouraud,phong --tessellations 1024x2048
