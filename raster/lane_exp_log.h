@@ -10,7 +10,7 @@
 // Does not: handle double inputs (lanesPow(double, double) stays std::pow,
 // the double reference), or set the rounding mode.
 //
-// Algorithm (float in, float out, every intermediate in double):
+// Algorithm (float in, float out; log2 and the product in double):
 //   pow(x, e) = 2^(e * log2|x|), with the C99 Annex F special cases selected.
 //   log2: |x| as a double (exact; float denormals are normal doubles) is split
 //     as 2^k * m, m in [sqrt(1/2), sqrt(2)), by integer arithmetic on its bits;
@@ -21,41 +21,49 @@
 //     reduced as y = n + r, n = nearest integer (the 1.5*2^52 shifter: adding
 //     it rounds y to an integer, r = y - n is exact, |r| <= 1/2; Cody & Waite,
 //     Software Manual for the Elementary Functions, 1980, ch. 6, with ln 2
-//     replaced by 1 since the base is 2 and no split constant is needed); 2^r
-//     is 1 + r q(r), q of degree 7 (relative error 2^-38.7; exact at r = 0,
-//     so integer powers of two come out exact); 2^n is built in the
-//     exponent field and the product is rounded to float ONCE, so results in
-//     the float denormal range are correctly rounded from the double value
-//     and results beyond the float range become 0 or +inf.
+//     replaced by 1 since the base is 2 and no split constant is needed).
+//     exp2Lane: 2^r is 1 + r q(r) in double, q of degree 7 (relative error
+//     2^-38.7), 2^n built in the exponent field, the product rounded to float
+//     ONCE. powLane: r is rounded to float (|r| <= 1/2: at most 2^-26 off) and
+//     2^r is 1 + r q(r) in float, q of degree 5 (2^-26.8 with float
+//     coefficients), scaled by 2^n as two float factors (the first product
+//     exact, the second rounding once, so denormal results are rounded once
+//     and results beyond the float range become 0 or +inf). Both are exact at
+//     r = 0, so integer powers of two come out exact.
 //   Coefficients: tools/fit_exp_log_coefficients.py (exact-rational Taylor
-//   series, Chebyshev-economized, rounded to double; it prints these tables
-//   and the errors above).
-//   Error of the double value: |y| <= 160 where it matters, so the log2 error
-//   adds <= 160 * 2^-45 * ln 2 ~ 2^-38.4 relative, the exp2 polynomial 2^-38.7,
-//   the roundings a few 2^-53: under 2^-37 in all. After the final rounding to
-//   float that is at most 0.5 + 2^-13 ULP from the exact pow.
+//   series, Chebyshev-economized, rounded to double or float; it prints these
+//   tables and the errors above).
+//   Error: y carries under 2^-37 relative (|y| <= 160 where it matters: the
+//   log2 error adds <= 160 * 2^-45 * ln 2 ~ 2^-38.4). exp2Lane's double value
+//   is within 2^-37, so after its final rounding it is at most 0.5 + 2^-13 ULP
+//   from exact (log2Lane likewise). powLane adds r's rounding (2^-26 * ln 2
+//   relative), the float polynomial (2^-26.8) and the float Horner roundings
+//   (the last add rounds once, 0.5 ULP; r q(r) <= 0.42 carries a few 2^-24
+//   of itself) to the final rounding: under 1.5 ULP.
 //
 // Measured (tests/raster/lane_exp_log_test.cpp, LaneExpLog*) against glibc's
 // double pow (< 1 ULP of double, so exact for this purpose): over base in
 // [0, 1] x exponent in [0, 1e5] (1.85 million points: every binade of the
 // base down to the denormals, the top of [0, 1] at spacing 2^-24 and 2^-16,
-// exponents log-spaced from 1e-7, small integers, random pairs), the worst
-// error is 0.500016 ULP of the exact value (x = 0x1.4dc748p-49,
-// e = 0x1.f12432p-8, a result next to a rounding midpoint); rounded to
-// float, the reference differs from ours by at most 1 ULP (2 of the 1.85
-// million points). The hard regions reach 0.499998 ULP: base 1 - k 2^-24
-// (k <= 512) with e up to 1e5 (pow(1 - 2^-24, 1e5) = 0.99405...), and
-// results between 2^-151 and 2^-124 (normal/denormal boundary, last
-// denormal). The test asserts 0.5 + 2^-12 ULP and 1 ULP respectively.
-// Denormal results: ULP = 2^-149, same bound (they are rounded once, from
-// the double value); results that round below 2^-150 are +0.
+// exponents log-spaced from 1e-7, small integers, random pairs; and 12
+// million random pairs in a separate run), powLane's worst error is 1.234
+// ULP of the exact value (x = 0x1.142cf4p-16, e = 0x1.9ac888p+0); 671 of 12
+// million points are more than 1 ULP off. The test asserts 1.5 ULP from
+// exact and 2 ULP from the reference rounded to float, also in the hard
+// regions (base 1 - k 2^-24, k <= 512, with e up to 1e5: pow(1 - 2^-24,
+// 1e5) = 0.99405...; results between 2^-151 and 2^-124, the normal/denormal
+// boundary and the last denormal). exp2Lane and log2Lane: 0.5 + 2^-12 ULP
+// and 1 ULP. Results that round below 2^-150 are +0.
+// (Until this version powLane ran 2^r in double too, at 0.500016 ULP; the
+// float last step costs up to 0.75 ULP more and makes the lighting's pow 30 %
+// cheaper, bench/pow_bench.cpp.)
 //
-// Why double intermediates: in float, log2 x carries ~2^-24 relative error
-// and e * log2 x multiplies it by |y| (up to ~150 before underflow), i.e. up
-// to ~100 ULP in the result; a float hi/lo (Dekker) split of log2 and of the
-// product needs ~17 operations per two-product without FMA, where a double
-// multiply is one. Double lanes cost half the width: bench/pow_bench.cpp
-// compares them with a float-only kernel of the same shape (README, Vector math).
+// Why double for log2 and the product: in float, log2 x carries ~2^-24
+// relative error and e * log2 x multiplies it by |y| (up to ~150 before
+// underflow), i.e. up to ~100 ULP in the result; a float hi/lo (Dekker)
+// split of log2 and of the product needs ~17 operations per two-product
+// without FMA, where a double multiply is one. Once y is reduced, r needs
+// only float precision. bench/pow_bench.cpp compares with a float-only kernel.
 // Special values, as std::pow (C99 F.9.4.4):
 //   pow(x, +-0) = 1 for any x, NaN included; pow(1, e) = 1 for any e, NaN included;
 //   pow(+-0, e > 0) = +0 (-0 for odd integer e with x = -0); pow(+-0, e < 0) = +inf (-inf likewise);
@@ -169,13 +177,52 @@ inline constexpr float kNaNF = std::numeric_limits<float>::quiet_NaN();
   return l + double(special);
 }
 
-// 2^y for any double y. The clamp tests float(y): it differs from y only by
-// rounding, which moves the bounds by less than 2^-16 (still in range).
-[[gnu::always_inline]] inline double exp2Clamped(double y) {
+// y clamped to [kExp2Min, kExp2Max], NaN passed through. The clamp tests
+// float(y): it differs from y only by rounding, which moves the bounds by
+// less than 2^-16 (still in range).
+[[gnu::always_inline]] inline double clampExp2Argument(double y) {
   const float yf = float(y);
   y = select(maskOf(yf < float(kExp2Min)), kExp2Min, y);  // comparisons with NaN are false: NaN passes
-  y = select(maskOf(yf > float(kExp2Max)), kExp2Max, y);
-  return exp2Reduced(y);
+  return select(maskOf(yf > float(kExp2Max)), kExp2Max, y);
+}
+
+// 2^y for any double y.
+[[gnu::always_inline]] inline double exp2Clamped(double y) { return exp2Reduced(clampExp2Argument(y)); }
+
+// 2^r on [-1/2, 1/2] in float, 1 + r q(r), of degree 6 (tools/
+// fit_exp_log_coefficients.py, third table: relative error 2^-26.8 with the
+// coefficients rounded to float, exact at r = 0).
+inline constexpr float kExp2FloatCoefficients[] = {
+    0x1.000000p+0f,  0x1.62e430p-1f,  0x1.ebfbe0p-3f, 0x1.c6af6cp-5f,
+    0x1.3b2a1cp-7f,  0x1.5f0896p-10f, 0x1.444004p-13f,
+};
+
+template <std::size_t N>
+[[gnu::always_inline]] inline float hornerFloat(const float (&c)[N], float x) {
+  float p = c[N - 1];
+  for (std::size_t i = N - 1; i-- > 0;) p = p * x + c[i];
+  return p;
+}
+
+// 2^y rounded to float, for y in [kExp2Min, kExp2Max] or NaN: the reduction
+// y = n + r in double (exact, as exp2Reduced), then 2^r in float from r
+// rounded to float (|r| <= 1/2, so at most 2^-26 off) and the scale 2^n
+// applied as two float factors 2^h 2^(n-h), h = floor(n/2): both normal for
+// n in [-160, 130], the first product is exact (p in [0.7, 1.42] stays a
+// normal float), the second rounds once, so denormal results are rounded
+// once from p 2^n and results beyond the float range become 0 or +inf.
+// Half the width of double lanes: the pow of the lighting uses it (powLane).
+[[gnu::always_inline]] inline float exp2ReducedToFloat(double y) {
+  const double shifted = y + kShifter;
+  const double n = shifted - kShifter;  // exact
+  const float r = float(y - n);         // y - n exact, |r| <= 1/2
+  const float p = hornerFloat(kExp2FloatCoefficients, r);
+  // n in the low bits of the pattern difference (two's complement mod 2^32).
+  const auto nBits = std::int32_t(std::uint32_t(std::bit_cast<std::uint64_t>(shifted) - std::bit_cast<std::uint64_t>(kShifter)));
+  const std::int32_t h = nBits >> 1;  // floor(n / 2): arithmetic shift
+  const float scaleHigh = std::bit_cast<float>(std::uint32_t(h + 127) << 23);
+  const float scaleLow = std::bit_cast<float>(std::uint32_t(nBits - h + 127) << 23);
+  return (p * scaleHigh) * scaleLow;
 }
 
 }  // namespace exp_log_detail
@@ -198,7 +245,7 @@ inline constexpr float kNaNF = std::numeric_limits<float>::quiet_NaN();
 [[gnu::always_inline]] inline float powLane(float x, float e) {
   using namespace exp_log_detail;
   const float a = absFloat(x);
-  const float magnitude = float(exp2Clamped(double(e) * log2NonNegative(a)));
+  const float magnitude = exp2ReducedToFloat(clampExp2Argument(double(e) * log2NonNegative(a)));
   // 0 * inf = NaN above only for e = 0 or (|x| = 1, e = +-inf), both selected to 1 here.
   float result = select(maskOf((e == 0.0f) | (a == 1.0f)), 1.0f, magnitude);
 
@@ -219,6 +266,20 @@ inline constexpr float kNaNF = std::numeric_limits<float>::quiet_NaN();
   result = select(maskOf(negativeBase & isOdd), -result, result);
   const bool finiteNegative = (x < 0.0f) & (x > -kInfF);
   return select(maskOf(finiteNegative & !isInteger), kNaNF, result);
+}
+
+// pow(x, e) for the lighting's domain only: x >= 0 finite (a clamped
+// cosine, at most 1 plus rounding), e >= 0 finite (a validated shininess or
+// spot exponent). There it returns exactly powLane's bits (the same
+// operations on the same values: tested) without the selects for negative,
+// infinite and NaN inputs, which cost the lighting's packet 15 % (measured).
+// pow(0, 0) = pow(x, 0) = 1, pow(0, e > 0) = 0, pow(1, e) = 1.
+[[gnu::always_inline]] inline float powUnitBaseLane(float x, float e) {
+  using namespace exp_log_detail;
+  const LaneMask32 positive = maskOf(x > 0.0f);
+  const double l = log2Positive(double(select(positive, x, 1.0f)));
+  const float magnitude = exp2ReducedToFloat(clampExp2Argument(double(e) * l));
+  return select(maskOf(e == 0.0f), 1.0f, select(positive, magnitude, 0.0f));
 }
 
 }  // namespace tessera::raster

@@ -127,6 +127,10 @@ inline float lanesPow(float a, float b) { return powLane(a, b); }
 inline float lanesExp2(float a) { return exp2Lane(a); }
 inline float lanesLog2(float a) { return log2Lane(a); }
 inline double lanesPow(double a, double b) { return std::pow(a, b); }
+// pow on the lighting's domain (base >= 0 finite, exponent >= 0 finite;
+// powUnitBaseLane): the same bits as lanesPow there, fewer operations.
+inline float lanesPowUnitBase(float a, float b) { return powUnitBaseLane(a, b); }
+inline double lanesPowUnitBase(double a, double b) { return std::pow(a, b); }
 
 // Lane mask of a comparison: all ones (-1) where it holds, 0 elsewhere, one
 // 32-bit integer per float lane, so comparisons, && and selects are the
@@ -196,6 +200,16 @@ inline BasicFloatLanes<N> lanesExp2(const BasicFloatLanes<N>& a) {
 template <int N>
 inline BasicFloatLanes<N> lanesLog2(const BasicFloatLanes<N>& a) {
   return lanesApply(a, log2Lane);
+}
+template <int N>
+inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+  float base[N], exponent[N], out[N];
+  std::memcpy(base, &a.v, sizeof base);
+  std::memcpy(exponent, &b.v, sizeof exponent);
+  for (int i = 0; i < N; ++i) out[i] = powUnitBaseLane(base[i], exponent[i]);
+  BasicFloatLanes<N> r;
+  std::memcpy(&r.v, out, sizeof out);
+  return r;
 }
 template <int N>
 inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {

@@ -122,7 +122,7 @@ template <LightingFeatures kF, class F, class T>
 LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
                              const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
   using raster::lanesMax;
-  using raster::lanesPow;
+  using raster::lanesPowUnitBase;
   using raster::lanesSelect;
   using raster::lanesSqrt;
 
@@ -174,7 +174,9 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     if constexpr (kF.hasSpot) {
       if (light.hasSpot) {
         const F cosTheta = -dot(l, broadcast<F>(light.spotAxis));
-        const F falloff = lanesPow(lanesMax(cosTheta, F(0.0f)), F(light.spotExponent));
+        // Base in [0, 1] (never NaN: lanesMax(NaN, 0) = 0), exponent >= 0
+        // finite (prepareLighting checks it): lanesPowUnitBase's domain.
+        const F falloff = lanesPowUnitBase(lanesMax(cosTheta, F(0.0f)), F(light.spotExponent));
         attenuation = attenuation * lanesSelect(cosTheta >= F(light.spotCosCutoff), falloff, F(0.0f));
       }
     }
@@ -200,7 +202,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
       // A light behind the face (l.n <= 0) gives no highlight either: r.v or
       // n.h can be positive there, but the light does not reach the surface.
       const F specular =
-          lanesSelect(lDotN > F(0.0f), lanesPow(lanesMax(cosine, F(0.0f)), F(m.shininess)), F(0.0f));
+          lanesSelect(lDotN > F(0.0f), lanesPowUnitBase(lanesMax(cosine, F(0.0f)), F(m.shininess)), F(0.0f));
       const glm::vec<3, T>& ksLs = m.specularProducts[i];
       r = r + F(ksLs.r) * specular;
       g = g + F(ksLs.g) * specular;

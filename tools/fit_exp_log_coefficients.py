@@ -19,7 +19,11 @@ grid in 50-digit decimal arithmetic.
          Abramowitz & Stegun, Handbook of Mathematical Functions, 4.1.27),
          m in [sqrt(1/2), sqrt(2)), so z in [0, ((sqrt2-1)/(sqrt2+1))^2].
 
-Usage: python3 tools/fit_exp_log_coefficients.py [exp2_degree] [log2_degree]
+  exp2 in float (powLane's last step): the same economized 1 + r*q(r), of
+  degree float_exp2_degree, its coefficients rounded to float (through
+  double: Fraction -> double -> float).
+
+Usage: python3 tools/fit_exp_log_coefficients.py [exp2_degree] [log2_degree] [float_exp2_degree]
 Prints C++ hex-float coefficient tables and the measured relative errors.
 """
 import sys
@@ -91,8 +95,13 @@ def to_decimal(q):
     return Decimal(q.numerator) / Decimal(q.denominator)
 
 
-def max_relative_error(coeffs, f, lo, hi, points=4000):
-    cd = [Decimal(float(c)) for c in coeffs]  # the double-rounded coefficients
+def to_float32(c):
+    import struct
+    return struct.unpack("f", struct.pack("f", float(c)))[0]
+
+
+def max_relative_error(coeffs, f, lo, hi, points=4000, rounding=float):
+    cd = [Decimal(rounding(c)) for c in coeffs]  # the coefficients as rounded for the kernel
     worst, where = Decimal(0), None
     lo, hi = to_decimal(lo), to_decimal(hi)
     for i in range(points + 1):
@@ -129,6 +138,17 @@ def main():
     print("inline constexpr double kExp2Coefficients[] = {")
     for c in e2:
         print(f"    {float(c).hex()},")
+    print("};")
+
+    float_degree = int(sys.argv[3]) if len(sys.argv) > 3 else 6
+    e2f = [Fraction(1)] + economize(q, Fraction(-1, 2), Fraction(1, 2), float_degree - 1)
+    err, at = max_relative_error(e2f, lambda r: (r * ln2d).exp(), Fraction(-1, 2), Fraction(1, 2),
+                                 rounding=to_float32)
+    print(f"// exp2 in float: degree {float_degree} on [-1/2, 1/2], coefficients rounded to float, max relative "
+          f"error {float(err):.3e} (2^{log2_of(float(err)):.1f}) at r = {float(at):.4f} (exact arithmetic)")
+    print("inline constexpr float kExp2FloatCoefficients[] = {")
+    for c in e2f:
+        print(f"    {to_float32(c).hex()}f,")
     print("};")
 
     # log2: P(z) on [0, zmax].

@@ -31,6 +31,12 @@ constexpr float kMinDenormal = std::numeric_limits<float>::denorm_min();
 // relative error is under 2^-37; a float ULP is at least 2^-24 relative).
 // The reference (glibc's double pow, < 1 ULP of double) adds ~2^-29 ULP.
 constexpr double kMaxUlpFromExact = 0.5 + 0x1p-12;
+// pow's bound (raster/lane_exp_log.h): its last step, 2^r, runs in float, so
+// the float rounding of r (2^-26 absolute), the polynomial (2^-26.8) and the
+// Horner roundings add to the final rounding: at most 1.5 ULP from exact,
+// and 2 ULP from the reference rounded to float.
+constexpr double kPowMaxUlpFromExact = 1.5;
+constexpr std::int64_t kPowMaxUlpFromRounded = 2;
 
 // Size of one float ULP at the exact value v >= 0 (denormal spacing below 2^-126).
 double ulpAt(double v) {
@@ -71,10 +77,11 @@ struct ErrorStats {
   }
 };
 
-void expectWithinBound(const ErrorStats& s) {
-  EXPECT_LE(s.maxUlpFromExact, kMaxUlpFromExact) << "worst at x = " << s.worstX << " (" << std::hexfloat << s.worstX
-                                                 << std::defaultfloat << "), e = " << s.worstE;
-  EXPECT_LE(s.maxUlpFromRounded, 1);
+void expectWithinBound(const ErrorStats& s, double maxUlpFromExact = kMaxUlpFromExact,
+                       std::int64_t maxUlpFromRounded = 1) {
+  EXPECT_LE(s.maxUlpFromExact, maxUlpFromExact) << "worst at x = " << s.worstX << " (" << std::hexfloat << s.worstX
+                                                << std::defaultfloat << "), e = " << s.worstE;
+  EXPECT_LE(s.maxUlpFromRounded, maxUlpFromRounded);
   ::testing::Test::RecordProperty("max_ulp_from_exact", std::to_string(s.maxUlpFromExact));
   std::printf("  %lld samples: max %.9f ULP from exact (at x = %a, e = %a), %lld one-ULP differences\n", s.samples,
               s.maxUlpFromExact, double(s.worstX), double(s.worstE), s.oneUlpCount);
@@ -115,7 +122,7 @@ TEST(LaneExpLogPow, WithinBoundOverTheLightingDomain) {
     const float e = float(std::pow(10.0, 5.0 * u(rng)) * u(rng));
     addPow(stats, x, e);
   }
-  expectWithinBound(stats);
+  expectWithinBound(stats, kPowMaxUlpFromExact, kPowMaxUlpFromRounded);
 }
 
 // The hard regions: base next to 1 with a huge exponent (e * log2 x tiny,
@@ -139,8 +146,35 @@ TEST(LaneExpLogPow, WithinBoundInTheHardRegions) {
     if (!(e <= 1e5f)) continue;
     addPow(nearUnderflow, x, e);
   }
-  expectWithinBound(nearOne);
-  expectWithinBound(nearUnderflow);
+  expectWithinBound(nearOne, kPowMaxUlpFromExact, kPowMaxUlpFromRounded);
+  expectWithinBound(nearUnderflow, kPowMaxUlpFromExact, kPowMaxUlpFromRounded);
+}
+
+// The lighting's pow (powUnitBaseLane, without the selects for negative,
+// infinite and NaN inputs) gives powLane's bits wherever the lighting calls
+// it: base >= 0 finite (including slightly above 1, a rounded cosine),
+// exponent >= 0 finite.
+TEST(LaneExpLogPow, UnitBaseVariantHasTheSameBitsOnTheLightingDomain) {
+  std::mt19937 rng(13);
+  std::vector<float> bases = sweepBases(rng);
+  bases.push_back(std::nextafter(1.0f, 2.0f));
+  bases.push_back(1.0f + 0x1p-22f);
+  std::size_t compared = 0;
+  for (float x : bases)
+    for (float e : sweepExponents()) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(powUnitBaseLane(x, e)), std::bit_cast<std::uint32_t>(powLane(x, e)))
+          << "pow(" << x << ", " << e << ")";
+      ++compared;
+    }
+  EXPECT_GT(compared, std::size_t(1000000));
+  EXPECT_EQ(powUnitBaseLane(0.0f, 0.0f), 1.0f);
+  EXPECT_EQ(powUnitBaseLane(0.0f, 64.0f), 0.0f);
+  EXPECT_EQ(powUnitBaseLane(1.0f, 1e5f), 1.0f);
+  // Lane-wise as well, at both packet widths.
+  WideFloatLanes x, e;
+  for (int l = 0; l < kWideLanes; ++l) x[l] = float(l) / 15.0f, e[l] = float(l) * 8.0f;
+  const WideFloatLanes wide = lanesPowUnitBase(x, e);
+  for (int l = 0; l < kWideLanes; ++l) EXPECT_EQ(wide[l], powLane(x[l], e[l]));
 }
 
 TEST(LaneExpLogPow, NeverNaNOrInfOverTheLightingDomain) {
@@ -183,7 +217,7 @@ TEST(LaneExpLogPow, ExactCases) {
 
 // Every special input of C99 F.9.4.4 (and finite neighbours): the same
 // class as std::pow (NaN, or the same zero/infinity with its sign), and
-// finite non-zero results within 1 ULP of it.
+// finite non-zero results within kPowMaxUlpFromRounded of it.
 TEST(LaneExpLogPow, SpecialValuesAsStdPow) {
   const float values[] = {0.0f,  -0.0f, kMinDenormal, -kMinDenormal, 0.5f,     -0.5f, 1.0f,         -1.0f,
                           2.0f,  -2.0f, 3.0f,         -3.0f,         1e30f,    -1e30f, kInf,        -kInf,
@@ -199,7 +233,8 @@ TEST(LaneExpLogPow, SpecialValuesAsStdPow) {
         EXPECT_EQ(std::bit_cast<std::uint32_t>(got), std::bit_cast<std::uint32_t>(want))
             << "pow(" << x << ", " << e << ") = " << got << ", std::pow: " << want;
       } else {
-        EXPECT_LE(ulpDistance(got, want), 1) << "pow(" << x << ", " << e << ") = " << got << ", std::pow: " << want;
+        EXPECT_LE(ulpDistance(got, want), kPowMaxUlpFromRounded)
+            << "pow(" << x << ", " << e << ") = " << got << ", std::pow: " << want;
       }
     }
 }
