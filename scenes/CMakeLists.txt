@@ -5,6 +5,7 @@ add_library(tessera_scenes
   default_scene.cpp
   image_io.cpp
   input_file.cpp
+  memory_budget.cpp
   mesh_loader.cpp
   output_file.cpp
   render.cpp

@@ -7,6 +7,7 @@
 // line "tessera: <message>" on stderr.
 // `tessera diff` is compare/diff_command.h's, with its own exit statuses.
 // Does not: parse scene files or shade anything itself.
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "compare/diff_command.h"
@@ -32,6 +34,7 @@
 #include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
+#include "scenes/memory_budget.h"
 #include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
@@ -83,6 +86,9 @@ constexpr std::string_view kRenderHelp =
     "  --precision P          float (default) or double: the vertex and fragment\n"
     "                         lighting of every path in double, same coverage;\n"
     "                         varyings are still interpolated in float\n"
+    "  --max-memory SIZE      refuse a scene whose estimated memory (meshes, framebuffer,\n"
+    "                         bins, scratch, output) exceeds SIZE, e.g. 512M, 2G, 1.5G\n"
+    "                         (K, M, G, T: powers of 1024; default 3/4 of physical memory)\n"
     "  -h, --help             show this help\n"
     "\n"
     "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
@@ -121,6 +127,7 @@ struct RenderArgs {
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
+  std::uint64_t maxMemory = scenes::defaultMaxMemory();
   bool help = false;
 };
 
@@ -191,6 +198,12 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
       r.srgb = true;
     } else if (arg == "--png-compression") {
       r.pngCompression = scenes::parseIntOption(arg, value(), 0, scenes::kMaxPngCompression);
+    } else if (arg == "--max-memory") {
+      try {
+        r.maxMemory = scenes::parseMemorySize(value());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--max-memory: ") + e.what());
+      }
     } else if (arg == "--precision") {
       const std::string_view p = value();
       if (p == "float") {
@@ -240,9 +253,17 @@ RenderArgs parseRenderArgs(const std::vector<std::string_view>& args) {
 
 int runRender(const RenderArgs& args) {
   const auto runStart = std::chrono::steady_clock::now();
-  scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
+  scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene, args.maxMemory) : scenes::defaultScene();
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
   for (scenes::SceneObject& object : scene.objects) object.surface.precision = args.precision;
+  // The whole run's estimate against --max-memory, before the prepared
+  // arrays, the framebuffer and the renderer's buffers are allocated.
+  scenes::checkRenderMemory(scene,
+                            {scene.image.width, scene.image.height,
+                             args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency())), args.tileSize,
+                             args.primitiveIds.has_value(),
+                             !scenes::isEightBit(scenes::imageFormatFor(*args.output))},
+                            args.maxMemory);
   scenes::prepareObjects(scene);  // once per scene, not per frame
   std::vector<scenes::PathRole> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -290,9 +311,15 @@ int runRender(const RenderArgs& args) {
   const raster::Framebuffer& fb = *framebuffer;
 
   const auto outputStart = std::chrono::steady_clock::now();
-  scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear,
-                     args.pngCompression.value_or(scenes::kDefaultPngCompression));
-  if (ids) scenes::stagePrimitiveIds(fb, *ids);
+  try {
+    scenes::stageImage(fb, image, args.srgb ? scenes::ColorEncoding::Srgb : scenes::ColorEncoding::Linear,
+                       args.pngCompression.value_or(scenes::kDefaultPngCompression));
+    if (ids) scenes::stagePrimitiveIds(fb, *ids);
+  } catch (const std::bad_alloc&) {
+    throw scenes::InputError(args.output->string(), "",
+                             "out of memory encoding the " + std::to_string(fb.width()) + "x" +
+                                 std::to_string(fb.height()) + " image (nothing was written)");
+  }
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
 

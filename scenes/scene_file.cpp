@@ -641,7 +641,11 @@ shading::Mesh buildShape(const Field& f, MakeFn make, const Params& params) {
   }
 }
 
-shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescription& shape) {
+// Called with a shape's field and counts before the shape is built.
+using BeforeBuild = std::function<void(const Field&, const ShapeCounts&)>;
+
+shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescription& shape,
+                         const BeforeBuild& beforeBuild) {
   mesh.expectObject({"sphere", "cube", "plane", "torus"});
   if (mesh.value().size() != 1) mesh.fail("expected exactly one shape key: sphere, cube, plane or torus");
   const std::string key = mesh.value().begin().key();
@@ -655,6 +659,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescrip
     if (auto s = f.find("slices")) p.slices = s->integer(3, kMaxShapeSegments);
     if (auto r = f.find("radius")) p.radius = r->numberAbove(0.0);
     shape = p;
+    beforeBuild(f, shapeCounts(p));
     return buildShape(f, makeSphere, p);
   }
   if (key == "cube") {
@@ -662,6 +667,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescrip
     CubeParams p;
     if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
     shape = p;
+    beforeBuild(f, shapeCounts(p));
     return buildShape(f, makeCube, p);
   }
   if (key == "plane") {
@@ -670,6 +676,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescrip
     if (auto s = f.find("size")) p.size = s->numberAbove(0.0);
     if (auto s = f.find("subdivisions")) p.subdivisions = s->integer(1, kMaxShapeSegments);
     shape = p;
+    beforeBuild(f, shapeCounts(p));
     return buildShape(f, makePlane, p);
   }
   f.expectObject({"major_radius", "minor_radius", "major_segments", "minor_segments"});
@@ -682,6 +689,7 @@ shading::Mesh parseShape(const Field& mesh, std::string& shapeName, ShapeDescrip
   if (auto s = f.find("major_segments")) p.majorSegments = s->integer(3, kMaxShapeSegments);
   if (auto s = f.find("minor_segments")) p.minorSegments = s->integer(3, kMaxShapeSegments);
   shape = p;
+  beforeBuild(f, shapeCounts(p));
   return buildShape(f, makeTorus, p);
 }
 
@@ -701,15 +709,16 @@ shading::Camera cameraMatrices(const CameraSettings& s, int width, int height) {
   return camera;
 }
 
-Scene loadSceneFile(const std::filesystem::path& file) {
-  return parseScene(readSceneText(file, file.string()), file);
+Scene loadSceneFile(const std::filesystem::path& file, std::uint64_t maxMemoryBytes) {
+  return parseScene(readSceneText(file, file.string()), file, maxMemoryBytes);
 }
 
-Scene parseScene(std::string_view text, const std::filesystem::path& file) {
-  return parseScene(text, file, loadMesh);
+Scene parseScene(std::string_view text, const std::filesystem::path& file, std::uint64_t maxMemoryBytes) {
+  return parseScene(text, file, loadMesh, maxMemoryBytes);
 }
 
-Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes) {
+Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes,
+                 std::uint64_t maxMemoryBytes) {
   const std::string fileName = file.string();
   const json root = parseJson(text, fileName);
   const Field top(fileName, root, "");
@@ -767,6 +776,23 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
     return it->second;
   };
 
+  // What the objects loaded so far hold (mesh and prepared arrays), so that
+  // the next shape is refused before it is built when it would not fit.
+  std::uint64_t heldBytes = kProcessBaseBytes;
+  auto checkObjectMemory = [&](const Field& where, std::uint64_t vertices, std::uint64_t triangles,
+                               shading::ShadingPath path, const char* what) {
+    const MeshCounts counts{vertices, triangles, path};
+    const std::uint64_t bytes = meshBytes(counts) + preparedBytes(counts);
+    if (bytes > maxMemoryBytes || heldBytes > maxMemoryBytes - bytes) {
+      where.fail(std::string(what) + " of " + std::to_string(vertices) + " vertices and " +
+                 std::to_string(triangles) + " triangles needs about " + formatBytes(bytes) +
+                 " to load and prepare; with the objects before it (and the process) about " +
+                 formatBytes(heldBytes + bytes) + ", more than the memory limit of " + formatBytes(maxMemoryBytes) +
+                 " (--max-memory)");
+    }
+    heldBytes += bytes;
+  };
+
   if (auto objects = top.find("objects")) {
     objects->expectArray();
     for (std::size_t i = 0; i < objects->value().size(); ++i) {
@@ -775,6 +801,9 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
         const Field f = objects->at(i);
         f.expectObject({"name", "mesh", "transform", "material", "back_material", "shading"});
         SceneObject object;
+        // The path first: the flat paths' prepared arrays count in the memory check.
+        object.surface.path = scenePath;
+        if (auto s = f.find("shading")) object.surface.path = parseShadingPath(*s);
         const Field mesh = f.require("mesh");
         if (mesh.value().is_string()) {
           const std::string path = mesh.string();
@@ -783,13 +812,17 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
               std::filesystem::path(path).is_absolute() ? std::filesystem::path(path) : file.parent_path() / path;
           object.mesh = meshes(meshPath, fileName, mesh.path());
           object.meshFile = meshPath;
+          checkObjectMemory(mesh, object.mesh.positions.size(), object.mesh.indices.size() / 3,
+                            object.surface.path, "the mesh");
           // Smooth normals once at load, not per frame inside the draw.
           if (object.mesh.normals.empty()) {
             object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);
           }
           object.name = path;
         } else if (mesh.value().is_object()) {
-          object.mesh = parseShape(mesh, object.name, object.shape);
+          object.mesh = parseShape(mesh, object.name, object.shape, [&](const Field& shape, const ShapeCounts& c) {
+            checkObjectMemory(shape, c.vertices, c.triangles, object.surface.path, "the shape");
+          });
         } else {
           mesh.fail(std::string("expected a mesh file path or a shape object, got ") + typeName(mesh.value()));
         }
@@ -797,8 +830,6 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
         if (auto t = f.find("transform")) object.worldFromModel = parseTransform(*t);
         if (auto m = f.find("material")) object.surface.front = lookUpMaterial(*m);
         if (auto b = f.find("back_material")) object.surface.back = lookUpMaterial(*b);
-        object.surface.path = scenePath;
-        if (auto s = f.find("shading")) object.surface.path = parseShadingPath(*s);
         scene.objects.push_back(std::move(object));
       } catch (const std::bad_alloc&) {
         throw InputError(fileName, objects->at(i).path(), "out of memory building this object");

@@ -6,11 +6,13 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
 
+#include "scenes/memory_budget.h"
 #include "scenes/scene.h"
 #include "shading/lit_draw.h"
 
@@ -35,7 +37,11 @@ inline constexpr std::size_t kMaxJsonDepth = 64;
 // relative to the scene file's folder (absolute paths allowed). Throws
 // InputError{file.string(), field, message} for every problem, including
 // JSON syntax errors (field empty, message with line and column).
-Scene loadSceneFile(const std::filesystem::path& file);
+// `maxMemoryBytes` bounds what the objects may hold (memory_budget.h): each
+// procedural shape is checked before it is built and each mesh file once it
+// is loaded, against what the objects before it hold plus
+// kProcessBaseBytes; a refusal names the object's mesh field and the limit.
+Scene loadSceneFile(const std::filesystem::path& file, std::uint64_t maxMemoryBytes = defaultMaxMemory());
 
 // Where the mesh files a scene names come from: (resolved mesh path, scene
 // file name, field) -> the mesh, or an InputError naming both. loadMesh
@@ -48,8 +54,10 @@ using MeshSource =
 // As loadSceneFile, for scene text already in memory: `file` names it in
 // messages, and mesh paths are relative to its folder. `meshes` loads them
 // (default: loadMesh, from the file system).
-Scene parseScene(std::string_view text, const std::filesystem::path& file);
-Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes);
+Scene parseScene(std::string_view text, const std::filesystem::path& file,
+                 std::uint64_t maxMemoryBytes = defaultMaxMemory());
+Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes,
+                 std::uint64_t maxMemoryBytes = defaultMaxMemory());
 
 // View and projection from the camera settings (OpenGL conventions through
 // GLM: glm::lookAt, glm::perspective with aspect width / height, glm::ortho).

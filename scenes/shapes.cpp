@@ -1,6 +1,7 @@
 // shapes.cpp — procedural meshes; see shapes.h.
 #include "scenes/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -36,6 +37,20 @@ void addTriangle(shading::Mesh& mesh, std::uint32_t a, std::uint32_t b, std::uin
 }
 
 }  // namespace
+
+ShapeCounts shapeCounts(const SphereParams& p) {
+  const std::uint64_t stacks = std::uint64_t(std::max(p.stacks, 2)), slices = std::uint64_t(std::max(p.slices, 3));
+  return {2 + (stacks - 1) * slices, 2 * slices * (stacks - 1)};
+}
+ShapeCounts shapeCounts(const CubeParams&) { return {24, 12}; }
+ShapeCounts shapeCounts(const PlaneParams& p) {
+  const std::uint64_t n = std::uint64_t(std::max(p.subdivisions, 1));
+  return {(n + 1) * (n + 1), 2 * n * n};
+}
+ShapeCounts shapeCounts(const TorusParams& p) {
+  const std::uint64_t cells = std::uint64_t(std::max(p.majorSegments, 3)) * std::uint64_t(std::max(p.minorSegments, 3));
+  return {cells, 2 * cells};
+}
 
 shading::Mesh makeSphere(const SphereParams& params) {
   requireCount("stacks", params.stacks, 2);

@@ -40,6 +40,18 @@ struct TorusParams {
   int minorSegments = 32;     // around the tube, 3..kMaxShapeSegments
 };
 
+// The vertex and triangle counts each make* below will produce, from the
+// parameters alone (as each one's comment states), so that the memory a shape
+// needs can be checked before it is built. Parameters are not validated.
+struct ShapeCounts {
+  std::uint64_t vertices = 0;
+  std::uint64_t triangles = 0;
+};
+ShapeCounts shapeCounts(const SphereParams& params);
+ShapeCounts shapeCounts(const CubeParams& params);
+ShapeCounts shapeCounts(const PlaneParams& params);
+ShapeCounts shapeCounts(const TorusParams& params);
+
 // Each throws std::invalid_argument when a parameter is outside its limits
 // (including the vertex-count cap).
 //

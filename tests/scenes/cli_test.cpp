@@ -607,5 +607,43 @@ TEST(Cli, RunsOnAnSse4OnlyCpuWithTheSameBytes) {
   EXPECT_EQ(readFile(dir / "sse4.png"), readFile(dir / "native.png"));
 }
 
+// --max-memory: the estimate before allocation, on both sides of the limit.
+// The built-in scene at 1000x1000 needs far more than 100 MiB (the process
+// baseline alone is 160 MiB) and far less than 4 GiB.
+TEST(Cli, MaxMemoryRefusesPastTheLimitAndRendersWithin) {
+  TempDir dir("cli_max_memory");
+  const CliResult over = runCli(dir, {"render", "-o", "out.png", "--size", "1000x1000", "--max-memory", "100M"});
+  EXPECT_EQ(over.exitCode, 1) << over.err;
+  EXPECT_TRUE(contains(over.err, "(built-in scene): image: rendering 1000x1000 pixels needs about")) << over.err;
+  EXPECT_TRUE(contains(over.err, "more than the memory limit of 100 MiB (--max-memory)")) << over.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+
+  const CliResult within = runCli(dir, {"render", "-o", "out.png", "--size", "1000x1000", "--max-memory", "4G"});
+  EXPECT_EQ(within.exitCode, 0) << within.err;
+  EXPECT_TRUE(fs::exists(dir / "out.png"));
+
+  const CliResult bad = runCli(dir, {"render", "-o", "bad.png", "--max-memory", "12Q"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "--max-memory: '12Q' is not a memory size")) << bad.err;
+}
+
+// The issue's "40 maximal spheres": each is 4,192,258 vertices and 8,384,512
+// triangles, about 288 MiB loaded and prepared, so under --max-memory 512M
+// the first fits (160 + 288 MiB) and the second is refused before it is built.
+TEST(Cli, ManyMaximalSpheresAreRefusedNamingTheObjectNotBadAlloc) {
+  TempDir dir("cli_max_spheres");
+  std::string objects;
+  for (int i = 0; i < 40; ++i) {
+    objects += std::string(i ? ", " : "") + R"({"mesh": {"sphere": {"stacks": 2048, "slices": 2048}}})";
+  }
+  writeFile(dir / "spheres.json", R"({"camera": {"type": "orthographic"}, "objects": [)" + objects + "]}");
+  const CliResult r = runCli(dir, {"render", "spheres.json", "-o", "out.png", "--max-memory", "512M"});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "spheres.json: objects[1].mesh.sphere: the shape of 4192258 vertices")) << r.err;
+  EXPECT_TRUE(contains(r.err, "more than the memory limit of 512 MiB (--max-memory)")) << r.err;
+  EXPECT_FALSE(contains(r.err, "bad_alloc")) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
 }  // namespace
 }  // namespace tessera::scenes
