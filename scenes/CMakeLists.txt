@@ -1,6 +1,7 @@
 # tessera_scenes: scene files, mesh loading, procedural shapes, image output;
 # and the `tessera` command.
 add_library(tessera_scenes
+  child_import.cpp
   cli_args.cpp
   default_scene.cpp
   image_io.cpp

@@ -20,6 +20,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
 
+#include "scenes/child_import.h"
 #include "scenes/input_file.h"
 #include "scenes/scene.h"
 
@@ -157,7 +158,7 @@ shading::Mesh meshFromScene(const aiScene* scene, const Assimp::Importer& import
 
 
 shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
-                         const std::string& field) {
+                         const std::string& field, const MeshImportOptions& options) {
   const std::string where = "mesh file '" + meshFile.string() + "': ";
   auto fail = [&](const std::string& message) { throw InputError(sceneFile, field, where + message); };
 
@@ -172,15 +173,27 @@ shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::strin
     if (const std::string offError = checkOffHeader(in, fileSize); !offError.empty()) fail(offError);
   }
 
-  Assimp::Importer importer;
-  const aiScene* scene = nullptr;
+  auto import = [&] {
+    Assimp::Importer importer;
+    const aiScene* scene = nullptr;
+    try {
+      scene = importer.ReadFile(meshFile.string(), kFlags);
+    } catch (const std::exception& e) {
+      // assimp reports through GetErrorString, but some importers' exceptions escape.
+      fail(std::string("cannot import: ") + e.what());
+    }
+    return meshFromScene(scene, importer, fail);
+  };
+  if (!options.isolate) return import();
+  ChildLimits limits;
+  limits.seconds = options.seconds > 0 ? options.seconds : kImportBaseSeconds + double(fileSize) / kImportBytesPerSecond;
+  limits.memoryBytes = options.memoryBytes;
   try {
-    scene = importer.ReadFile(meshFile.string(), kFlags);
-  } catch (const std::exception& e) {
-    // assimp reports through GetErrorString, but some importers' exceptions escape.
-    fail(std::string("cannot import: ") + e.what());
+    // The child's own InputErrors come back without "file: field: mesh file 'P': ".
+    return importInChild(import, limits, sceneFile + ": " + field + ": " + where);
+  } catch (const ChildImportError& e) {
+    throw InputError(sceneFile, field, where + e.what());
   }
-  return meshFromScene(scene, importer, fail);
 }
 
 shading::Mesh importMeshFromMemory(std::span<const std::byte> data, const std::string& formatHint,
@@ -208,8 +221,13 @@ shading::Mesh importMeshFromMemory(std::span<const std::byte> data, const std::s
 
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
                        const std::string& field) {
+  return loadMesh(meshFile, sceneFile, field, MeshImportOptions{});
+}
+
+shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                       const std::string& field, const MeshImportOptions& options) {
   try {
-    return importMesh(meshFile, sceneFile, field);
+    return importMesh(meshFile, sceneFile, field, options);
   } catch (const std::bad_alloc&) {
     throw InputError(sceneFile, field, "mesh file '" + meshFile.string() + "': out of memory while loading it");
   }

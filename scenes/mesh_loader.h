@@ -37,6 +37,24 @@ inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
                        const std::string& field);
 
+// How loadMesh runs assimp. By default in a child process (child_import.h):
+// a crash, hang or runaway allocation inside assimp on a hostile file
+// (fuzz/findings/) becomes an InputError naming the file and field, e.g.
+// "mesh file 'P': the importer crashed on this file (signal 11, SIGSEGV)".
+struct MeshImportOptions {
+  bool isolate = true;  // false: assimp runs in this process (a crash in it ends the process)
+  // Wall-time limit of the child; 0: kImportBaseSeconds plus one second per
+  // kImportBytesPerSecond of file (assimp reads a few to tens of MB/s).
+  double seconds = 0;
+  // Address space the child may add (RLIMIT_AS; not in sanitizer builds); 0: none.
+  std::uint64_t memoryBytes = 0;
+};
+inline constexpr double kImportBaseSeconds = 60;
+inline constexpr double kImportBytesPerSecond = 1 << 20;  // 1 GiB: 60 + 1024 s at most
+
+shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
+                       const std::string& field, const MeshImportOptions& options);
+
 }  // namespace tessera::scenes
 
 namespace tessera::scenes {

@@ -714,7 +714,14 @@ Scene loadSceneFile(const std::filesystem::path& file, std::uint64_t maxMemoryBy
 }
 
 Scene parseScene(std::string_view text, const std::filesystem::path& file, std::uint64_t maxMemoryBytes) {
-  return parseScene(text, file, loadMesh, maxMemoryBytes);
+  // assimp's child process may allocate up to the same limit (mesh_loader.h).
+  MeshImportOptions options;
+  options.memoryBytes = maxMemoryBytes;
+  const MeshSource meshes = [&options](const std::filesystem::path& meshFile, const std::string& sceneFile,
+                                       const std::string& field) {
+    return loadMesh(meshFile, sceneFile, field, options);
+  };
+  return parseScene(text, file, meshes, maxMemoryBytes);
 }
 
 Scene parseScene(std::string_view text, const std::filesystem::path& file, const MeshSource& meshes,
