@@ -192,7 +192,8 @@ shading::Mesh importInChild(const std::function<shading::Mesh()>& import, const 
   }
   if (in.timedOut()) {
     char seconds[32];
-    std::snprintf(seconds, sizeof seconds, "%g", limits.seconds);
+    // Whole seconds from 10 s on (the default limits carry a per-byte fraction).
+    std::snprintf(seconds, sizeof seconds, limits.seconds >= 10 ? "%.0f" : "%g", limits.seconds);
     throw ChildImportError(std::string("the importer did not finish within ") + seconds +
                            " s and was stopped (assimp loops on some malformed files)");
   }

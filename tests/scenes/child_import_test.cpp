@@ -131,7 +131,7 @@ TEST(ChildImport, AssimpFindingsGiveAnErrorNamingTheFile) {
     const fs::path file = dir / (entry.path().stem().string() + "." + hint);
     std::ofstream(file, std::ios::binary) << body.str();
     MeshImportOptions options;
-    options.seconds = 5;  // the hangs run for minutes; a valid file this small imports in milliseconds
+    options.seconds = 3;  // the hangs run for minutes; a valid file this small imports in milliseconds
     const auto start = std::chrono::steady_clock::now();
     try {
       const shading::Mesh mesh = loadMesh(file, "scene.json", "objects[0].mesh", options);
@@ -142,7 +142,7 @@ TEST(ChildImport, AssimpFindingsGiveAnErrorNamingTheFile) {
       const std::string message = e.what();
       EXPECT_EQ(message.rfind("scene.json: objects[0].mesh: mesh file '" + file.string() + "': ", 0), 0u) << message;
       if (entry.path().stem().string().ends_with("-hang")) {
-        EXPECT_NE(message.find("did not finish within 5 s"), std::string::npos) << message;
+        EXPECT_NE(message.find("did not finish within 3 s"), std::string::npos) << message;
       }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
