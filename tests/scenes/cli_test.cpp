@@ -593,6 +593,12 @@ TEST(Cli, UnknownIsaIsAUsageErrorNamingWhereItCameFrom) {
 // Debian's qemu-user is not installed.
 TEST(Cli, RunsOnAnSse4OnlyCpuWithTheSameBytes) {
   if (std::system("command -v qemu-x86_64 >/dev/null 2>&1") != 0) GTEST_SKIP() << "qemu-x86_64 not installed";
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizers' fixed shadow-memory mappings do not fit qemu-user's guest
+  // address space: under ASan the emulated `tessera` was killed (status 137)
+  // after 2 minutes. The Release build runs this test.
+  GTEST_SKIP() << "a sanitized binary does not run under qemu-user";
+#endif
   TempDir dir("cli_isa_qemu");
   writeQuadScene(dir);
   const std::string qemu = "qemu-x86_64 -cpu Nehalem";
