@@ -594,9 +594,9 @@ TEST(Cli, UnknownIsaIsAUsageErrorNamingWhereItCameFrom) {
 TEST(Cli, RunsOnAnSse4OnlyCpuWithTheSameBytes) {
   if (std::system("command -v qemu-x86_64 >/dev/null 2>&1") != 0) GTEST_SKIP() << "qemu-x86_64 not installed";
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  // The sanitizers' fixed shadow-memory mappings do not fit qemu-user's guest
-  // address space: under ASan the emulated `tessera` was killed (status 137)
-  // after 2 minutes. The Release build runs this test.
+  // qemu-user backs the sanitizer's terabytes of shadow memory with real
+  // pages: under ASan the emulated `tessera` (even `--version`) grew to
+  // 23.8 GB and was OOM-killed (status 137). The Release build runs this test.
   GTEST_SKIP() << "a sanitized binary does not run under qemu-user";
 #endif
   TempDir dir("cli_isa_qemu");
