@@ -25,6 +25,7 @@ flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -f
        -ffp-contract=off -I. -DTESSERA_VERSION=\"fuzz\")
 # What the targets link: the scene parser and mesh loader with what they call.
 sources=(scenes/scene_file.cpp scenes/input_file.cpp scenes/mesh_loader.cpp scenes/shapes.cpp
+         scenes/memory_budget.cpp scenes/child_import.cpp
          shading/normals.cpp shading/lighting.cpp raster/index_validation.cpp)
 objects=()
 for src in "${sources[@]}"; do
@@ -48,7 +49,8 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$crashes"
   echo "fuzz.sh: fuzzing $target for $seconds s (corpus $corpus, crashes in $crashes)"
   # -fork=1 with -ignore_ooms/-ignore_timeouts: keep going past inputs that
-  # only ask for too much memory or time (issue 10: no memory estimate yet),
+  # only ask for too much memory or time (a scene within --max-memory's
+  # default may still exceed libFuzzer's -rss_limit_mb),
   # stop at the first real crash. The seed corpus is read, never written.
   # Leaks: off for the mesh target, whose first finding was a leak inside
   # assimp 5.2.5's X importer on a malformed file (third-party, not fixable
