@@ -1,12 +1,14 @@
 // render_command.cpp — `tessera render`; see render_command.h.
 #include "scenes/render_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
 #include <exception>
 #include <new>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "cli/command_line.h"
@@ -16,6 +18,7 @@
 #include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
+#include "scenes/memory_budget.h"
 #include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
@@ -65,6 +68,9 @@ constexpr std::string_view kRenderHelp =
     "  --precision P          float (default) or double: the vertex and fragment\n"
     "                         lighting of every path in double, same coverage;\n"
     "                         varyings are still interpolated in float\n"
+    "  --max-memory SIZE      refuse a scene whose estimated memory (meshes, framebuffer,\n"
+    "                         bins, scratch, output) exceeds SIZE, e.g. 512M, 2G, 1.5G\n"
+    "                         (K, M, G, T: powers of 1024; default 3/4 of physical memory)\n"
     "  -h, --help             show this help\n"
     "\n"
     "Every file stores the top row of the image first (row 0 at the top, y down).\n"
@@ -97,7 +103,7 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
 RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   const std::unique_ptr<CLI::App> app = cli::makeApp("render");
   std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
-      pngCompression, precision;
+      pngCompression, precision, maxMemory;
   RenderCommandOptions r;
   cli::addValue(*app, "scene", scene);
   cli::addValue(*app, "-o,--output", output);
@@ -114,6 +120,7 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   cli::addFlag(*app, "--srgb", r.srgb);
   cli::addValue(*app, "--png-compression", pngCompression);
   cli::addValue(*app, "--precision", precision);
+  cli::addValue(*app, "--max-memory", maxMemory);
   cli::addFlag(*app, "-h,--help", r.help);
   cli::parse(*app, args);
 
@@ -142,6 +149,13 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
       r.precision = shading::Precision::Double;
     } else {
       throw UsageError("--precision: '" + *precision + "' is not float or double");
+    }
+  }
+  if (maxMemory) {
+    try {
+      r.maxMemory = parseMemorySize(*maxMemory);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--max-memory: ") + e.what());
     }
   }
   if (r.output && r.output->empty()) throw UsageError("-o: empty file name");
@@ -188,8 +202,16 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
 
 int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream& err) {
   const auto runStart = std::chrono::steady_clock::now();
-  Scene scene = args.scene ? loadSceneFile(*args.scene) : defaultScene();
+  Scene scene = args.scene ? loadSceneFile(*args.scene, args.maxMemory) : defaultScene();
   if (args.size) setImageSize(scene, args.size->first, args.size->second);
+  // The whole run's estimate against --max-memory, before the prepared
+  // arrays, the framebuffer and the renderer's buffers are allocated.
+  checkRenderMemory(scene,
+                    {scene.image.width, scene.image.height,
+                     args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency())),
+                     args.tileSize, args.primitiveIds.has_value() || args.exrLayers.has_value(),
+                     !isEightBit(imageFormatFor(*args.output))},
+                    args.maxMemory);
   for (SceneObject& object : scene.objects) object.surface.precision = args.precision;
   prepareObjects(scene);  // once per scene, not per frame
   std::vector<PathRole> meshes;
@@ -243,11 +265,17 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
 
   const auto outputStart = std::chrono::steady_clock::now();
   const ExrColor exrColor = args.halfFloat ? ExrColor::Half : ExrColor::Float;
-  stageImage(fb, image, args.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear,
-                     args.pngCompression.value_or(kDefaultPngCompression), exrColor);
-  if (ids) stagePrimitiveIds(fb, *ids);
-  if (depth) stageDepth(fb, *depth);
-  if (layers) stageExrLayers(fb, *layers, exrColor);
+  try {
+    stageImage(fb, image, args.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear,
+               args.pngCompression.value_or(kDefaultPngCompression), exrColor);
+    if (ids) stagePrimitiveIds(fb, *ids);
+    if (depth) stageDepth(fb, *depth);
+    if (layers) stageExrLayers(fb, *layers, exrColor);
+  } catch (const std::bad_alloc&) {
+    throw InputError(args.output->string(), "",
+                     "out of memory encoding the " + std::to_string(fb.width()) + "x" + std::to_string(fb.height()) +
+                         " image (nothing was written)");
+  }
   const double msOutput =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - outputStart).count();
 

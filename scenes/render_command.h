@@ -9,6 +9,7 @@
 // Does not: parse scene files or shade anything itself.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <ostream>
@@ -18,6 +19,7 @@
 #include <utility>
 
 #include "raster/pipeline.h"
+#include "scenes/memory_budget.h"
 #include "shading/lit_draw.h"
 
 namespace tessera::scenes {
@@ -42,6 +44,7 @@ struct RenderCommandOptions {
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
+  std::uint64_t maxMemory = defaultMaxMemory();   // --max-memory (scenes/memory_budget.h)
   bool help = false;
 };
 
