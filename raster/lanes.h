@@ -201,25 +201,24 @@ template <int N>
 inline BasicFloatLanes<N> lanesLog2(const BasicFloatLanes<N>& a) {
   return lanesApply(a, log2Lane);
 }
-template <int N>
-inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
-  float base[N], exponent[N], out[N];
-  std::memcpy(base, &a.v, sizeof base);
-  std::memcpy(exponent, &b.v, sizeof exponent);
-  for (int i = 0; i < N; ++i) out[i] = powUnitBaseLane(base[i], exponent[i]);
+// The same for two-argument per-lane functions.
+template <int N, class Fn>
+inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b, Fn fn) {
+  float x[N], y[N], out[N];
+  std::memcpy(x, &a.v, sizeof x);
+  std::memcpy(y, &b.v, sizeof y);
+  for (int i = 0; i < N; ++i) out[i] = fn(x[i], y[i]);
   BasicFloatLanes<N> r;
   std::memcpy(&r.v, out, sizeof out);
   return r;
 }
 template <int N>
+inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+  return lanesApply(a, b, [](float x, float e) { return powUnitBaseLane(x, e); });
+}
+template <int N>
 inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
-  float base[N], exponent[N], out[N];
-  std::memcpy(base, &a.v, sizeof base);
-  std::memcpy(exponent, &b.v, sizeof exponent);
-  for (int i = 0; i < N; ++i) out[i] = powLane(base[i], exponent[i]);
-  BasicFloatLanes<N> r;
-  std::memcpy(&r.v, out, sizeof out);
-  return r;
+  return lanesApply(a, b, [](float x, float e) { return powLane(x, e); });
 }
 
 }  // namespace tessera::raster
