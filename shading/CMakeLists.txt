@@ -6,10 +6,15 @@ add_library(tessera_shading
   fragment_kernels_avx2.cpp
   fragment_kernels_avx512.cpp
   lighting.cpp
+  lighting_kernels.cpp
+  lighting_kernels_scalar.cpp
+  lighting_kernels_sse4.cpp
+  lighting_kernels_avx2.cpp
+  lighting_kernels_avx512.cpp
   lit_draw.cpp
   lit_draw_double.cpp
   normals.cpp
 )
 target_link_libraries(tessera_shading PUBLIC tessera_raster PRIVATE tessera_warnings)
 # The scalar kernels: the portable reference path, without auto-vectorization.
-set_source_files_properties(fragment_kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
+set_source_files_properties(fragment_kernels_scalar.cpp lighting_kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")

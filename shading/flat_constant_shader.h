@@ -21,6 +21,7 @@
 #include "shading/draw_transforms.h"
 #include "shading/lane_math.h"
 #include "shading/lighting.h"
+#include "shading/lighting_kernels.h"
 #include "shading/normals.h"
 
 namespace tessera::shading {
@@ -37,23 +38,35 @@ struct alignas(float) FlatConstantVaryings {};
 // (lighting.front or *lighting.back), at the eye-space centroid, with the
 // face normal (faceNormals[t], model frame; flipped when `flipNormal`, for
 // the back side of two-sided lighting), into colors[t]. Disjoint ranges may
-// run in parallel. Indices must be valid.
-template <LightingFeatures kF>
-void buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
-                     std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
-                     const PreparedLighting& lighting, const MaterialTerms& material, bool flipNormal,
-                     std::size_t firstTriangle, std::size_t endTriangle, glm::vec4* colors) {
-  for (std::size_t t = firstTriangle; t < endTriangle; ++t) {
-    const glm::vec3& p0 = positions[indices[3 * t]];
-    const glm::vec3& p1 = positions[indices[3 * t + 1]];
-    const glm::vec3& p2 = positions[indices[3 * t + 2]];
-    const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[t];
-    LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
-    if (flipNormal) n = -n;
-    const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
-    const glm::vec3 c = glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f));
-    const LaneVec4<float> lit = evaluateLighting<kF, float>(lighting, material, LaneVec3<float>{c.x, c.y, c.z}, n);
-    colors[t] = {lit.x, lit.y, lit.z, lit.w};
+// run in parallel. `light` is lightPointsKernel(lighting.features or a
+// superset, target). Indices must be valid.
+inline void buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                            std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
+                            const PreparedLighting& lighting, LightPointsFn light, const MaterialTerms& material,
+                            bool flipNormal, std::size_t firstTriangle, std::size_t endTriangle, glm::vec4* colors) {
+  // Centroid and normal per face in scalar float, lit in packets by the kernel.
+  constexpr std::size_t kBatch = 256;
+  alignas(64) float px[kBatch], py[kBatch], pz[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+  for (std::size_t batch = firstTriangle; batch < endTriangle; batch += kBatch) {
+    const std::size_t batchEnd = endTriangle - batch < kBatch ? endTriangle : batch + kBatch;
+    for (std::size_t t = batch; t < batchEnd; ++t) {
+      const glm::vec3& p0 = positions[indices[3 * t]];
+      const glm::vec3& p1 = positions[indices[3 * t + 1]];
+      const glm::vec3& p2 = positions[indices[3 * t + 2]];
+      const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[t];
+      const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+      const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
+      const glm::vec3 c = glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f));
+      const std::size_t i = t - batch;
+      px[i] = c.x;
+      py[i] = c.y;
+      pz[i] = c.z;
+      nx[i] = n.x;
+      ny[i] = n.y;
+      nz[i] = n.z;
+    }
+    const EyePoints points{px, py, pz, nx, ny, nz, batchEnd - batch};
+    light(lighting, material, flipNormal, points, reinterpret_cast<std::byte*>(colors + batch), sizeof(glm::vec4));
   }
 }
 

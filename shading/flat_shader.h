@@ -21,6 +21,7 @@
 #include "shading/draw_transforms.h"
 #include "shading/lane_math.h"
 #include "shading/lighting.h"
+#include "shading/lighting_kernels.h"
 #include "shading/normals.h"
 
 namespace tessera::shading {
@@ -50,57 +51,43 @@ inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; 
 // primitive IDs are unchanged. faceNormals[t] = faceNormal() of triangle t
 // in the model frame (PreparedMesh). Each triangle depends on its own inputs
 // only, so disjoint ranges may run in parallel with identical results.
+// `light` is lightPointsKernel(lighting.features or a superset, target).
 // Indices must be valid (PreparedMesh checks them).
-template <LightingFeatures kF, bool kTwoSided>
+template <bool kTwoSided>
 void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
                        std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
-                       const PreparedLighting& lighting, std::size_t firstTriangle, std::size_t endTriangle,
-                       FlatVertexFor<kTwoSided>* out) {
-  using raster::FloatLanes;
-  using raster::kLanes;
-  // Per corner: the eye-space position and the face's unit normal, computed
-  // as one vertex at a time; the lighting then runs on packets of kLanes
-  // corners (evaluateLighting is bit-identical per lane to its float
-  // instantiation, lighting.h), the remainder one corner at a time.
-  auto normalOf = [&](std::size_t tri) {
-    const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
-    return safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
-  };
-  auto posEyeOf = [&](std::size_t corner) {
-    const glm::vec3& position = positions[indices[corner]];
-    out[corner].position = position;
-    const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
-    return LaneVec3<float>{p.x, p.y, p.z};
-  };
-  const std::size_t firstCorner = 3 * firstTriangle, endCorner = 3 * endTriangle;
-  std::size_t corner = firstCorner;
-  for (; corner + kLanes <= endCorner; corner += kLanes) {
-    LaneVec3<FloatLanes> posEye, n;
-    LaneVec3<float> face = normalOf(corner / 3);
-    for (int l = 0; l < kLanes; ++l) {
-      const std::size_t c = corner + std::size_t(l);
-      if (l > 0 && c % 3 == 0) face = normalOf(c / 3);
-      const LaneVec3<float> p = posEyeOf(c);
-      posEye.x[l] = p.x;
-      posEye.y[l] = p.y;
-      posEye.z[l] = p.z;
-      n.x[l] = face.x;
-      n.y[l] = face.y;
-      n.z[l] = face.z;
+                       const PreparedLighting& lighting, LightPointsFn light, std::size_t firstTriangle,
+                       std::size_t endTriangle, FlatVertexFor<kTwoSided>* out) {
+  // Per corner, in scalar float as the per-vertex shaders do: the eye-space
+  // position and the face's unit normal, into a batch of structure-of-arrays
+  // that the kernel lights in packets of the target's width.
+  constexpr std::size_t kBatchTriangles = 128;
+  alignas(64) float px[3 * kBatchTriangles], py[3 * kBatchTriangles], pz[3 * kBatchTriangles];
+  alignas(64) float nx[3 * kBatchTriangles], ny[3 * kBatchTriangles], nz[3 * kBatchTriangles];
+  for (std::size_t batch = firstTriangle; batch < endTriangle; batch += kBatchTriangles) {
+    const std::size_t batchEnd = endTriangle - batch < kBatchTriangles ? endTriangle : batch + kBatchTriangles;
+    std::size_t i = 0;
+    for (std::size_t tri = batch; tri < batchEnd; ++tri) {
+      const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
+      const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
+      for (std::size_t k = 0; k < 3; ++k, ++i) {
+        const glm::vec3& position = positions[indices[3 * tri + k]];
+        out[3 * tri + k].position = position;
+        const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
+        px[i] = p.x;
+        py[i] = p.y;
+        pz[i] = p.z;
+        nx[i] = n.x;
+        ny[i] = n.y;
+        nz[i] = n.z;
+      }
     }
-    const LaneVec4<FloatLanes> front = evaluateLighting<kF, FloatLanes>(lighting, lighting.front, posEye, n);
-    for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].front = {front.x[l], front.y[l], front.z[l], front.w[l]};
+    const EyePoints points{px, py, pz, nx, ny, nz, i};
+    FlatVertexFor<kTwoSided>* first = out + 3 * batch;
+    light(lighting, lighting.front, false, points, reinterpret_cast<std::byte*>(&first->front), sizeof *first);
     if constexpr (kTwoSided) {
-      const LaneVec4<FloatLanes> back = evaluateLighting<kF, FloatLanes>(lighting, *lighting.back, posEye, -n);
-      for (int l = 0; l < kLanes; ++l) out[corner + std::size_t(l)].back = {back.x[l], back.y[l], back.z[l], back.w[l]};
+      light(lighting, *lighting.back, true, points, reinterpret_cast<std::byte*>(&first->back), sizeof *first);
     }
-  }
-  for (; corner < endCorner; ++corner) {
-    const LaneVec3<float> n = normalOf(corner / 3);
-    const LaneVec3<float> posEye = posEyeOf(corner);
-    FlatVertexFor<kTwoSided>& v = out[corner];
-    v.front = toGlm(evaluateLighting<kF, float>(lighting, lighting.front, posEye, n));
-    if constexpr (kTwoSided) v.back = toGlm(evaluateLighting<kF, float>(lighting, *lighting.back, posEye, -n));
   }
 }
 

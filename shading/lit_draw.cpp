@@ -126,6 +126,8 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
   const std::span<const glm::vec3> faceNormals = flatPath ? mesh.faceNormals() : std::span<const glm::vec3>{};
   const std::size_t triangles = mesh.triangleCount();
   FlatFrameOutputs& flat = mesh.flatOutputs();
+  // The flat paths' application-side lighting, on the renderer's target.
+  const LightPointsFn light = flatPath ? lightPointsKernel(prepared.features, renderer.isa()) : nullptr;
 
   // One instantiation per draw: the features the data uses, and one- or
   // two-sided lighting; below that, no per-vertex or per-fragment branching
@@ -148,8 +150,8 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
             flat.sequentialChecked = raster::ValidatedIndices(flat.sequential, 3 * triangles);
           }
           renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
-            buildFlatVertices<kF, kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, begin,
-                                             end, vertices.data());
+            buildFlatVertices<kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, light, begin,
+                                         end, vertices.data());
           });
           renderer.addApplicationMs(timer.lapMs());
           renderer.draw(fb, state, std::span<const FlatVertexFor<kTwoSided>>(vertices), flat.sequentialChecked,
@@ -160,11 +162,11 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
           flat.frontColors.resize(triangles);
           if (kTwoSided) flat.backColors.resize(triangles);
           renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
-            buildFaceColors<kF>(positions, indices.indices(), faceNormals, transforms, prepared, prepared.front,
-                                false, begin, end, flat.frontColors.data());
+            buildFaceColors(positions, indices.indices(), faceNormals, transforms, prepared, light, prepared.front,
+                            false, begin, end, flat.frontColors.data());
             if constexpr (kTwoSided) {
-              buildFaceColors<kF>(positions, indices.indices(), faceNormals, transforms, prepared, *prepared.back,
-                                  true, begin, end, flat.backColors.data());
+              buildFaceColors(positions, indices.indices(), faceNormals, transforms, prepared, light, *prepared.back,
+                              true, begin, end, flat.backColors.data());
             }
           });
           renderer.addApplicationMs(timer.lapMs());

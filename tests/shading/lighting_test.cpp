@@ -2,11 +2,13 @@
 // against the double-precision reference, the packet form against the
 // scalar form, the feature specializations against the full instantiation.
 #include "shading/lighting.h"
+#include "shading/lighting_kernels.h"
 
 #include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -323,6 +325,55 @@ TEST(ConvertShininess, FactorFourBetweenPhongAndBlinn) {
                 2e-2)
         << psi;
   }
+}
+
+// The per-target kernels of the application-side lighting (the flat
+// paths): every point, on every target this CPU runs, in full packets and in
+// tails of every length, front and negated normals, has exactly the bits of
+// the scalar float equation; the stride leaves the bytes between outputs alone.
+TEST(LightingKernels, EveryTargetBitIdenticalToScalarEquation) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int targets = 0;
+  for (raster::Isa isa : raster::kAllIsas) {
+    if (!raster::cpuSupports(isa)) continue;
+    ++targets;
+    for (int trial = 0; trial < 60; ++trial) {
+      Config c = randomConfig(rng);
+      if (trial % 3 == 1) c.front.specular = glm::vec4(0.0f);
+      const PreparedLighting prepared = prepareLighting(c.env, c.eyeFromWorld, c.front, std::nullopt);
+      const std::size_t count = std::size_t(trial % 37);  // 0 .. 36: empty, tails, several packets
+      std::vector<float> x(count), y(count), z(count), nx(count), ny(count), nz(count);
+      for (std::size_t i = 0; i < count; ++i) {
+        x[i] = 3.0f * u(rng), y[i] = 3.0f * u(rng), z[i] = -1.0f - 5.0f * (u(rng) + 1.0f);
+        const glm::vec3 n = i % 11 == 5 ? glm::vec3(0.0f) : randomUnit(rng);  // a degenerate face's zero normal
+        nx[i] = n.x, ny[i] = n.y, nz[i] = n.z;
+      }
+      const EyePoints points{x.data(), y.data(), z.data(), nx.data(), ny.data(), nz.data(), count};
+      const LightPointsFn light = lightPointsKernel(prepared.features, isa);
+      for (bool negate : {false, true}) {
+        struct Slot {
+          glm::vec4 colour;
+          float guard;
+        };
+        std::vector<Slot> out(count + 1, Slot{glm::vec4(-7.0f), -7.0f});
+        light(prepared, prepared.front, negate, points, reinterpret_cast<std::byte*>(&out[0].colour), sizeof(Slot));
+        dispatchLightingFeatures(prepared.features, [&]<LightingFeatures kF>(LightingFeaturesTag<kF>) {
+          for (std::size_t i = 0; i < count; ++i) {
+            const float s = negate ? -1.0f : 1.0f;
+            const LaneVec4<float> one = evaluateLighting<kF, float>(prepared, prepared.front, {x[i], y[i], z[i]},
+                                                                   {s * nx[i], s * ny[i], s * nz[i]});
+            const float expected[4] = {one.x, one.y, one.z, one.w};
+            EXPECT_EQ(std::memcmp(&out[i].colour, expected, sizeof expected), 0)
+                << raster::isaName(isa) << " trial " << trial << " point " << i << " negate " << negate;
+            EXPECT_EQ(out[i].guard, -7.0f);
+          }
+        });
+        EXPECT_EQ(out[count].colour, glm::vec4(-7.0f)) << "wrote past the last point";
+      }
+    }
+  }
+  EXPECT_GE(targets, 2);  // scalar and at least sse4 on any x86-64 this suite runs on
 }
 
 }  // namespace

@@ -1,0 +1,114 @@
+// lighting_kernels.h — the lighting equation over arrays of eye-space points,
+// compiled once per instruction set: the application side of the flat paths
+// (per-corner and per-face colours, flat_shader.h and flat_constant_shader.h)
+// runs it in packets of the target's width instead of 8 baseline lanes or one
+// point at a time.
+//
+// Inputs: eye-space positions and unit normals as structure-of-arrays
+// (EyePoints), one material; output: one RGBA colour per point, written with
+// a byte stride so the caller's vertex structs are filled in place.
+// Identity: evaluateLighting is bit-identical per lane to its float
+// instantiation at any width (lighting.h), so a point's colour does not depend
+// on the target, the packet it lands in or its lane; the tail packet repeats
+// the last point in its unused lanes, which are never stored.
+// The entries are defined with raster/tile_kernels.h's target attributes in
+// lighting_kernels_<target>.cpp, as the fragment kernels are.
+// Does not: transform or normalize (the caller does, in scalar float, exactly
+// as the per-vertex shaders do).
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+
+#include <glm/vec4.hpp>
+
+#include "raster/isa.h"
+#include "raster/lanes.h"
+#include "raster/tile_kernels.h"
+#include "shading/lighting.h"
+
+namespace tessera::shading {
+
+// count points: eye-space position (x, y, z) and unit normal (nx, ny, nz).
+struct EyePoints {
+  const float* x;
+  const float* y;
+  const float* z;
+  const float* nx;
+  const float* ny;
+  const float* nz;
+  std::size_t count;
+};
+
+// Lights `points` with `material`, the normals negated when `negateNormals`
+// (the back side of two-sided lighting), writing point i's colour as a
+// glm::vec4 at out + i * outStride (bytes).
+using LightPointsFn = void (*)(const PreparedLighting& lighting, const MaterialTerms& material, bool negateNormals,
+                               const EyePoints& points, std::byte* out, std::size_t outStride);
+
+// The entry for features kF on `isa`.
+LightPointsFn lightPointsKernel(const LightingFeatures& features, raster::Isa isa);
+
+// The portable body, N lanes per packet.
+template <LightingFeatures kF, int N>
+void lightPointsBody(const PreparedLighting& lighting, const MaterialTerms& material, bool negateNormals,
+                     const EyePoints& points, std::byte* out, std::size_t outStride) {
+  using L = raster::BasicFloatLanes<N>;
+  auto load = [](const float* source, std::size_t first, std::size_t valid) {
+    L lanes(0.0f);  // every lane is overwritten below; initialized for -Wmaybe-uninitialized
+    if (valid == std::size_t(N)) {
+      std::memcpy(&lanes.v, source + first, sizeof lanes.v);
+    } else {
+      for (std::size_t l = 0; l < std::size_t(N); ++l) lanes[int(l)] = source[first + (l < valid ? l : valid - 1)];
+    }
+    return lanes;
+  };
+  for (std::size_t first = 0; first < points.count; first += std::size_t(N)) {
+    const std::size_t valid = points.count - first < std::size_t(N) ? points.count - first : std::size_t(N);
+    const LaneVec3<L> posEye{load(points.x, first, valid), load(points.y, first, valid), load(points.z, first, valid)};
+    LaneVec3<L> n{load(points.nx, first, valid), load(points.ny, first, valid), load(points.nz, first, valid)};
+    if (negateNormals) n = -n;  // exact
+    const LaneVec4<L> lit = evaluateLighting<kF, L>(lighting, material, posEye, n);
+    for (std::size_t l = 0; l < valid; ++l) {
+      const glm::vec4 colour(lit.x[int(l)], lit.y[int(l)], lit.z[int(l)], lit.w[int(l)]);
+      std::memcpy(out + (first + l) * outStride, &colour, sizeof colour);
+    }
+  }
+}
+
+// Index of a feature set in the tables below (dispatchLightingFeatures' key).
+inline constexpr int lightingFeaturesKey(const LightingFeatures& f) {
+  return (f.hasSpecular ? 4 : 0) | (f.hasAttenuation ? 2 : 0) | (f.hasSpot ? 1 : 0);
+}
+inline constexpr LightingFeatures lightingFeaturesOfKey(int key) {
+  return LightingFeatures{(key & 4) != 0, (key & 2) != 0, (key & 1) != 0};
+}
+
+using LightPointsTable = LightPointsFn[8];
+
+// Defines `const LightPointsTable& lightPointsKernels()` in namespace NS,
+// entries under the target attribute TARGET with WIDTH lanes.
+#define TESSERA_DEFINE_LIGHTING_KERNELS(NS, TARGET, WIDTH)                                                      \
+  namespace tessera::shading::NS {                                                                               \
+  namespace {                                                                                                    \
+  template <int kKey>                                                                                            \
+  TARGET void lightPoints(const PreparedLighting& lighting, const MaterialTerms& material, bool negateNormals,    \
+                          const EyePoints& points, std::byte* out, std::size_t outStride) {                     \
+    lightPointsBody<lightingFeaturesOfKey(kKey), (WIDTH)>(lighting, material, negateNormals, points, out,       \
+                                                          outStride);                                           \
+  }                                                                                                              \
+  }                                                                                                              \
+  const LightPointsTable& lightPointsKernels() {                                                                 \
+    static constexpr LightPointsTable kTable = {&lightPoints<0>, &lightPoints<1>, &lightPoints<2>,               \
+                                                &lightPoints<3>, &lightPoints<4>, &lightPoints<5>,               \
+                                                &lightPoints<6>, &lightPoints<7>};                               \
+    return kTable;                                                                                               \
+  }                                                                                                              \
+  }
+
+namespace scalar { const LightPointsTable& lightPointsKernels(); }
+namespace sse4 { const LightPointsTable& lightPointsKernels(); }
+namespace avx2 { const LightPointsTable& lightPointsKernels(); }
+namespace avx512 { const LightPointsTable& lightPointsKernels(); }
+
+}  // namespace tessera::shading
