@@ -145,6 +145,8 @@ class Renderer {
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
   // indexed by TaskArena::parallelForWorkers' worker index.
   std::vector<float> vertexOutputs_;
+  std::vector<SnappedVertex> snappedVertices_;  // per vertex, valid where insideGuardBand_
+  std::vector<std::uint8_t> insideGuardBand_;   // per vertex: TrivialAccept::inside
   std::vector<SetupChunk> chunks_;
   std::vector<ClipScratch> clipScratch_;      // per worker
   std::vector<TileScratch> tileScratch_;      // per worker
@@ -187,20 +189,38 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   stats_.trianglesIn += triangleCount;
   if (triangleCount == 0) return;
 
-  // 1. Vertex stage, into packed floats [x, y, z, w, varyings...] per vertex.
+  // 1. Vertex stage, into packed floats [x, y, z, w, varyings...] per vertex;
+  // then each vertex inside the guard band (TrivialAccept) is snapped once
+  // (snapVertex depends on the vertex alone, so this equals snapping it in
+  // every triangle that uses it).
   StageTimer timer;
   constexpr std::size_t kStride = 4 + std::size_t(kVaryings);
   vertexOutputs_.resize(vertices.size() * kStride);
+  snappedVertices_.resize(vertices.size());
+  insideGuardBand_.resize(vertices.size());
   float* const outputs = vertexOutputs_.data();
+  SnappedVertex* const snapped = snappedVertices_.data();
+  std::uint8_t* const inside = insideGuardBand_.data();
+  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
+  const TrivialAccept triviallyInside(viewport);
   arena_.parallelFor(vertices.size(), 1024, [&](std::size_t begin, std::size_t end) {
+    if constexpr (BatchVertexShader<VS>) {
+      vs.shadeVertices(vertices.subspan(begin, end - begin), outputs + begin * kStride);
+    } else {
+      for (std::size_t i = begin; i < end; ++i) {
+        const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[i]);
+        float* out = outputs + i * kStride;
+        out[0] = v.posClip.x;
+        out[1] = v.posClip.y;
+        out[2] = v.posClip.z;
+        out[3] = v.posClip.w;
+        if constexpr (kVaryings > 0) std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVaryings));
+      }
+    }
     for (std::size_t i = begin; i < end; ++i) {
-      const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[i]);
-      float* out = outputs + i * kStride;
-      out[0] = v.posClip.x;
-      out[1] = v.posClip.y;
-      out[2] = v.posClip.z;
-      out[3] = v.posClip.w;
-      if constexpr (kVaryings > 0) std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVaryings));
+      const float* out = outputs + i * kStride;
+      inside[i] = triviallyInside.inside(out);
+      if (inside[i]) snapped[i] = snapVertex(out, viewport);
     }
   });
   stats_.msVertex += timer.lapMs();
@@ -209,12 +229,10 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
   const std::size_t chunkCount = (triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   if (chunks_.size() < chunkCount) chunks_.resize(chunkCount);
-  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
   const std::size_t workers = std::size_t(arena_.threads());
   if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kStride)) {
     clipScratch_.assign(workers, ClipScratch(kVaryings));
   }
-  const TrivialAccept triviallyInside(viewport);
   arena_.parallelForWorkers(chunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
     ClipScratch& scratch = clipScratch_[worker];
     for (std::size_t c = begin; c < end; ++c) {
@@ -223,11 +241,14 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
       const std::size_t t0 = c * kTrianglesPerChunk;
       const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
       for (std::size_t t = t0; t < t1; ++t) {
-        const float* const corners[3] = {outputs + indices[3 * t] * kStride, outputs + indices[3 * t + 1] * kStride,
-                                         outputs + indices[3 * t + 2] * kStride};
+        const std::uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
+        const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
         const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
-        if (triviallyInside(corners)) {
-          setupTriangle(corners[0], corners[1], corners[2], kVaryings, viewport, state.cull, primitiveId, chunk);
+        if (inside[i0] & inside[i1] & inside[i2]) {
+          // Trivially accepted: the clipper would return the corners unchanged.
+          const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
+          const float* const varyings[3] = {corners[0] + 4, corners[1] + 4, corners[2] + 4};
+          setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
           continue;
         }
         clipTriangle(corners, viewport, scratch, [&](const float* a, const float* b, const float* d) {

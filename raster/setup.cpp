@@ -7,28 +7,10 @@ namespace tessera::raster {
 
 namespace {
 
-struct SnappedVertex {
-  std::int64_t x, y;  // fixed-point window coordinates, y down
-  float invW, zWindow;
-  const float* varyings;
-};
-
-// Perspective divide and viewport transform in double, then round to the
-// nearest 1/256 pixel. Double keeps the transform exact for inputs on the
-// sub-pixel grid at any framebuffer size; the result depends on the vertex
-// alone, so shared vertices snap identically in every triangle.
-SnappedVertex snap(const float* v, const Viewport& viewport) {
-  const double invW = 1.0 / double(v[3]);
-  const double xNdc = double(v[0]) * invW, yNdc = double(v[1]) * invW, zNdc = double(v[2]) * invW;
-  const double xWindow = (xNdc * 0.5 + 0.5) * double(viewport.width);
-  const double yWindow = (0.5 - yNdc * 0.5) * double(viewport.height);  // y down: NDC +1 is row 0's top
-  return {roundHalfAwayFromZero(xWindow * double(kSubpixelOne)), roundHalfAwayFromZero(yWindow * double(kSubpixelOne)),
-          float(invW), float(viewport.depthRange == ClipDepthRange::ZeroToOne ? zNdc : zNdc * 0.5 + 0.5), v + 4};
-}
-
 // Edge from vertex i to vertex j of a triangle wound so that E > 0 inside
 // (clockwise on screen in y-down coordinates).
-EdgeFunction makeEdge(const SnappedVertex& i, const SnappedVertex& j) {
+template <class Corner>
+EdgeFunction makeEdge(const Corner& i, const Corner& j) {
   EdgeFunction e;
   e.a = i.y - j.y;
   e.b = j.x - i.x;
@@ -46,9 +28,33 @@ std::int64_t ceilDivSubpixel(std::int64_t v) { return -((-v) >> kSubpixelBits); 
 
 }  // namespace
 
+SnappedVertex snapVertex(const float* v, const Viewport& viewport) {
+  const double invW = 1.0 / double(v[3]);
+  const double xNdc = double(v[0]) * invW, yNdc = double(v[1]) * invW, zNdc = double(v[2]) * invW;
+  const double xWindow = (xNdc * 0.5 + 0.5) * double(viewport.width);
+  const double yWindow = (0.5 - yNdc * 0.5) * double(viewport.height);  // y down: NDC +1 is row 0's top
+  // |x|, |y| < 2^23 inside the guard band (bit budget above): int32 holds them.
+  return {std::int32_t(roundHalfAwayFromZero(xWindow * double(kSubpixelOne))),
+          std::int32_t(roundHalfAwayFromZero(yWindow * double(kSubpixelOne))), float(invW),
+          float(viewport.depthRange == ClipDepthRange::ZeroToOne ? zNdc : zNdc * 0.5 + 0.5)};
+}
+
 void setupTriangle(const float* v0, const float* v1, const float* v2, int varyingFloats, const Viewport& viewport,
                    CullMode cull, std::uint32_t primitiveId, SetupChunk& out) {
-  SnappedVertex p[3] = {snap(v0, viewport), snap(v1, viewport), snap(v2, viewport)};
+  const SnappedVertex snapped[3] = {snapVertex(v0, viewport), snapVertex(v1, viewport), snapVertex(v2, viewport)};
+  const float* const varyings[3] = {v0 + 4, v1 + 4, v2 + 4};
+  setupSnappedTriangle(snapped, varyings, varyingFloats, viewport, cull, primitiveId, out);
+}
+
+void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const (&varyings)[3], int varyingFloats,
+                          const Viewport& viewport, CullMode cull, std::uint32_t primitiveId, SetupChunk& out) {
+  struct Corner {
+    std::int64_t x, y;
+    float invW, zWindow;
+    const float* varyings;
+  };
+  Corner p[3];
+  for (int k = 0; k < 3; ++k) p[k] = {snapped[k].x, snapped[k].y, snapped[k].invW, snapped[k].zWindow, varyings[k]};
 
   // Twice the signed area in y-down window coordinates. Negative means
   // counter-clockwise on screen, i.e. counter-clockwise in NDC (y up): front.

@@ -102,10 +102,29 @@ struct SetupChunk {
   }
 };
 
+// A vertex after the perspective divide and the viewport transform, snapped
+// to fixed point: x, y in 1/256 pixel, y down (|x|, |y| < 2^23 for every
+// vertex inside the guard band, bit budget above), 1 / w_clip and the window
+// depth. Computed in double and rounded to nearest (ties away from zero):
+// the result depends on the vertex alone, so a vertex shared by several
+// triangles snaps identically in each, and the pipeline may snap each
+// vertex once (Renderer::draw does, for vertices inside the guard band).
+struct SnappedVertex {
+  std::int32_t x, y;
+  float invW, zWindow;
+};
+SnappedVertex snapVertex(const float* clipVertex, const Viewport& viewport);
+
 // Sets up one clipped triangle (vertices as laid out by clip.h) and appends
 // it to `out` unless it is culled, has zero area after snapping, or covers no
 // pixel centre's bounding box inside the framebuffer.
 void setupTriangle(const float* v0, const float* v1, const float* v2, int varyingFloats, const Viewport& viewport,
                    CullMode cull, std::uint32_t primitiveId, SetupChunk& out);
+
+// The same for three vertices already snapped by snapVertex, whose varyings
+// (varyingFloats floats each) are at varyings[k]: setupTriangle(v0, v1, v2)
+// is exactly setupSnappedTriangle({snapVertex(v0), ...}, {v0 + 4, ...}).
+void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const (&varyings)[3], int varyingFloats,
+                          const Viewport& viewport, CullMode cull, std::uint32_t primitiveId, SetupChunk& out);
 
 }  // namespace tessera::raster

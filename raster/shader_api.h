@@ -18,6 +18,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 
 #include <glm/vec4.hpp>
@@ -100,6 +101,19 @@ concept WideFragmentShader =
              const BasicFragmentContext<kWideLanes>& ctx) {
       { fs.shadeFragments(in, ctx) } -> std::same_as<LaneVec4<WideFloatLanes>>;
     };
+
+// A vertex shader may also shade a range of vertices at once (to run its
+// work in packets, for example per-vertex lighting on the target's lane
+// width): it then declares
+//   void shadeVertices(std::span<const Vertex> in, float* out) const;
+// writing vertex i's [posClip.x, y, z, w, varyings...] at out + i * (4 +
+// kVaryingFloats), with exactly the bits shadeVertex gives. The pipeline
+// then calls it on disjoint ranges, in parallel.
+template <class VS>
+concept BatchVertexShader = VertexShader<VS> && requires(const VS& vs, std::span<const typename VS::Vertex> in,
+                                                          float* out) {
+  { vs.shadeVertices(in, out) } -> std::same_as<void>;
+};
 
 // The two stages agree on what travels between them.
 template <class VS, class FS>

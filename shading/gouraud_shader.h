@@ -5,6 +5,10 @@
 // Does not: light per fragment (phong_shader.h) or use face normals (flat).
 #pragma once
 
+#include <cstddef>
+#include <cstring>
+#include <span>
+
 #include <glm/vec4.hpp>
 
 #include "raster/shader_api.h"
@@ -12,6 +16,7 @@
 #include "shading/draw_transforms.h"
 #include "shading/lane_math.h"
 #include "shading/lighting.h"
+#include "shading/lighting_kernels.h"
 
 namespace tessera::shading {
 
@@ -23,6 +28,9 @@ struct GouraudVertexShader {
 
   const DrawTransforms* transforms;
   const PreparedLighting* lighting;  // lighting->back is set iff kTwoSided
+  // lightPointsKernel(kF or lighting->features, target), for shadeVertices;
+  // null: shadeVertices lights one vertex at a time, as shadeVertex.
+  LightPointsFn light = nullptr;
 
   raster::ShadedVertex<Varyings<float>> shadeVertex(const Vertex& in) const {
     const glm::vec4 position(in.position, 1.0f);
@@ -51,6 +59,48 @@ struct GouraudVertexShader {
       out.varyings.color = evaluateLighting<kF, float>(*lighting, lighting->front, posEye, n);
     }
     return out;
+  }
+
+  // shadeVertex over a range (raster::BatchVertexShader): positions and
+  // normals transformed per vertex exactly as above, the lighting in packets
+  // of the target's width by the kernel, which gives the same bits per point.
+  void shadeVertices(std::span<const Vertex> in, float* out) const {
+    constexpr std::size_t kStride = 4 + std::size_t(raster::kVaryingFloats<Varyings<float>>);
+    if (light == nullptr) {
+      for (std::size_t i = 0; i < in.size(); ++i) {
+        const raster::ShadedVertex<Varyings<float>> v = shadeVertex(in[i]);
+        static_assert(sizeof v == kStride * sizeof(float));
+        std::memcpy(out + i * kStride, &v, sizeof v);
+      }
+      return;
+    }
+    constexpr std::size_t kBatch = 256;
+    alignas(64) float px[kBatch], py[kBatch], pz[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+    for (std::size_t first = 0; first < in.size(); first += kBatch) {
+      const std::size_t count = in.size() - first < kBatch ? in.size() - first : kBatch;
+      for (std::size_t i = 0; i < count; ++i) {
+        const Vertex& vertex = in[first + i];
+        const glm::vec4 position(vertex.position, 1.0f);
+        const glm::vec3 p = glm::vec3(transforms->eyeFromModel * position);
+        const glm::vec3 nEye = transforms->normalMatrix * vertex.normal;
+        const LaneVec3<float> n = safeNormalize(LaneVec3<float>{nEye.x, nEye.y, nEye.z});
+        const glm::vec4 posClip = transforms->clipFromModel * position;
+        std::memcpy(out + (first + i) * kStride, &posClip, sizeof posClip);
+        px[i] = p.x;
+        py[i] = p.y;
+        pz[i] = p.z;
+        nx[i] = n.x;
+        ny[i] = n.y;
+        nz[i] = n.z;
+      }
+      const EyePoints points{px, py, pz, nx, ny, nz, count};
+      // The colour varyings start at float 4; the back colour follows the front.
+      std::byte* colours = reinterpret_cast<std::byte*>(out + first * kStride + 4);
+      light(*lighting, lighting->front, false, points, colours, kStride * sizeof(float));
+      if constexpr (kTwoSided) {
+        light(*lighting, *lighting->back, true, points, colours + sizeof(glm::vec4), kStride * sizeof(float));
+      }
+    }
   }
 };
 

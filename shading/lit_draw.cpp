@@ -179,7 +179,7 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
         }
         case ShadingPath::Gouraud: {
           renderer.addApplicationMs(timer.lapMs());
-          renderer.draw(fb, state, mesh.litVertices(), indices, GouraudVertexShader<kF, kTwoSided>{&transforms, &prepared},
+          renderer.draw(fb, state, mesh.litVertices(), indices, GouraudVertexShader<kF, kTwoSided>{&transforms, &prepared, lightPointsKernel(kF, renderer.isa())},
                         ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
