@@ -318,8 +318,13 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
   const TileRect& rect = job.rect;
   const int stride = 1 << scratchStrideShift(rect);
   scratch.slots.clear();
+  // A tile no triangle touches needs neither the owner array nor its depth
+  // rows (pass 2 visits only slots): most tiles of a frame with little
+  // geometry.
+  bool anyTriangle = false;
+  for (const SetupChunk& chunk : job.chunks) anyTriangle = anyTriangle || !chunk.bin(job.tile).empty();
+  if (!anyTriangle) return;
   scratch.owner.assign(std::size_t(stride) * std::size_t(rect.y1 - rect.y0), TileScratch::kNone);
-  if (job.chunks.empty()) return;
   // The tile's depth rows are far apart in memory (one framebuffer row each)
   // and usually cold after the frame's clear: ask for all of them at once, so
   // their cache misses overlap instead of stalling the first block row of
