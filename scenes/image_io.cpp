@@ -24,6 +24,16 @@ namespace fs = std::filesystem;
 // spares libpng the per-row trial of all five.
 constexpr int kPngFilterUp = 0x20;
 
+// The zlib strategy for a PNG level. OpenImageIO 2.4's PNG writer takes the
+// level from "png:compressionLevel" and the strategy from "compression"
+// ("rle" = Z_RLE, anything else Z_DEFAULT_STRATEGY; pngoutput.cpp, open()).
+// Level 1 uses Z_RLE: matches only at distance 1 (a run of equal bytes),
+// which after the "up" filter is what a rendered frame's flat and smooth
+// regions are; measured on 1080p frames it is as fast as or faster than
+// level 1's LZ77 and its files as small or up to 25 % smaller (README,
+// Performance). zlib ignores the level under Z_RLE, so 2..9 keep LZ77.
+const char* pngStrategy(int level) { return level == 1 ? "rle" : "default"; }
+
 void configureImageLibrary() {
 #if defined(__SANITIZE_THREAD__)
   static const bool configured = [] {
@@ -51,10 +61,37 @@ double srgbEncodeExact(double c) {
 // input can produce an out-of-range byte.
 double clamp01(double c) { return c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0; }
 
-std::uint8_t quantize8(float c, bool srgb) {
-  double v = clamp01(c);
-  if (srgb) v = clamp01(srgbEncodeExact(v));
-  return std::uint8_t(std::lround(v * 255.0));
+// round(clamp(c, 0, 1) * 255) with ties away from zero, std::lround's
+// rounding, without its libm call (lround was a third of a 1080p PNG's
+// time). Exact: v = clamp01(c) is a float, m 2^-k with m < 2^24, so
+// x = 255 v has at most 32 significant bits and is exact in double. The sum
+// x + 0.5 < 256.5 is rounded by at most 2^-45, so truncating it can differ
+// from floor(x + 1/2) only if x lies within 2^-45 of some n - 1/2 without
+// equalling it; but x - (n - 1/2) = (510 m - (2n - 1) 2^k) 2^-(k+1), and
+// x >= 1/2 needs v >= 2^-9, so k <= 33 and a non-zero difference is at
+// least 2^-34. An exact tie gives x + 0.5 = n exactly: n, as lround.
+std::uint8_t quantizeLinear8(float c) { return std::uint8_t(int(clamp01(c) * 255.0 + 0.5)); }
+
+// sRGB: the encoded value is a general double, so lround rounds it.
+std::uint8_t quantizeSrgb8(float c) { return std::uint8_t(std::lround(clamp01(srgbEncodeExact(clamp01(c))) * 255.0)); }
+
+// The colour buffer as 8-bit RGBA: colour linear or sRGB-encoded, alpha
+// always linear (coverage-like, never encoded).
+std::vector<std::uint8_t> quantizeRgba8(const std::vector<glm::vec4>& colors, bool srgb) {
+  std::vector<std::uint8_t> bytes(colors.size() * 4);
+  static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
+  const float* in = reinterpret_cast<const float*>(colors.data());  // interleaved RGBA
+  if (!srgb) {
+    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = quantizeLinear8(in[i]);
+    return bytes;
+  }
+  for (std::size_t i = 0; i < bytes.size(); i += 4) {
+    bytes[i + 0] = quantizeSrgb8(in[i + 0]);
+    bytes[i + 1] = quantizeSrgb8(in[i + 1]);
+    bytes[i + 2] = quantizeSrgb8(in[i + 2]);
+    bytes[i + 3] = quantizeLinear8(in[i + 3]);
+  }
+  return bytes;
 }
 
 // Encodes `pixels` (of `type`, in spec's layout) with the writer for the
@@ -80,6 +117,14 @@ void encodeInto(StagedFile& out, OIIO::ImageSpec spec, OIIO::TypeDesc type, cons
   if (!writer) fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
   const bool inMemory = imageFormatFor(out.destination()) == ImageFormat::Png;
   std::vector<unsigned char> encoded;
+  // Room for the worst case (stored: the rows, a filter byte per row, zlib's
+  // 5 bytes per stored block of at most 64 KiB, the chunks), so the vector
+  // never grows: growing it copied the file and faulted in fresh pages every
+  // time, as long as encoding at level 1. Pages never written are never
+  // touched, so this costs address space, not memory.
+  if (inMemory) {
+    encoded.reserve(spec.image_bytes() + std::size_t(spec.height) + spec.image_bytes() / 8192 + 65536);
+  }
   OIIO::Filesystem::IOVecOutput memory(encoded);
   if (inMemory && !(writer->supports("ioproxy") && writer->set_ioproxy(&memory))) {
     fail("OpenImageIO's PNG writer cannot write to memory");
@@ -155,20 +200,14 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   const std::vector<glm::vec4>& colors = fb.colors();
   if (isEightBit(format)) {
     const bool srgb = encoding == ColorEncoding::Srgb;
-    std::vector<std::uint8_t> bytes(colors.size() * 4);
-    for (std::size_t i = 0; i < colors.size(); ++i) {
-      bytes[4 * i + 0] = quantize8(colors[i].r, srgb);
-      bytes[4 * i + 1] = quantize8(colors[i].g, srgb);
-      bytes[4 * i + 2] = quantize8(colors[i].b, srgb);
-      bytes[4 * i + 3] = quantize8(colors[i].a, false);  // alpha is coverage-like, never encoded
-    }
+    const std::vector<std::uint8_t> bytes = quantizeRgba8(colors, srgb);
     OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
     // Store colour as given: OpenImageIO would otherwise divide it by alpha,
     // assuming our buffer is premultiplied (it is not: nothing blends).
     spec.attribute("oiio:UnassociatedAlpha", 1);
     spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
     const int level = std::clamp(pngCompression, 0, kMaxPngCompression);
-    spec.attribute("compression", "zip:" + std::to_string(level));
+    spec.attribute("compression", pngStrategy(level));
     spec.attribute("png:compressionLevel", level);
     spec.attribute("png:filter", kPngFilterUp);
     encodeInto(out, spec, OIIO::TypeDesc::UINT8, bytes.data());

@@ -65,10 +65,11 @@ bool isEightBit(ImageFormat format);
 //   1.055 c^(1/2.4) - 0.055      otherwise
 float srgbEncode(float c);
 
-// PNG encoding: the zlib level (0 = stored, 1 = fastest .. 9 = smallest) and
-// the row filter, always "up". Level 1: a 1080p frame's output took ~60 ms
-// on the loaded 2-core machine where libpng's default (level 6, adaptive
-// filters) took 200+ ms, for files ~20 % larger (README "Performance").
+// PNG encoding: the zlib level (0 = stored; 1 = fastest, with zlib's
+// run-length strategy Z_RLE; 2 .. 9 = zlib's LZ77 levels, 9 smallest) and
+// the row filter, always "up". Level 1 encodes a 1080p frame in 29-38 ms of
+// one core on the loaded 2-core machine, libpng's default (level 6, adaptive
+// filters) in 180-220 ms, for files 26-35 % larger (README "Performance").
 inline constexpr int kDefaultPngCompression = 1;
 inline constexpr int kMaxPngCompression = 9;
 

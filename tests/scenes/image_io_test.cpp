@@ -5,12 +5,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +76,42 @@ TEST(ImageIo, PngLinearIsRoundedClampedBytes) {
       for (int k = 0; k < 4; ++k) {
         ASSERT_EQ(decodedByte(image, x, y, k), expectedLinearByte(c[k])) << "pixel " << x << "," << y << " ch " << k;
       }
+    }
+  }
+}
+
+// The 8-bit quantization against std::lround of the exact product (a float
+// times 255 is exact in double) around every rounding boundary: for each
+// byte n the 33 floats nearest (n + 1/2) / 255 (no float is exactly on it:
+// 510 is not a power of two), plus the ends, out-of-range and non-finite
+// values (NaN is stored as 0, as clamp(c, 0, 1) with NaN comparing false).
+TEST(ImageIo, PngLinearBytesMatchLroundAtEveryRoundingBoundary) {
+  std::vector<float> values = {0.0f, -0.0f, std::numeric_limits<float>::denorm_min(), 1.0f,
+                               std::nextafter(1.0f, 0.0f), 1.5f, -1.0f, std::numeric_limits<float>::infinity(),
+                               -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()};
+  for (int n = 0; n < 255; ++n) {
+    float f = float((n + 0.5) / 255.0);
+    for (int k = 0; k < 16; ++k) f = std::nextafter(f, 0.0f);
+    for (int k = 0; k < 33; ++k, f = std::nextafter(f, 2.0f)) values.push_back(f);
+  }
+  const int w = 64, h = int((values.size() + 4 * w - 1) / (4 * w));
+  values.resize(std::size_t(4 * w * h), 0.5f);
+  raster::Framebuffer fb(w, h);
+  for (int i = 0; i < w * h; ++i) {
+    fb.color(i % w, i / w) = glm::vec4(values[4 * i], values[4 * i + 1], values[4 * i + 2], values[4 * i + 3]);
+  }
+  TempDir dir("image_io_png_boundaries");
+  const fs::path file = dir.path() / "out.png";
+  writeImage(fb, file, ColorEncoding::Linear);
+  const Image image = readImage(file);
+  ASSERT_EQ(image.width, w);
+  ASSERT_EQ(image.height, h);
+  for (int i = 0; i < w * h; ++i) {
+    for (int c = 0; c < 4; ++c) {
+      const float v = values[std::size_t(4 * i + c)];
+      const double clamped = std::isnan(v) ? 0.0 : std::min(1.0, std::max(0.0, double(v)));
+      ASSERT_EQ(decodedByte(image, i % w, i / w, c), std::lround(clamped * 255.0))
+          << "value " << std::hexfloat << v << " (pixel " << i << ", channel " << c << ")";
     }
   }
 }

@@ -292,16 +292,23 @@ TEST(RenderCommand, StatsJsonReportsTheFrame) {
   EXPECT_TRUE(contains(r.err, "24x16")) << r.err;
 }
 
-// Every zlib level stores the same pixels (PNG is lossless).
+// Every zlib level stores the same pixels (PNG is lossless), and the level
+// is honoured: level 0 stores every byte (at least 4 per pixel), the
+// default (1, run-length) and 9 compress the mostly flat frame below that.
 TEST(RenderCommand, PngCompressionLevelsGiveTheSamePixels) {
   TempDir dir("render_png_compression");
   ASSERT_EQ(render({"-o", in(dir, "fast.png"), "--size", "64x48"}).exitCode, 0);
-  for (const char* level : {"0", "9"}) {
+  for (const char* level : {"0", "1", "2", "9"}) {
     const std::string out = std::string("level") + level + ".png";
     const Result r = render({"-o", in(dir, out), "--size", "64x48", "--png-compression", level});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(readImage(dir / out).pixels, readImage(dir / "fast.png").pixels) << level;
   }
+  EXPECT_EQ(readFile(dir / "level1.png"), readFile(dir / "fast.png"));  // 1 is the default
+  const auto stored = fs::file_size(dir / "level0.png");
+  EXPECT_GE(stored, std::uintmax_t(64 * 48 * 4));
+  EXPECT_LT(fs::file_size(dir / "level1.png"), stored / 2);
+  EXPECT_LT(fs::file_size(dir / "level9.png"), stored / 2);
 }
 
 TEST(RenderCommand, StatsFileAndDefaultScene) {
