@@ -4,7 +4,10 @@
 // same lighting equation), at the same size and thread count
 // (LP_NUM_THREADS = --threads), geometry uploaded once into buffer objects.
 // Timed: W warm-up frames, then K frames each; per frame the clear and every
-// draw, and for llvmpipe glFinish. Tessera renders into its float RGBA
+// draw, and for llvmpipe glFinish. Tessera also at 1 thread (the scaling
+// 1 -> N; --no-one-thread skips it), and its peak resident size: VmHWM of
+// this process after the scene is loaded and prepared and Tessera's N-thread
+// frames are drawn, before the 1-thread renderer and llvmpipe start. Tessera renders into its float RGBA
 // framebuffer, llvmpipe into an RGBA8 + 24-bit depth framebuffer object (what
 // an application would use). Then one more frame of each with primitive IDs
 // (llvmpipe: RGBA32F, 32-bit float depth) for the image difference.
@@ -34,14 +37,17 @@ using namespace tessera;
 
 constexpr const char* kHelp =
     "usage: tessera-vs-llvmpipe SCENE.json [--threads N] [--frames K] [--warmup W] [--size WxH]\n"
-    "                           [--markdown [--header]] [--csv [--header]] [--label TEXT]\n"
+    "                           [--no-one-thread] [--markdown [--header]] [--csv [--header]] [--label TEXT]\n"
     "\n"
     "Renders SCENE.json with Tessera and with Mesa llvmpipe (OSMesa, the emitted GLSL 330\n"
     "shaders, LP_NUM_THREADS = N) in the same run; prints the median and minimum frame time\n"
     "of each over K frames (default 10) after W warm-up frames (default 2), the ratio\n"
     "llvmpipe / Tessera of the medians, and the image difference over pixels covered in\n"
-    "both (RMSE, max abs, PSNR) with the coverage-only-in-one counts.\n"
+    "both (RMSE, max abs, PSNR) with the coverage-only-in-one counts; Tessera's median at\n"
+    "1 thread and the scaling 1 -> N (median at 1 / median at N), and its peak resident\n"
+    "size (VmHWM after its N-thread frames, before llvmpipe starts).\n"
     "  --threads N   Tessera threads and LP_NUM_THREADS (default: hardware threads)\n"
+    "  --no-one-thread  skip the 1-thread frames (the slowest part on heavy scenes)\n"
     "  --markdown    one Markdown table row (--header: the header line first)\n"
     "  --csv         one CSV row (--header: the header line first)\n"
     "  --label TEXT  the row's first column (default: the scene file's name)\n";
@@ -66,12 +72,36 @@ Timing summarize(std::vector<double> ms) {
   return t;
 }
 
+// W warm-up frames, then the frame times of K frames, at `threads` threads.
+std::vector<double> tesseraFrames(const scenes::Scene& scene, int threads, int warmup, int frames) {
+  raster::Renderer renderer({.threads = threads});
+  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No);
+  for (int k = 0; k < warmup; ++k) scenes::renderScene(scene, renderer, fb);
+  std::vector<double> ms;
+  for (int k = 0; k < frames; ++k) ms.push_back(scenes::renderScene(scene, renderer, fb).msFrame);
+  return ms;
+}
+
+// The process's peak resident size so far (VmHWM of /proc/self/status), in
+// MiB; 0 where it cannot be read (not Linux).
+double peakResidentMiB() {
+  std::FILE* status = std::fopen("/proc/self/status", "r");
+  if (!status) return 0;
+  char line[256];
+  double kib = 0;
+  while (std::fgets(line, sizeof line, status)) {
+    if (std::sscanf(line, "VmHWM: %lf kB", &kib) == 1) break;
+  }
+  std::fclose(status);
+  return kib / 1024.0;
+}
+
 int run(int argc, char** argv) {
   std::optional<std::string> sceneFile, label;
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));
   int frames = 10, warmup = 2;
   std::optional<std::pair<int, int>> size;
-  bool markdown = false, csv = false, header = false;
+  bool markdown = false, csv = false, header = false, oneThread = true;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     auto value = [&]() -> std::string_view {
@@ -92,6 +122,8 @@ int run(int argc, char** argv) {
       const std::size_t x = text.find('x');
       if (x == std::string_view::npos) throw std::invalid_argument("--size: not WIDTHxHEIGHT");
       size = {parsePositive("--size", text.substr(0, x)), parsePositive("--size", text.substr(x + 1))};
+    } else if (arg == "--no-one-thread") {
+      oneThread = false;
     } else if (arg == "--markdown") {
       markdown = true;
     } else if (arg == "--csv") {
@@ -108,39 +140,40 @@ int run(int argc, char** argv) {
   }
   if (header && markdown) {
     std::puts("| scene | size | triangles | Tessera ms (median / min) | llvmpipe ms (median / min) | llvmpipe / Tessera | "
+              "Tessera 1-thread ms | scaling 1 -> N | Tessera peak MiB | "
               "PSNR dB (covered in both) | RMSE | max abs | only Tessera / only llvmpipe px |");
-    std::puts("|---|---|---|---|---|---|---|---|---|---|");
+    std::puts("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
   }
   if (header && csv) {
     std::puts("scene,width,height,threads,triangles,tessera_ms_median,tessera_ms_min,llvmpipe_ms_median,llvmpipe_ms_min,"
-              "ratio,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,different_triangle");
+              "ratio,tessera_1thread_ms_median,scaling,tessera_peak_mib,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,"
+              "different_triangle");
   }
   if (!sceneFile) {
     if (header) return 0;
     throw std::invalid_argument("missing SCENE.json (see --help)");
   }
 
-  // The llvmpipe context first: LP_NUM_THREADS is read when Mesa creates its screen.
+  scenes::Scene scene = scenes::loadSceneFile(*sceneFile);
+  if (size) scenes::setImageSize(scene, size->first, size->second);
+  // Once per scene, as `tessera render` does (and as llvmpipe's buffer
+  // objects are uploaded once): the frames time only per-frame work.
+  scenes::prepareObjects(scene);
+  const int width = scene.image.width, height = scene.image.height;
+
+  // Tessera first, so that its peak resident size holds none of llvmpipe's.
+  const std::vector<double> tesseraMs = tesseraFrames(scene, threads, warmup, frames);
+  const double peakMiB = peakResidentMiB();
+  std::optional<Timing> oneThreadTiming;
+  if (oneThread && threads > 1) oneThreadTiming = summarize(tesseraFrames(scene, 1, warmup, frames));
+
+  // llvmpipe: LP_NUM_THREADS is set by create(), before Mesa creates its screen.
   std::string why;
   std::unique_ptr<glsl::OsmesaRenderer> gl = glsl::OsmesaRenderer::create(threads, why);
   if (!gl) {
     std::fprintf(stderr, "tessera-vs-llvmpipe: %s\n", why.c_str());
     return 1;
   }
-  scenes::Scene scene = scenes::loadSceneFile(*sceneFile);
-  if (size) scenes::setImageSize(scene, size->first, size->second);
-  const int width = scene.image.width, height = scene.image.height;
-
-  // Tessera.
-  raster::Renderer renderer({.threads = threads});
-  std::vector<double> tesseraMs;
-  {
-    raster::Framebuffer fb(width, height, raster::PrimitiveIdPlane::No);
-    for (int k = 0; k < warmup; ++k) scenes::renderScene(scene, renderer, fb);
-    for (int k = 0; k < frames; ++k) tesseraMs.push_back(scenes::renderScene(scene, renderer, fb).msFrame);
-  }
-
-  // llvmpipe.
   std::vector<double> llvmpipeMs;
   gl->prepare(scene, glsl::OsmesaTarget{.floatColor = false, .depthBits = 24, .primitiveIds = false});
   for (int k = 0; k < warmup; ++k) gl->renderFrame();
@@ -151,6 +184,7 @@ int run(int argc, char** argv) {
   }
 
   // The image difference, from one frame of each with primitive IDs.
+  raster::Renderer renderer({.threads = threads});
   raster::Framebuffer fb(width, height, raster::PrimitiveIdPlane::Yes);
   scenes::renderScene(scene, renderer, fb);
   gl->setTarget(glsl::OsmesaTarget{.floatColor = true, .depthBits = 32, .primitiveIds = true});
@@ -160,17 +194,26 @@ int run(int argc, char** argv) {
 
   const Timing t = summarize(tesseraMs), l = summarize(llvmpipeMs);
   const double ratio = l.median / t.median;
+  if (threads == 1) oneThreadTiming = t;  // the N-thread run is the 1-thread run
+  const double oneThreadMs = oneThreadTiming ? oneThreadTiming->median : 0.0;
+  const double scaling = oneThreadTiming ? oneThreadTiming->median / t.median : 0.0;
+  // Markdown cells for the optional 1-thread figures ("-" when skipped).
+  char oneThreadCell[32] = "-", scalingCell[32] = "-";
+  if (oneThreadTiming) {
+    std::snprintf(oneThreadCell, sizeof oneThreadCell, "%.1f", oneThreadMs);
+    std::snprintf(scalingCell, sizeof scalingCell, "%.2fx", scaling);
+  }
   const std::string name = label.value_or(std::filesystem::path(*sceneFile).stem().string());
   const unsigned long long triangles = scenes::triangleCount(scene);
   const compare::ErrorStats& e = check.color.overall;
   if (markdown) {
-    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %.1f | %.2g | %.3g | %zu / %zu |\n", name.c_str(),
-                width, height, triangles, t.median, t.min, l.median, l.min, ratio, e.psnr, e.rmse, e.maxAbs,
-                check.ids.onlyA.count, check.ids.onlyB.count);
+    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %s | %s | %.0f | %.1f | %.2g | %.3g | %zu / %zu |\n",
+                name.c_str(), width, height, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadCell,
+                scalingCell, peakMiB, e.psnr, e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count);
   } else if (csv) {
-    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width, height,
-                threads, triangles, t.median, t.min, l.median, l.min, ratio, e.psnr, e.rmse, e.maxAbs,
-                check.ids.onlyA.count, check.ids.onlyB.count, check.ids.different.count);
+    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width,
+                height, threads, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadMs, scaling, peakMiB, e.psnr,
+                e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count, check.ids.different.count);
   } else {
     std::printf("%s: %dx%d, %llu triangles, %d thread(s), %d frames after %d warm-up\n", name.c_str(), width, height,
                 triangles, threads, frames, warmup);
@@ -178,6 +221,10 @@ int run(int argc, char** argv) {
     std::printf("  llvmpipe  median %8.2f ms  min %8.2f ms  (%s, %s)\n", l.median, l.min, gl->rendererName().c_str(),
                 gl->glVersion().c_str());
     std::printf("  ratio llvmpipe / Tessera (medians) %.2fx\n", ratio);
+    if (oneThreadTiming) {
+      std::printf("  Tessera 1 thread median %8.2f ms  scaling 1 -> %d threads %.2fx\n", oneThreadMs, threads, scaling);
+    }
+    std::printf("  Tessera peak resident size %.0f MiB (VmHWM, before llvmpipe starts)\n", peakMiB);
     std::printf("  image difference over %zu pixels covered in both: RMSE %.3g, max abs %.3g, PSNR %.2f dB\n",
                 check.color.comparedPixels, e.rmse, e.maxAbs, e.psnr);
     std::printf("  coverage: only Tessera %zu, only llvmpipe %zu (farthest %.4f px from an edge; %zu beyond 1/256 px), "
