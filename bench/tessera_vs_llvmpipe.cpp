@@ -82,15 +82,16 @@ std::vector<double> tesseraFrames(const scenes::Scene& scene, int threads, int w
   return ms;
 }
 
-// The process's peak resident size so far (VmHWM of /proc/self/status), in
-// MiB; 0 where it cannot be read (not Linux).
-double peakResidentMiB() {
+// A size field of /proc/self/status in MiB: "VmHWM" (the peak resident
+// size so far) or "VmRSS" (now); 0 where it cannot be read (not Linux).
+double statusMiB(const char* field) {
   std::FILE* status = std::fopen("/proc/self/status", "r");
   if (!status) return 0;
   char line[256];
+  const std::string format = std::string(field) + ": %lf kB";
   double kib = 0;
   while (std::fgets(line, sizeof line, status)) {
-    if (std::sscanf(line, "VmHWM: %lf kB", &kib) == 1) break;
+    if (std::sscanf(line, format.c_str(), &kib) == 1) break;
   }
   std::fclose(status);
   return kib / 1024.0;
@@ -140,13 +141,13 @@ int run(int argc, char** argv) {
   }
   if (header && markdown) {
     std::puts("| scene | size | triangles | Tessera ms (median / min) | llvmpipe ms (median / min) | llvmpipe / Tessera | "
-              "Tessera 1-thread ms | scaling 1 -> N | Tessera peak MiB | "
+              "Tessera 1-thread ms | scaling 1 -> N | Tessera peak MiB (at start) | "
               "PSNR dB (covered in both) | RMSE | max abs | only Tessera / only llvmpipe px |");
     std::puts("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
   }
   if (header && csv) {
     std::puts("scene,width,height,threads,triangles,tessera_ms_median,tessera_ms_min,llvmpipe_ms_median,llvmpipe_ms_min,"
-              "ratio,tessera_1thread_ms_median,scaling,tessera_peak_mib,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,"
+              "ratio,tessera_1thread_ms_median,scaling,tessera_peak_mib,start_mib,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,"
               "different_triangle");
   }
   if (!sceneFile) {
@@ -154,6 +155,9 @@ int run(int argc, char** argv) {
     throw std::invalid_argument("missing SCENE.json (see --help)");
   }
 
+  // What the process holds before the scene: its libraries (OpenImageIO's
+  // closure, Mesa, LLVM), mapped and relocated at start.
+  const double startMiB = statusMiB("VmRSS");
   scenes::Scene scene = scenes::loadSceneFile(*sceneFile);
   if (size) scenes::setImageSize(scene, size->first, size->second);
   // Once per scene, as `tessera render` does (and as llvmpipe's buffer
@@ -163,7 +167,7 @@ int run(int argc, char** argv) {
 
   // Tessera first, so that its peak resident size holds none of llvmpipe's.
   const std::vector<double> tesseraMs = tesseraFrames(scene, threads, warmup, frames);
-  const double peakMiB = peakResidentMiB();
+  const double peakMiB = statusMiB("VmHWM");
   std::optional<Timing> oneThreadTiming;
   if (oneThread && threads > 1) oneThreadTiming = summarize(tesseraFrames(scene, 1, warmup, frames));
 
@@ -207,12 +211,13 @@ int run(int argc, char** argv) {
   const unsigned long long triangles = scenes::triangleCount(scene);
   const compare::ErrorStats& e = check.color.overall;
   if (markdown) {
-    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %s | %s | %.0f | %.1f | %.2g | %.3g | %zu / %zu |\n",
+    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %s | %s | %.0f (%.0f) | %.1f | %.2g | %.3g | %zu / %zu |\n",
                 name.c_str(), width, height, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadCell,
-                scalingCell, peakMiB, e.psnr, e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count);
+                scalingCell, peakMiB, startMiB, e.psnr, e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count);
   } else if (csv) {
-    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width,
-                height, threads, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadMs, scaling, peakMiB, e.psnr,
+    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width,
+                height, threads, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadMs, scaling, peakMiB, startMiB,
+                e.psnr,
                 e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count, check.ids.different.count);
   } else {
     std::printf("%s: %dx%d, %llu triangles, %d thread(s), %d frames after %d warm-up\n", name.c_str(), width, height,
@@ -224,7 +229,8 @@ int run(int argc, char** argv) {
     if (oneThreadTiming) {
       std::printf("  Tessera 1 thread median %8.2f ms  scaling 1 -> %d threads %.2fx\n", oneThreadMs, threads, scaling);
     }
-    std::printf("  Tessera peak resident size %.0f MiB (VmHWM, before llvmpipe starts)\n", peakMiB);
+    std::printf("  Tessera peak resident size %.0f MiB (VmHWM, before llvmpipe starts; %.0f MiB at start)\n", peakMiB,
+                startMiB);
     std::printf("  image difference over %zu pixels covered in both: RMSE %.3g, max abs %.3g, PSNR %.2f dB\n",
                 check.color.comparedPixels, e.rmse, e.maxAbs, e.psnr);
     std::printf("  coverage: only Tessera %zu, only llvmpipe %zu (farthest %.4f px from an edge; %zu beyond 1/256 px), "
