@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <system_error>
 
@@ -75,27 +76,39 @@ std::uint8_t quantizeLinear8(float c) { return std::uint8_t(int(clamp01(c) * 255
 // sRGB: the encoded value is a general double, so lround rounds it.
 std::uint8_t quantizeSrgb8(float c) { return std::uint8_t(std::lround(clamp01(srgbEncodeExact(clamp01(c))) * 255.0)); }
 
-// The colour buffer as 8-bit RGBA: colour linear or sRGB-encoded, alpha
-// always linear (coverage-like, never encoded).
-std::vector<std::uint8_t> quantizeRgba8(const std::vector<glm::vec4>& colors, bool srgb) {
-  std::vector<std::uint8_t> bytes(colors.size() * 4);
+// `pixels` colours as 8-bit RGBA into `bytes` (4 per pixel): colour linear
+// or sRGB-encoded, alpha always linear (coverage-like, never encoded).
+void quantizeRgba8(const glm::vec4* colors, std::size_t pixels, bool srgb, std::uint8_t* bytes) {
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
-  const float* in = reinterpret_cast<const float*>(colors.data());  // interleaved RGBA
+  const float* in = reinterpret_cast<const float*>(colors);  // interleaved RGBA
+  const std::size_t n = 4 * pixels;
   if (!srgb) {
-    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = quantizeLinear8(in[i]);
-    return bytes;
+    for (std::size_t i = 0; i < n; ++i) bytes[i] = quantizeLinear8(in[i]);
+    return;
   }
-  for (std::size_t i = 0; i < bytes.size(); i += 4) {
+  for (std::size_t i = 0; i < n; i += 4) {
     bytes[i + 0] = quantizeSrgb8(in[i + 0]);
     bytes[i + 1] = quantizeSrgb8(in[i + 1]);
     bytes[i + 2] = quantizeSrgb8(in[i + 2]);
     bytes[i + 3] = quantizeLinear8(in[i + 3]);
   }
-  return bytes;
 }
 
-// Encodes `pixels` (of `type`, in spec's layout) with the writer for the
-// destination's extension into `out`'s temporary file.
+// PNG rows quantized per band of this many, each band encoded while it is
+// still in cache (16 rows of 1920 pixels: 120 KiB), instead of a whole 8-bit
+// copy of the image (8 MiB at 1080p, page-faulted in for one pass).
+constexpr int kPngBandRows = 16;
+
+// Writes the pixels through an opened ImageOutput; false on failure.
+using PixelWriter = std::function<bool(OIIO::ImageOutput&)>;
+
+// The whole buffer `pixels` of `type` in one call.
+PixelWriter wholeImage(OIIO::TypeDesc type, const void* pixels) {
+  return [type, pixels](OIIO::ImageOutput& writer) { return writer.write_image(type, pixels); };
+}
+
+// Encodes the pixels that `writePixels` passes (in spec's layout) with the
+// writer for the destination's extension into `out`'s temporary file.
 //
 // PNG is encoded into memory and the bytes written by StagedFile::write,
 // which checks every write(), fsync() and close(). OpenImageIO 2.4.7's PNG
@@ -106,7 +119,7 @@ std::vector<std::uint8_t> quantizeRgba8(const std::vector<glm::vec4>& colors, bo
 // The EXR and TIFF writers report such failures themselves; they write the
 // temporary directly (a float image can be 4 GiB, too large to double), and
 // StagedFile::sync then fsyncs it so that a write-back error counts too.
-void encodeInto(StagedFile& out, OIIO::ImageSpec spec, OIIO::TypeDesc type, const void* pixels) {
+void encodeInto(StagedFile& out, OIIO::ImageSpec spec, const PixelWriter& writePixels) {
   // Reproducible bytes: an empty DateTime keeps OpenImageIO's TIFF and EXR
   // writers from stamping the current time (TIFF DateTime, EXR capDate).
   spec.attribute("DateTime", "");
@@ -119,9 +132,10 @@ void encodeInto(StagedFile& out, OIIO::ImageSpec spec, OIIO::TypeDesc type, cons
   std::vector<unsigned char> encoded;
   // Room for the worst case (stored: the rows, a filter byte per row, zlib's
   // 5 bytes per stored block of at most 64 KiB, the chunks), so the vector
-  // never grows: growing it copied the file and faulted in fresh pages every
-  // time, as long as encoding at level 1. Pages never written are never
-  // touched, so this costs address space, not memory.
+  // never grows: growing it copied the file and faulted in fresh pages each
+  // time (a stored 1080p PNG took 56-100 ms of CPU, 11-16 ms reserved, on the
+  // loaded machine). Pages never written are never touched: this costs
+  // address space, not memory.
   if (inMemory) {
     encoded.reserve(spec.image_bytes() + std::size_t(spec.height) + spec.image_bytes() / 8192 + 65536);
   }
@@ -131,7 +145,7 @@ void encodeInto(StagedFile& out, OIIO::ImageSpec spec, OIIO::TypeDesc type, cons
   }
   const std::string target = inMemory ? destination : out.temporary().string();
   if (!writer->open(target, spec)) fail("cannot open for writing: " + writer->geterror());
-  if (!writer->write_image(type, pixels)) {
+  if (!writePixels(*writer)) {
     const std::string error = writer->geterror();
     writer->close();
     fail("write failed: " + error);
@@ -200,7 +214,6 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   const std::vector<glm::vec4>& colors = fb.colors();
   if (isEightBit(format)) {
     const bool srgb = encoding == ColorEncoding::Srgb;
-    const std::vector<std::uint8_t> bytes = quantizeRgba8(colors, srgb);
     OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
     // Store colour as given: OpenImageIO would otherwise divide it by alpha,
     // assuming our buffer is premultiplied (it is not: nothing blends).
@@ -210,7 +223,16 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
     spec.attribute("compression", pngStrategy(level));
     spec.attribute("png:compressionLevel", level);
     spec.attribute("png:filter", kPngFilterUp);
-    encodeInto(out, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    std::vector<std::uint8_t> band(std::size_t(w) * 4 * kPngBandRows);
+    encodeInto(out, spec, [&](OIIO::ImageOutput& writer) {
+      for (int y0 = 0; y0 < h; y0 += kPngBandRows) {
+        const int y1 = std::min(h, y0 + kPngBandRows);
+        quantizeRgba8(colors.data() + std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w), srgb,
+                      band.data());
+        if (!writer.write_scanlines(y0, y1, 0, OIIO::TypeDesc::UINT8, band.data())) return false;
+      }
+      return true;
+    });
     return;
   }
   // Float formats: the framebuffer's values, bit for bit (glm::vec4 is four
@@ -222,7 +244,7 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   OIIO::ImageSpec spec(w, h, 4, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
   spec.attribute("oiio:ColorSpace", "Linear");
   if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
-  encodeInto(out, spec, OIIO::TypeDesc::FLOAT, colors.data());
+  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::FLOAT, colors.data()));
 }
 
 void writePrimitiveIds(const raster::Framebuffer& fb, const fs::path& file) {
@@ -237,7 +259,7 @@ void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out) {
   OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::UINT32);
   spec.channelnames = {"id"};
   if (ext == ".exr") spec.attribute("compression", "zip");
-  encodeInto(out, spec, OIIO::TypeDesc::UINT32, fb.primitiveIds().data());
+  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::UINT32, fb.primitiveIds().data()));
 }
 
 void checkDepthExtension(const fs::path& file) {
@@ -253,7 +275,7 @@ void stageDepth(const raster::Framebuffer& fb, StagedFile& out) {
   OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"Z"};
   if (lowerExtension(out.destination()) == ".exr") spec.attribute("compression", "zip");
-  encodeInto(out, spec, OIIO::TypeDesc::FLOAT, fb.depths().data());
+  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::FLOAT, fb.depths().data()));
 }
 
 void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor color) {
@@ -284,7 +306,7 @@ void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor col
   spec.z_channel = 4;
   spec.attribute("oiio:ColorSpace", "Linear");
   spec.attribute("compression", "zip");
-  encodeInto(out, spec, OIIO::TypeDesc::UNKNOWN, data.data());
+  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::UNKNOWN, data.data()));
 }
 
 Image readImage(const fs::path& file) {
