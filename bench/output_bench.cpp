@@ -1,16 +1,23 @@
 // output_bench.cpp — the output stage: encoding and writing a 1920x1080
 // framebuffer (colour, primitive IDs) through scenes/image_io, temporary
 // file and rename included. Items are pixels.
-// Does not: render (the framebuffer holds a fixed gradient).
+// BM_Output_Image: a fixed gradient. BM_Output_RenderedPng: a rendered
+// frame of a bench scene at each --png-compression level, with the file's
+// size as the counter "bytes" (README, Performance: the PNG table).
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "raster/framebuffer.h"
+#include "raster/pipeline.h"
 #include "scenes/image_io.h"
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
 
 namespace {
 
@@ -51,5 +58,41 @@ void BM_Output_PrimitiveIds(benchmark::State& state, const std::string& ext) {
 }
 BENCHMARK_CAPTURE(BM_Output_PrimitiveIds, tiff, ".tif")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Output_PrimitiveIds, exr, ".exr")->Unit(benchmark::kMillisecond);
+
+// One rendered frame per bench scene, rendered on first use and kept.
+const raster::Framebuffer& renderedFrame(const std::string& scene) {
+  static std::map<std::string, std::unique_ptr<raster::Framebuffer>> frames;
+  std::unique_ptr<raster::Framebuffer>& fb = frames[scene];
+  if (!fb) {
+    scenes::Scene s = scenes::loadSceneFile(std::string(TESSERA_SOURCE_DIR) + "/bench/scenes/" + scene + ".json");
+    scenes::prepareObjects(s);
+    raster::Renderer renderer;
+    fb = std::make_unique<raster::Framebuffer>(s.image.width, s.image.height, raster::PrimitiveIdPlane::No);
+    scenes::renderScene(s, renderer, *fb);
+  }
+  return *fb;
+}
+
+void BM_Output_RenderedPng(benchmark::State& state, const std::string& scene) {
+  const int level = int(state.range(0));
+  const raster::Framebuffer* fb = nullptr;
+  try {
+    fb = &renderedFrame(scene);
+  } catch (const std::exception& e) {  // the bunny needs glmark2-data
+    state.SkipWithError(e.what());
+    return;
+  }
+  const std::filesystem::path file = benchFile("_" + scene + ".png");
+  for (auto _ : state) scenes::writeImage(*fb, file, scenes::ColorEncoding::Linear, level);
+  state.counters["bytes"] = double(std::filesystem::file_size(file));
+  std::filesystem::remove(file);
+  state.SetItemsProcessed(state.iterations() * std::int64_t(fb->width()) * fb->height());
+}
+BENCHMARK_CAPTURE(BM_Output_RenderedPng, bunny_phong, "bunny-phong")
+    ->ArgName("level")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_RenderedPng, fullscreen_phong, "fullscreen-phong-1080p")
+    ->ArgName("level")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_RenderedPng, sphere_phong, "sphere-256x512-phong")
+    ->ArgName("level")->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(6)->Arg(9)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,8 +2,9 @@
 # Runs tessera-vs-llvmpipe on every scene in bench/scenes/ and prints the
 # Markdown table (README, Performance). Usage, from the repository root:
 #   bench/run_vs_llvmpipe.sh [BUILD_DIR]      (THREADS=2 FRAMES=10 ONE_THREAD=1 by default)
-# ONE_THREAD=0 skips Tessera's 1-thread frames (the scaling column; they are
-# about a third of the run time, most of it on the two 4.2M-triangle spheres).
+# ONE_THREAD=0 skips Tessera's 1-thread frames (the scaling column): 12 frames
+# per scene, about 1/6 of the run (5.6 min in all on the loaded 2-core
+# machine), most of it on the two 4.2M-triangle spheres.
 # Scenes whose mesh is missing (the bunny needs glmark2-data) are reported and skipped.
 set -eu
 build=${1:-build}
