@@ -1,6 +1,7 @@
 #include "cli/command_line.h"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 namespace tessera::cli {
@@ -13,7 +14,7 @@ std::string displayName(const CLI::Option& option) {
   return name;
 }
 
-std::string seeHelp(const CLI::App& app) { return " (see tessera " + app.get_name() + " --help)"; }
+std::string seeHelp(const CLI::App& app) { return " (see " + commandName(app) + " --help)"; }
 
 // The option given more often than it takes values: CLI11 has collected all
 // its values before its Throw policy rejects the surplus.
@@ -39,19 +40,25 @@ const CLI::Option* optionMissingValues(const CLI::App& app, const std::string& m
 
 }  // namespace
 
-std::unique_ptr<CLI::App> makeApp(std::string_view command) {
-  auto app = std::make_unique<CLI::App>("", std::string(command));
-  app->set_help_flag();  // each command prints its own help text
+std::unique_ptr<CLI::App> makeApp(std::string_view command, std::string description, std::string footer) {
+  auto app = std::make_unique<CLI::App>(std::move(description), std::string(command));
+  app->set_help_flag();  // -h/--help is the command's own flag (see command_line.h)
   app->allow_extras();   // collected, and named by parse()
+  app->footer(std::move(footer));
+  app->formatter(std::make_shared<HelpFormatter>());
   return app;
 }
 
-CLI::Option* addFlag(CLI::App& app, const std::string& names, bool& value) {
-  return app.add_flag(names, value)->disable_flag_override()->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+CLI::Option* addFlag(CLI::App& app, const std::string& names, bool& value, const std::string& description) {
+  return app.add_flag(names, value, description)
+      ->disable_flag_override()
+      ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
 }
 
-CLI::Option* addValue(CLI::App& app, const std::string& names, std::optional<std::string>& value) {
-  return app.add_option_function<std::string>(names, [&value](const std::string& v) { value = v; });
+CLI::Option* addValue(CLI::App& app, const std::string& names, std::optional<std::string>& value,
+                      const std::string& valueName, const std::string& description) {
+  return app.add_option_function<std::string>(names, [&value](const std::string& v) { value = v; }, description)
+      ->type_name(valueName);
 }
 
 void parse(CLI::App& app, std::span<const std::string> args) {
@@ -80,6 +87,10 @@ void parse(CLI::App& app, std::span<const std::string> args) {
   for (const std::string& extra : app.remaining()) {
     if (extra == "--") continue;  // CLI11 keeps the end-of-options marker among the extras
     if (extra.size() > 1 && extra.front() == '-') throw UsageError("unknown option '" + extra + "'" + seeHelp(app));
+    // Where an App has subcommands, a word that is none of them was meant as one.
+    if (!std::as_const(app).get_subcommands([](const CLI::App*) { return true; }).empty()) {
+      throw UsageError("unknown command '" + extra + "'" + seeHelp(app));
+    }
     throw UsageError("unexpected argument '" + extra + "'" + seeHelp(app));
   }
 }

@@ -23,11 +23,11 @@ struct Paint {
 Paint parsePaint(const std::vector<std::string>& args) {
   const std::unique_ptr<CLI::App> app = makeApp("paint");
   Paint p;
-  addValue(*app, "file", p.file);
-  addValue(*app, "-o,--output", p.output);
-  addValue(*app, "--size", p.size);
-  const CLI::Option* pair = app->add_option("--pair", p.pair);
-  addFlag(*app, "--fast", p.fast);
+  addValue(*app, "file", p.file, "FILE", "the input");
+  addValue(*app, "-o,--output", p.output, "OUT", "the output");
+  addValue(*app, "--size", p.size, "S", "the size");
+  const CLI::Option* pair = app->add_option("--pair", p.pair, "two things");
+  addFlag(*app, "--fast", p.fast, "go fast");
   parse(*app, args);
   p.pairGiven = pair->count() > 0;
   return p;
