@@ -21,65 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr std::string_view kHelp =
-    "usage: tessera diff A B [options]\n"
-    "\n"
-    "Compares image B with image A (PNG, EXR, TIFF: any file OpenImageIO reads) and\n"
-    "exits 0 when the chosen test passes, 1 when it fails, 2 on an error (bad usage,\n"
-    "an unreadable file, different sizes or channel layouts).\n"
-    "\n"
-    "Values are compared normalized: 8-bit files as byte/255, 16-bit as value/65535,\n"
-    "float files as stored; no transfer function is undone (render Tessera's PNG with\n"
-    "--srgb to compare with an sRGB-encoded image). RGBA against RGB compares R, G, B.\n"
-    "Positions are (x, y) with row 0 at the top.\n"
-    "\n"
-    "The summary gives per channel and overall the mean abs difference, RMSE, max abs\n"
-    "difference and PSNR = 20 log10(1 / RMSE) (peak 1.0), the worst pixel with both\n"
-    "values, and how many pixels have some channel off by more than each threshold.\n"
-    "\n"
-    "  --test SPEC            the pass/fail test (default threshold:1):\n"
-    "                           threshold:T[,T...]  every channel within T 8-bit levels\n"
-    "                                               (one T, or one per channel);\n"
-    "                                               dEQP intThresholdCompare\n"
-    "                           deviation:T,N       as threshold:T, but a pixel also\n"
-    "                                               passes if A's value lies within T\n"
-    "                                               of a B pixel at most N pixels away\n"
-    "                                               in x and y and B's value within T\n"
-    "                                               of such an A pixel (both ways);\n"
-    "                                               absorbs edge-rule differences;\n"
-    "                                               dEQP intThresholdPositionDeviation-\n"
-    "                                               Compare\n"
-    "                           fuzzy:E             dEQP fuzzyCompare error <= E (dEQP\n"
-    "                                               suggests 0.02..0.05); RGB(A) only;\n"
-    "                                               deterministic: every pixel, fixed\n"
-    "                                               sample grid (see README)\n"
-    "                           psnr:DB             overall PSNR >= DB decibels\n"
-    "                           exact               every value equal (the only test,\n"
-    "                                               and the default, for ID images)\n"
-    "                         8-bit levels: values as round(clamp(v,0,1)*255), the stored\n"
-    "                         bytes of an 8-bit file. A pixel with NaN or Inf in one\n"
-    "                         image only fails every test.\n"
-    "  --threshold LIST       thresholds for the pixel counts, normalized values or\n"
-    "                         fractions, comma-separated (default 0,1/255,8/255)\n"
-    "  --mask alpha           compare only pixels whose alpha is > 0 in both images\n"
-    "  --mask-ids A_IDS B_IDS compare only pixels covered in both primitive-ID images\n"
-    "                         (tessera render --primitive-ids; 4294967295 = none)\n"
-    "  --ids                  A and B are primitive-ID images (one uint32 channel;\n"
-    "                         detected without --ids too): exact compare, mismatches\n"
-    "                         split into covered only in A, only in B, and a different\n"
-    "                         triangle\n"
-    "  --json PATH|-          write the results as JSON to PATH, or to stdout with '-'\n"
-    "                         (the summary then goes to stderr)\n"
-    "  --diff-image PATH      write a heat map (8-bit sRGB RGB, .png recommended): per\n"
-    "                         pixel the largest channel difference d on the viridis\n"
-    "                         ramp at log2(1 + 255 d) / 8 (1 level = 1/8, 15 levels =\n"
-    "                         1/2, 255 = top); pixels failing the test red; equal pixels\n"
-    "                         grey (A's luminance); outside the mask black. ID images:\n"
-    "                         orange only in A, blue only in B, red another triangle\n"
-    "  -h, --help             show this help\n"
-    "\n"
-    "Example: tessera diff mine.png tessera.png --test deviation:2,1 --diff-image d.png\n";
-
 std::string usageMessage(const std::string& message) { return message + " (see tessera diff --help)"; }
 
 // The whole of `text` as a decimal integer in [lo, hi].
@@ -536,22 +477,91 @@ DiffTest parseDiffTest(std::string_view spec) {
   return t;
 }
 
-DiffOptions parseDiffArguments(std::span<const std::string> args) {
-  const std::unique_ptr<CLI::App> app = cli::makeApp("diff");
+namespace {
+
+// The words of a `tessera diff` command line, before their checks.
+struct DiffWords {
   std::vector<std::string> files;
   std::optional<std::string> test, thresholds, mask, json, diffImage;
   std::pair<std::string, std::string> maskIds;
+  const CLI::Option* maskIdsOption = nullptr;
+};
+
+// The diff command's options; its help is generated from them (cli/help.h).
+std::unique_ptr<CLI::App> diffApp(DiffWords& w, DiffOptions& o) {
+  auto app = cli::makeApp(
+      "diff",
+      "Compares image B with image A (PNG, EXR, TIFF: any file OpenImageIO reads) and\n"
+      "exits 0 when the chosen test passes, 1 when it fails, 2 on an error (bad usage,\n"
+      "an unreadable file, different sizes or channel layouts).\n"
+      "\n"
+      "Values are compared normalized: 8-bit files as byte/255, 16-bit as value/65535,\n"
+      "float files as stored; no transfer function is undone (render Tessera's PNG with\n"
+      "--srgb to compare with an sRGB-encoded image). RGBA against RGB compares R, G, B.\n"
+      "Positions are (x, y) with row 0 at the top.\n"
+      "\n"
+      "The summary gives per channel and overall the mean abs difference, RMSE, max abs\n"
+      "difference and PSNR = 20 log10(1 / RMSE) (peak 1.0), the worst pixel with both\n"
+      "values, and how many pixels have some channel off by more than each threshold.",
+      "Example: tessera diff mine.png tessera.png --test deviation:2,1 --diff-image d.png");
+  cli::required(app->add_option("files", w.files, "the two images: A (the reference) and B")->type_name("A B"));
+  cli::addValue(*app, "--test", w.test, "SPEC",
+                "the pass/fail test (default threshold:1):\n"
+                "  threshold:T[,T...]  every channel within T 8-bit levels\n"
+                "                      (one T, or one per channel);\n"
+                "                      dEQP intThresholdCompare\n"
+                "  deviation:T,N       as threshold:T, but a pixel also\n"
+                "                      passes if A's value lies within T\n"
+                "                      of a B pixel at most N pixels away\n"
+                "                      in x and y and B's value within T\n"
+                "                      of such an A pixel (both ways);\n"
+                "                      absorbs edge-rule differences;\n"
+                "                      dEQP intThresholdPositionDeviation-\n"
+                "                      Compare\n"
+                "  fuzzy:E             dEQP fuzzyCompare error <= E (dEQP\n"
+                "                      suggests 0.02..0.05); RGB(A) only;\n"
+                "                      deterministic: every pixel, fixed\n"
+                "                      sample grid (see README)\n"
+                "  psnr:DB             overall PSNR >= DB decibels\n"
+                "  exact               every value equal (the only test,\n"
+                "                      and the default, for ID images)\n"
+                "8-bit levels: values as round(clamp(v,0,1)*255), the stored\n"
+                "bytes of an 8-bit file. A pixel with NaN or Inf in one\n"
+                "image only fails every test.");
+  cli::addValue(*app, "--threshold", w.thresholds, "LIST",
+                "thresholds for the pixel counts, normalized values or\n"
+                "fractions, comma-separated (default 0,1/255,8/255)");
+  cli::addValue(*app, "--mask", w.mask, "alpha", "compare only pixels whose alpha is > 0 in both images");
+  w.maskIdsOption = app->add_option("--mask-ids", w.maskIds,
+                                    "compare only pixels covered in both primitive-ID images\n"
+                                    "(tessera render --primitive-ids; 4294967295 = none)")
+                        ->type_name("A_IDS B_IDS");
+  cli::addFlag(*app, "--ids", o.ids,
+               "A and B are primitive-ID images (one uint32 channel;\n"
+               "detected without --ids too): exact compare, mismatches\n"
+               "split into covered only in A, only in B, and a different\n"
+               "triangle");
+  cli::addValue(*app, "--json", w.json, "PATH|-",
+                "write the results as JSON to PATH, or to stdout with '-'\n"
+                "(the summary then goes to stderr)");
+  cli::addValue(*app, "--diff-image", w.diffImage, "PATH",
+                "write a heat map (8-bit sRGB RGB, .png recommended): per\n"
+                "pixel the largest channel difference d on the viridis\n"
+                "ramp at log2(1 + 255 d) / 8 (1 level = 1/8, 15 levels =\n"
+                "1/2, 255 = top); pixels failing the test red; equal pixels\n"
+                "grey (A's luminance); outside the mask black. ID images:\n"
+                "orange only in A, blue only in B, red another triangle");
+  cli::addFlag(*app, "-h,--help", o.help, "show this help");
+  return app;
+}
+
+}  // namespace
+
+DiffOptions parseDiffArguments(std::span<const std::string> args) {
+  DiffWords w;
   DiffOptions o;
-  app->add_option("files", files);
-  cli::addValue(*app, "--test", test);
-  cli::addValue(*app, "--threshold", thresholds);
-  cli::addValue(*app, "--mask", mask);
-  const CLI::Option* maskIdsOption = app->add_option("--mask-ids", maskIds);
-  cli::addFlag(*app, "--ids", o.ids);
-  cli::addValue(*app, "--json", json);
-  cli::addValue(*app, "--diff-image", diffImage);
-  cli::addFlag(*app, "-h,--help", o.help);
-  cli::parse(*app, args);
+  cli::parse(*diffApp(w, o), args);
+  auto& [files, test, thresholds, mask, json, diffImage, maskIds, maskIdsOption] = w;
 
   for (const auto& [option, value] : {std::pair{"--test", &test}, std::pair{"--threshold", &thresholds},
                                       std::pair{"--mask", &mask}, std::pair{"--json", &json},
@@ -602,13 +612,17 @@ DiffOptions parseDiffArguments(std::span<const std::string> args) {
   return o;
 }
 
-std::string_view diffHelp() { return kHelp; }
+std::string diffHelp() {
+  DiffWords words;
+  DiffOptions unused;
+  return diffApp(words, unused)->help();
+}
 
 int runDiff(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
     const DiffOptions options = parseDiffArguments(args);
     if (options.help) {
-      out << kHelp;
+      out << diffHelp();
       return kDiffPass;
     }
     return run(options, out, err);

@@ -62,8 +62,8 @@ struct DiffOptions {
 // (a bad or repeated option, not two images, an output naming an input).
 DiffOptions parseDiffArguments(std::span<const std::string> args);
 
-// `tessera diff --help`.
-std::string_view diffHelp();
+// `tessera diff --help`, generated from the declared options (cli/help.h).
+std::string diffHelp();
 
 // Runs `tessera diff ARGS...`: the summary goes to `out` (to `err` when the
 // JSON goes to stdout with --json -), errors to `err` as one line

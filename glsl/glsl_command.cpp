@@ -19,40 +19,49 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kHelp =
-    "usage: tessera glsl SCENE.json -o DIR [--size WxH]\n"
-    "\n"
-    "Writes, per object of SCENE.json, a vertex and a fragment shader implementing\n"
-    "Tessera's lighting for that object exactly (its shading path, the features the\n"
-    "scene uses, one- or two-sided, Phong or Blinn), in two dialects:\n"
-    "  DIR/object<i>.330.vert, .330.frag   GLSL #version 330 core (OpenGL)\n"
-    "  DIR/object<i>.450.vert, .450.frag   GLSL #version 450 (Vulkan via glslang:\n"
-    "                                      explicit locations, std140 block at set 0, binding 0)\n"
-    "and DIR/uniforms.json: the uniform values Tessera computes for each draw (matrices,\n"
-    "eye-space lights, material products), the 450 block's std140 offsets, the vertex\n"
-    "layout (indexed position+normal; flat paths: 3 vertices per triangle with the face\n"
-    "normal, and the centroid for flat_constant), raster state and conventions.\n"
-    "DIR is created if missing; existing files of these names are replaced.\n"
-    "\n"
-    "  -o, --output DIR   output directory (required)\n"
-    "  --size WxH         image size the projection is built for (default: the scene's)\n"
-    "  -h, --help         show this help\n"
-    "\n"
-    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
-
 using cli::UsageError;
+
+// The words of a `tessera glsl` command line, before their checks.
+struct GlslWords {
+  std::optional<std::string> scene, output, size;
+};
+
+// The glsl command's options; its help is generated from them (cli/help.h).
+std::unique_ptr<CLI::App> glslApp(GlslWords& w, GlslOptions& r) {
+  auto app = cli::makeApp(
+      "glsl",
+      "Writes, per object of SCENE.json, a vertex and a fragment shader implementing\n"
+      "Tessera's lighting for that object exactly (its shading path, the features the\n"
+      "scene uses, one- or two-sided, Phong or Blinn), in two dialects:\n"
+      "  DIR/object<i>.330.vert, .330.frag   GLSL #version 330 core (OpenGL)\n"
+      "  DIR/object<i>.450.vert, .450.frag   GLSL #version 450 (Vulkan via glslang:\n"
+      "                                      explicit locations, std140 block at set 0, binding 0)\n"
+      "and DIR/uniforms.json: the uniform values Tessera computes for each draw (matrices,\n"
+      "eye-space lights, material products), the 450 block's std140 offsets, the vertex\n"
+      "layout (indexed position+normal; flat paths: 3 vertices per triangle with the face\n"
+      "normal, and the centroid for flat_constant), raster state and conventions.\n"
+      "DIR is created if missing; existing files of these names are replaced.",
+      "Exit status: 0 success, 1 input or output error, 2 usage error.");
+  cli::required(cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file"));
+  cli::required(cli::addValue(*app, "-o,--output", w.output, "DIR", "output directory (required)"));
+  cli::addValue(*app, "--size", w.size, "WxH", "image size the projection is built for (default: the scene's)");
+  cli::addFlag(*app, "-h,--help", r.help, "show this help");
+  return app;
+}
 
 }  // namespace
 
+std::string glslHelp() {
+  GlslWords words;
+  GlslOptions unused;
+  return glslApp(words, unused)->help();
+}
+
 GlslOptions parseGlslArguments(std::span<const std::string> args) {
-  const std::unique_ptr<CLI::App> app = cli::makeApp("glsl");
-  std::optional<std::string> scene, output, size;
+  GlslWords w;
   GlslOptions r;
-  cli::addValue(*app, "scene", scene);
-  cli::addValue(*app, "-o,--output", output);
-  cli::addValue(*app, "--size", size);
-  cli::addFlag(*app, "-h,--help", r.help);
-  cli::parse(*app, args);
+  cli::parse(*glslApp(w, r), args);
+  const auto& [scene, output, size] = w;
   if (scene) r.scene = fs::path(*scene);
   if (output) {
     r.output = fs::path(*output);
@@ -69,7 +78,7 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
   try {
     const GlslOptions options = parseGlslArguments(args);
     if (options.help) {
-      out << kHelp;
+      out << glslHelp();
       return 0;
     }
     const fs::path& scene = *options.scene;

@@ -26,6 +26,9 @@ struct GlslOptions {
 // Parses the words after "glsl"; throws cli::UsageError naming the option.
 GlslOptions parseGlslArguments(std::span<const std::string> args);
 
+// `tessera glsl --help`, generated from the declared options (cli/help.h).
+std::string glslHelp();
+
 // `args` are the words after "glsl". Returns 0, 1 (input or output error) or
 // 2 (usage error); messages as "tessera glsl: ..." on `err`, the help on `out`.
 int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err);

@@ -65,26 +65,53 @@ Tessellation parseTessellation(std::string_view option, std::string_view text) {
           scenes::parseIntOption(option, text.substr(x + 1), 3, scenes::kMaxShapeSegments)};
 }
 
+// The words of a `tessera accuracy` command line, before their checks.
+struct AccuracyWords {
+  std::optional<std::string> scene, csv, markdown, size, threads, repeat, paths, models, tessellations, precisions,
+      heatMap;
+};
+
+// The accuracy command's options; its help is generated from them (cli/help.h).
+std::unique_ptr<CLI::App> accuracyApp(AccuracyWords& w, AccuracyOptions& r) {
+  auto app = cli::makeApp("accuracy",
+                          "For every shading path x specular model x sphere tessellation x precision,\n"
+                          "renders SCENE.json with the rasterizer and compares it with `tessera truth`\n"
+                          "over the pixels covered in both: RMSE, max abs, PSNR (peak 1) over R,G,B,\n"
+                          "the share of pixels off by more than 1/255 and 8/255 in some channel, the\n"
+                          "pixels whose coverage differs, and the median frame time.",
+                          "Exit status: 0 success, 1 input or output error, 2 usage error.");
+  cli::required(cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file (procedural shapes only)"));
+  cli::required(cli::addValue(*app, "--csv", w.csv, "OUT.csv",
+                              "rows are appended as they are measured; rows already\n"
+                              "in the file (same case, size, threads, repeat) are skipped"));
+  cli::addValue(*app, "--markdown", w.markdown, "OUT.md", "the table of every row of the CSV, written at the end");
+  cli::addValue(*app, "--size", w.size, "WxH", "image size (default: the scene's)");
+  cli::addValue(*app, "--threads", w.threads, "N", "render threads, 1..1024 (default: all hardware threads)");
+  cli::addValue(*app, "--repeat", w.repeat, "K", "frames per case, 1..1000 (default 5); the median is reported");
+  cli::addValue(*app, "--paths", w.paths, "LIST", "comma list of flat_constant,flat,gouraud,phong (default all)");
+  cli::addValue(*app, "--models", w.models, "LIST",
+                "comma list of phong,blinn (default both); the scene's\n"
+                "shininess is converted for the other model (x4 / /4)");
+  cli::addValue(*app, "--tessellations", w.tessellations, "LIST",
+                "comma list of STACKSxSLICES (default 8x16,16x32,...,1024x2048)");
+  cli::addValue(*app, "--precisions", w.precisions, "LIST", "comma list of float,double (default both)");
+  cli::addValue(*app, "--heat-map", w.heatMap, "CASE=FILE",
+                "also write the per-pixel error of CASE\n"
+                "(PATH,MODEL,STACKSxSLICES,PRECISION) to FILE: a text line\n"
+                "'width height' and then width*height little-endian float32,\n"
+                "row 0 at the top: max abs error over R,G,B where both cover,\n"
+                "-1 where the coverage differs, -2 where neither covers");
+  cli::addFlag(*app, "-h,--help", r.help, "show this help");
+  return app;
+}
+
 }  // namespace
 
 AccuracyOptions parseAccuracyArguments(std::span<const std::string> args) {
-  const std::unique_ptr<CLI::App> app = cli::makeApp("accuracy");
-  std::optional<std::string> scene, csv, markdown, size, threads, repeat, paths, models, precisions, tessellations,
-      heatMap;
+  AccuracyWords w;
   AccuracyOptions r;
-  cli::addValue(*app, "scene", scene);
-  cli::addValue(*app, "--csv", csv);
-  cli::addValue(*app, "--markdown", markdown);
-  cli::addValue(*app, "--size", size);
-  cli::addValue(*app, "--threads", threads);
-  cli::addValue(*app, "--repeat", repeat);
-  cli::addValue(*app, "--paths", paths);
-  cli::addValue(*app, "--models", models);
-  cli::addValue(*app, "--precisions", precisions);
-  cli::addValue(*app, "--tessellations", tessellations);
-  cli::addValue(*app, "--heat-map", heatMap);
-  cli::addFlag(*app, "-h,--help", r.help);
-  cli::parse(*app, args);
+  cli::parse(*accuracyApp(w, r), args);
+  const auto& [scene, csv, markdown, size, threads, repeat, paths, models, tessellations, precisions, heatMap] = w;
 
   if (scene) r.scene = fs::path(*scene);
   if (csv) r.csv = fs::path(*csv);
@@ -387,11 +414,17 @@ int run(const AccuracyOptions& args, std::ostream& err) {
 
 }  // namespace
 
+std::string accuracyHelp() {
+  AccuracyWords words;
+  AccuracyOptions unused;
+  return accuracyApp(words, unused)->help();
+}
+
 int runAccuracyCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   try {
     const AccuracyOptions parsed = parseAccuracyArguments(args);
     if (parsed.help) {
-      out << kAccuracyHelp;
+      out << accuracyHelp();
       return 0;
     }
     return run(parsed, err);

@@ -22,35 +22,6 @@
 
 namespace tessera::reference {
 
-inline constexpr std::string_view kAccuracyHelp =
-    "usage: tessera accuracy SCENE.json --csv OUT.csv [options]\n"
-    "\n"
-    "For every shading path x specular model x sphere tessellation x precision,\n"
-    "renders SCENE.json with the rasterizer and compares it with `tessera truth`\n"
-    "over the pixels covered in both: RMSE, max abs, PSNR (peak 1) over R,G,B,\n"
-    "the share of pixels off by more than 1/255 and 8/255 in some channel, the\n"
-    "pixels whose coverage differs, and the median frame time.\n"
-    "\n"
-    "  --csv OUT.csv          rows are appended as they are measured; rows already\n"
-    "                         in the file (same case, size, threads, repeat) are skipped\n"
-    "  --markdown OUT.md      the table of every row of the CSV, written at the end\n"
-    "  --size WxH             image size (default: the scene's)\n"
-    "  --threads N            render threads, 1..1024 (default: all hardware threads)\n"
-    "  --repeat K             frames per case, 1..1000 (default 5); the median is reported\n"
-    "  --paths LIST           comma list of flat_constant,flat,gouraud,phong (default all)\n"
-    "  --models LIST          comma list of phong,blinn (default both); the scene's\n"
-    "                         shininess is converted for the other model (x4 / /4)\n"
-    "  --tessellations LIST   comma list of STACKSxSLICES (default 8x16,16x32,...,1024x2048)\n"
-    "  --precisions LIST      comma list of float,double (default both)\n"
-    "  --heat-map CASE=FILE   also write the per-pixel error of CASE\n"
-    "                         (PATH,MODEL,STACKSxSLICES,PRECISION) to FILE: a text line\n"
-    "                         'width height' and then width*height little-endian float32,\n"
-    "                         row 0 at the top: max abs error over R,G,B where both cover,\n"
-    "                         -1 where the coverage differs, -2 where neither covers\n"
-    "  -h, --help             show this help\n"
-    "\n"
-    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
-
 struct Tessellation {
   int stacks = 0, slices = 0;
 };
@@ -76,6 +47,9 @@ struct AccuracyOptions {
 
 // Parses the words after "accuracy"; throws cli::UsageError naming the option.
 AccuracyOptions parseAccuracyArguments(std::span<const std::string> args);
+
+// `tessera accuracy --help`, generated from the declared options (cli/help.h).
+std::string accuracyHelp();
 
 // `args` are the words after "accuracy". Returns 0, 1 (input or output
 // error) or 2 (usage error); messages as "tessera: ..." on `err`.

@@ -24,16 +24,42 @@ namespace tessera::reference {
 namespace fs = std::filesystem;
 using scenes::UsageError;
 
-TruthOptions parseTruthArguments(std::span<const std::string> args) {
-  const std::unique_ptr<CLI::App> app = cli::makeApp("truth");
+namespace {
+
+// The words of a `tessera truth` command line, before their checks.
+struct TruthWords {
   std::optional<std::string> scene, output, size, threads;
+};
+
+// The truth command's options; its help is generated from them (cli/help.h).
+std::unique_ptr<CLI::App> truthApp(TruthWords& w, TruthOptions& r) {
+  auto app = cli::makeApp("truth",
+                          "Renders the analytic ground truth of SCENE.json (without one: the built-in\n"
+                          "default scene): per pixel centre a ray through the scene's camera, the exact\n"
+                          "nearest sphere, cube, plane or torus, and the lecture's lighting equation in\n"
+                          "double precision. Scenes with mesh files are rejected.",
+                          "Exit status: 0 success, 1 input or output error, 2 usage error.");
+  cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file (without one: the built-in default scene)");
+  cli::required(cli::addValue(*app, "-o,--output", w.output, "OUT",
+                              ".exr or .tif/.tiff (32-bit float RGBA, linear) or .png\n"
+                              "(8-bit, linear); colour clamped to [0, 1]; alpha 1 where\n"
+                              "the exact surface covers the pixel centre, 0 elsewhere\n"
+                              "(with the background colour)"));
+  cli::addValue(*app, "--size", w.size, "WxH",
+                "image size in pixels, 1..16384 each; overrides the scene's\n"
+                "(the vertical field of view is kept, as for render)");
+  cli::addValue(*app, "--threads", w.threads, "N", "worker threads, 1..1024 (default: all hardware threads)");
+  cli::addFlag(*app, "-h,--help", r.help, "show this help");
+  return app;
+}
+
+}  // namespace
+
+TruthOptions parseTruthArguments(std::span<const std::string> args) {
+  TruthWords w;
   TruthOptions r;
-  cli::addValue(*app, "scene", scene);
-  cli::addValue(*app, "-o,--output", output);
-  cli::addValue(*app, "--size", size);
-  cli::addValue(*app, "--threads", threads);
-  cli::addFlag(*app, "-h,--help", r.help);
-  cli::parse(*app, args);
+  cli::parse(*truthApp(w, r), args);
+  const auto& [scene, output, size, threads] = w;
 
   if (scene) r.scene = fs::path(*scene);
   if (output) {
@@ -74,11 +100,17 @@ int render(const TruthOptions& args, std::ostream& err) {
 
 }  // namespace
 
+std::string truthHelp() {
+  TruthWords words;
+  TruthOptions unused;
+  return truthApp(words, unused)->help();
+}
+
 int runTruthCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
   try {
     const TruthOptions parsed = parseTruthArguments(args);
     if (parsed.help) {
-      out << kTruthHelp;
+      out << truthHelp();
       return 0;
     }
     return render(parsed, err);

@@ -16,25 +16,6 @@
 
 namespace tessera::reference {
 
-inline constexpr std::string_view kTruthHelp =
-    "usage: tessera truth [SCENE.json] -o OUT [--size WxH] [--threads N]\n"
-    "\n"
-    "Renders the analytic ground truth of SCENE.json (without one: the built-in\n"
-    "default scene): per pixel centre a ray through the scene's camera, the exact\n"
-    "nearest sphere, cube, plane or torus, and the lecture's lighting equation in\n"
-    "double precision. Scenes with mesh files are rejected.\n"
-    "\n"
-    "  -o, --output OUT   .exr or .tif/.tiff (32-bit float RGBA, linear) or .png\n"
-    "                     (8-bit, linear); colour clamped to [0, 1]; alpha 1 where\n"
-    "                     the exact surface covers the pixel centre, 0 elsewhere\n"
-    "                     (with the background colour)\n"
-    "  --size WxH         image size in pixels, 1..16384 each; overrides the scene's\n"
-    "                     (the vertical field of view is kept, as for render)\n"
-    "  --threads N        worker threads, 1..1024 (default: all hardware threads)\n"
-    "  -h, --help         show this help\n"
-    "\n"
-    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
-
 // What `tessera truth` was asked for; unset optionals were not given.
 struct TruthOptions {
   std::optional<std::filesystem::path> scene;   // unset: the built-in default scene
@@ -47,6 +28,9 @@ struct TruthOptions {
 // Parses the words after "truth"; throws cli::UsageError naming the option
 // (a bad or repeated option, a missing -o, an unsupported extension).
 TruthOptions parseTruthArguments(std::span<const std::string> args);
+
+// `tessera truth --help`, generated from the declared options (cli/help.h).
+std::string truthHelp();
 
 // `args` are the words after "truth". Prints "tessera: ..." lines on `err`,
 // the help on `out`. Returns 0, 1 (input or output error) or 2 (usage error).

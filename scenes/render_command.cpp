@@ -29,54 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::string_view kRenderHelp =
-    "usage: tessera render [SCENE.json] -o OUT [options]\n"
-    "\n"
-    "Renders SCENE.json (without one: the built-in default scene, a lit sphere)\n"
-    "and writes the image to OUT.\n"
-    "\n"
-    "  -o, --output OUT       image file, format by extension:\n"
-    "                           .png          8-bit RGBA, linear (round(clamp(c,0,1)*255))\n"
-    "                                         unless --srgb\n"
-    "                           .exr          32-bit float RGBA, linear\n"
-    "                           .tif, .tiff   32-bit float RGBA, linear\n"
-    "  --threads N            worker threads, 1..1024 (default: all hardware threads)\n"
-    "  --tile-size T          tile edge in pixels, a multiple of 8 in 8..1024 (default 64)\n"
-    "  --isa I                back-end instruction set: auto (default: TESSERA_ISA from the\n"
-    "                         environment if set, else the widest this CPU has), scalar,\n"
-    "                         sse4, avx2 or avx512; every choice gives identical bytes\n"
-    "  --size WxH             image size in pixels, 1..16384 each; overrides the scene's\n"
-    "                         (the vertical field of view is kept)\n"
-    "  --repeat K             render K frames, 1..100000 (default 1), and report the\n"
-    "                         median and minimum frame time\n"
-    "  --stats PATH|-         write statistics as JSON to PATH, or to stdout with '-'\n"
-    "  --primitive-ids FILE   write each pixel's input triangle index (uint32, counted\n"
-    "                         across the scene's objects in order; 4294967295 = none)\n"
-    "                         as .tif/.tiff or .exr\n"
-    "  --depth FILE           write the depth buffer as the framebuffer holds it: window\n"
-    "                         depth z_ndc*0.5+0.5 in [0, 1], 1 where nothing was drawn;\n"
-    "                         one 32-bit float channel Z, .exr or .tif/.tiff\n"
-    "  --exr-layers FILE      write every plane into one .exr: R, G, B, A (float, or\n"
-    "                         half with --half), Z (float, as --depth) and id (uint32,\n"
-    "                         as --primitive-ids)\n"
-    "  --half                 EXR colour (-o .exr, --exr-layers) as 16-bit half floats\n"
-    "                         (rounded to nearest even); Z and id stay 32-bit\n"
-    "  --srgb                 encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
-    "                         function; alpha stays linear\n"
-    "  --png-compression N    PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
-    "                         default 1 (fastest that compresses), \"up\" row filter\n"
-    "  --precision P          float (default) or double: the vertex and fragment\n"
-    "                         lighting of every path in double, same coverage;\n"
-    "                         varyings are still interpolated in float\n"
-    "  --max-memory SIZE      refuse a scene whose estimated memory (meshes, framebuffer,\n"
-    "                         bins, scratch, output) exceeds SIZE, e.g. 512M, 2G, 1.5G\n"
-    "                         (K, M, G, T: powers of 1024; default 3/4 of physical memory)\n"
-    "  -h, --help             show this help\n"
-    "\n"
-    "Every file stores the top row of the image first (row 0 at the top, y down).\n"
-    "The same scene and options give byte-identical files (no time stamps).\n"
-    "Exit status: 0 success, 1 input or output error, 2 usage error.\n";
-
 // printf into a stream.
 [[gnu::format(printf, 2, 3)]] void printTo(std::ostream& stream, const char* format, ...) {
   char line[1024];
@@ -98,31 +50,82 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
   return outputs;
 }
 
+// The words of a `tessera render` command line, before their checks.
+struct RenderWords {
+  std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
+      pngCompression, precision, maxMemory;
+};
+
+// The render command's options, bound to `w` (values) and `r` (flags); its
+// help is generated from these declarations (cli/help.h).
+std::unique_ptr<CLI::App> renderApp(RenderWords& w, RenderCommandOptions& r) {
+  auto app = cli::makeApp("render",
+                          "Renders SCENE.json (without one: the built-in default scene, a lit sphere)\n"
+                          "and writes the image to OUT.",
+                          "Every file stores the top row of the image first (row 0 at the top, y down).\n"
+                          "The same scene and options give byte-identical files (no time stamps).\n"
+                          "Exit status: 0 success, 1 input or output error, 2 usage error.");
+  cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file (without one: the built-in default scene)");
+  cli::required(cli::addValue(*app, "-o,--output", w.output, "OUT",
+                              "image file, format by extension:\n"
+                              "  .png          8-bit RGBA, linear (round(clamp(c,0,1)*255))\n"
+                              "                unless --srgb\n"
+                              "  .exr          32-bit float RGBA, linear\n"
+                              "  .tif, .tiff   32-bit float RGBA, linear"));
+  cli::addValue(*app, "--threads", w.threads, "N", "worker threads, 1..1024 (default: all hardware threads)");
+  cli::addValue(*app, "--tile-size", w.tileSize, "T", "tile edge in pixels, a multiple of 8 in 8..1024 (default 64)");
+  cli::addValue(*app, "--isa", w.isa, "I",
+                "back-end instruction set: auto (default: TESSERA_ISA from the\n"
+                "environment if set, else the widest this CPU has), scalar,\n"
+                "sse4, avx2 or avx512; every choice gives identical bytes");
+  cli::addValue(*app, "--size", w.size, "WxH",
+                "image size in pixels, 1..16384 each; overrides the scene's\n"
+                "(the vertical field of view is kept)");
+  cli::addValue(*app, "--repeat", w.repeat, "K",
+                "render K frames, 1..100000 (default 1), and report the\n"
+                "median and minimum frame time");
+  cli::addValue(*app, "--stats", w.stats, "PATH|-", "write statistics as JSON to PATH, or to stdout with '-'");
+  cli::addValue(*app, "--primitive-ids", w.primitiveIds, "FILE",
+                "write each pixel's input triangle index (uint32, counted\n"
+                "across the scene's objects in order; 4294967295 = none)\n"
+                "as .tif/.tiff or .exr");
+  cli::addValue(*app, "--depth", w.depth, "FILE",
+                "write the depth buffer as the framebuffer holds it: window\n"
+                "depth z_ndc*0.5+0.5 in [0, 1], 1 where nothing was drawn;\n"
+                "one 32-bit float channel Z, .exr or .tif/.tiff");
+  cli::addValue(*app, "--exr-layers", w.exrLayers, "FILE",
+                "write every plane into one .exr: R, G, B, A (float, or\n"
+                "half with --half), Z (float, as --depth) and id (uint32,\n"
+                "as --primitive-ids)");
+  cli::addFlag(*app, "--half", r.halfFloat,
+               "EXR colour (-o .exr, --exr-layers) as 16-bit half floats\n"
+               "(rounded to nearest even); Z and id stay 32-bit");
+  cli::addFlag(*app, "--srgb", r.srgb,
+               "encode PNG colour with the sRGB (IEC 61966-2-1) transfer\n"
+               "function; alpha stays linear");
+  cli::addValue(*app, "--png-compression", w.pngCompression, "N",
+                "PNG zlib level, 0 (stored) .. 9 (smallest, slowest);\n"
+                "default 1 (fastest that compresses), \"up\" row filter");
+  cli::addValue(*app, "--precision", w.precision, "P",
+                "float (default) or double: the vertex and fragment\n"
+                "lighting of every path in double, same coverage;\n"
+                "varyings are still interpolated in float");
+  cli::addValue(*app, "--max-memory", w.maxMemory, "SIZE",
+                "refuse a scene whose estimated memory (meshes, framebuffer,\n"
+                "bins, scratch, output) exceeds SIZE, e.g. 512M, 2G, 1.5G\n"
+                "(K, M, G, T: powers of 1024; default 3/4 of physical memory)");
+  cli::addFlag(*app, "-h,--help", r.help, "show this help");
+  return app;
+}
+
 }  // namespace
 
 RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
-  const std::unique_ptr<CLI::App> app = cli::makeApp("render");
-  std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
-      pngCompression, precision, maxMemory;
+  RenderWords w;
   RenderCommandOptions r;
-  cli::addValue(*app, "scene", scene);
-  cli::addValue(*app, "-o,--output", output);
-  cli::addValue(*app, "--threads", threads);
-  cli::addValue(*app, "--tile-size", tileSize);
-  cli::addValue(*app, "--isa", isa);
-  cli::addValue(*app, "--size", size);
-  cli::addValue(*app, "--repeat", repeat);
-  cli::addValue(*app, "--stats", stats);
-  cli::addValue(*app, "--primitive-ids", primitiveIds);
-  cli::addValue(*app, "--depth", depth);
-  cli::addValue(*app, "--exr-layers", exrLayers);
-  cli::addFlag(*app, "--half", r.halfFloat);
-  cli::addFlag(*app, "--srgb", r.srgb);
-  cli::addValue(*app, "--png-compression", pngCompression);
-  cli::addValue(*app, "--precision", precision);
-  cli::addValue(*app, "--max-memory", maxMemory);
-  cli::addFlag(*app, "-h,--help", r.help);
-  cli::parse(*app, args);
+  cli::parse(*renderApp(w, r), args);
+  auto& [scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers, pngCompression,
+         precision, maxMemory] = w;
 
   if (scene) r.scene = fs::path(*scene);
   if (output) r.output = fs::path(*output);
@@ -321,7 +324,7 @@ int renderCommand(std::span<const std::string> args, std::ostream& out, std::ost
   try {
     const RenderCommandOptions options = parseRenderArguments(args);
     if (options.help) {
-      out << kRenderHelp;
+      out << renderHelp();
       return 0;
     }
     return runRender(options, out, err);
@@ -334,6 +337,10 @@ int renderCommand(std::span<const std::string> args, std::ostream& out, std::ost
   }
 }
 
-std::string_view renderHelp() { return kRenderHelp; }
+std::string renderHelp() {
+  RenderWords words;
+  RenderCommandOptions unused;
+  return renderApp(words, unused)->help();
+}
 
 }  // namespace tessera::scenes

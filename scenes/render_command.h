@@ -64,7 +64,7 @@ int runRender(const RenderCommandOptions& options, std::ostream& out, std::ostre
 // error) or 2 (usage error).
 int renderCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
-// `tessera render --help`.
-std::string_view renderHelp();
+// `tessera render --help`, generated from the declared options (cli/help.h).
+std::string renderHelp();
 
 }  // namespace tessera::scenes

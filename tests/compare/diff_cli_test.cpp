@@ -23,10 +23,10 @@ TEST(DiffCli, HelpTexts) {
   TempDir dir("diff_cli_help");
   const CliResult top = runCli(dir, {"--help"});
   EXPECT_EQ(top.exitCode, 0);
-  EXPECT_TRUE(contains(top.out, "tessera diff A B")) << top.out;
+  EXPECT_TRUE(contains(top.out, "usage: tessera diff A B [options]\n")) << top.out;
   const CliResult help = runCli(dir, {"diff", "--help"});
   EXPECT_EQ(help.exitCode, 0);
-  EXPECT_TRUE(help.out.starts_with("usage: tessera diff A B [options]")) << help.out;
+  EXPECT_TRUE(help.out.starts_with("usage: tessera diff A B [options]\n")) << help.out;
   const CliResult bad = runCli(dir, {"diff", "only-one.png"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_TRUE(bad.err.starts_with("tessera diff: want two images")) << bad.err;

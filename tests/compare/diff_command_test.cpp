@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::compare {
@@ -233,13 +234,28 @@ TEST_F(GreyPair, UsageErrors) {
   }
 }
 
+// The generated help lists every option (written out here by hand) and
+// every test spec, and the parser knows each option.
 TEST(DiffCommand, HelpListsEveryOption) {
   std::ostringstream out, err;
   EXPECT_EQ(runDiff({"--help"}, out, err), kDiffPass);
-  for (const char* option : {"--test", "--threshold", "--mask alpha", "--mask-ids", "--ids", "--json",
-                             "--diff-image", "threshold:T", "deviation:T,N", "fuzzy:E", "psnr:DB", "exact"}) {
+  EXPECT_EQ(out.str(), diffHelp());
+  EXPECT_TRUE(out.str().starts_with("usage: tessera diff A B [options]\n")) << out.str();
+  for (const char* option : {"--mask alpha", "--mask-ids A_IDS B_IDS", "threshold:T", "deviation:T,N", "fuzzy:E",
+                             "psnr:DB", "exact"}) {
     EXPECT_TRUE(contains(out.str(), option)) << option;
   }
+  tessera::testing::expectHelpListsExactly(diffHelp(),
+                                           {"--test", "--threshold", "--mask", "--mask-ids", "--ids", "--json",
+                                            "--diff-image", "-h", "--help"},
+                                           [](const std::vector<std::string>& args) -> std::string {
+                                             try {
+                                               parseDiffArguments(args);
+                                             } catch (const std::exception& e) {
+                                               return e.what();
+                                             }
+                                             return "";
+                                           });
 }
 
 TEST(DiffCommand, ParsesTestSpecs) {

@@ -16,6 +16,7 @@
 #include "cli/usage_error.h"
 
 #include "tests/support/cli_process.h"
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
@@ -89,7 +90,19 @@ TEST(GlslCommand, HelpAndErrorsInProcess) {
   TempDir dir("glsl_command_usage");
   const Result help = run({"--help"});
   EXPECT_EQ(help.status, 0);
-  EXPECT_NE(help.out.find("usage: tessera glsl SCENE.json -o DIR"), std::string::npos);
+  EXPECT_TRUE(help.out.starts_with("usage: tessera glsl SCENE.json -o DIR [options]\n")) << help.out;
+  EXPECT_EQ(help.out, tessera::glsl::glslHelp());
+  // The generated help lists every option (written out here by hand), and
+  // the parser knows each one.
+  tessera::testing::expectHelpListsExactly(tessera::glsl::glslHelp(), {"-o", "--output", "--size", "-h", "--help"},
+                                           [](const std::vector<std::string>& args) -> std::string {
+                                             try {
+                                               tessera::glsl::parseGlslArguments(args);
+                                             } catch (const std::exception& e) {
+                                               return e.what();
+                                             }
+                                             return "";
+                                           });
   EXPECT_EQ(run({}).status, 2);
   EXPECT_EQ(run({std::string(TESSERA_SOURCE_DIR) + "/scenes/default.json"}).status, 2);
   const Result missing = run({(dir / "missing.json").string(), "-o", (dir / "out").string()});

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::reference {
@@ -102,7 +103,25 @@ TEST(AccuracyCommand, UsageErrors) {
   EXPECT_EQ(run({"s.json", "--csv", "a.csv", "--tessellations", "8"}).status, 2);
   const Result help = run({"--help"});
   EXPECT_EQ(help.status, 0);
-  EXPECT_NE(help.out.find("usage: tessera accuracy"), std::string::npos);
+  EXPECT_TRUE(help.out.starts_with("usage: tessera accuracy SCENE.json --csv OUT.csv [options]\n")) << help.out;
+  EXPECT_EQ(help.out, accuracyHelp());
+}
+
+// The generated help lists every option (written out here by hand), and the
+// parser knows each one.
+TEST(AccuracyArguments, HelpListsEveryOption) {
+  tessera::testing::expectHelpListsExactly(accuracyHelp(),
+                                           {"--csv", "--markdown", "--size", "--threads", "--repeat", "--paths",
+                                            "--models", "--tessellations", "--precisions", "--heat-map", "-h",
+                                            "--help"},
+                                           [](const std::vector<std::string>& args) -> std::string {
+                                             try {
+                                               parseAccuracyArguments(args);
+                                             } catch (const std::exception& e) {
+                                               return e.what();
+                                             }
+                                             return "";
+                                           });
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "scenes/image_io.h"
 
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::reference {
@@ -85,8 +86,23 @@ TEST(TruthCommand, UsageErrorsAndHelp) {
   EXPECT_EQ(run({"-o", "x.exr", "--frobnicate"}).status, 2);        // unknown option
   const Result help = run({"--help"});
   EXPECT_EQ(help.status, 0);
-  EXPECT_NE(help.out.find("usage: tessera truth"), std::string::npos);
+  EXPECT_TRUE(help.out.starts_with("usage: tessera truth [SCENE.json] -o OUT [options]\n")) << help.out;
+  EXPECT_EQ(help.out, truthHelp());
   EXPECT_EQ(run({"missing.json", "-o", "x.exr"}).status, 1);
+}
+
+// The generated help lists every option (written out here by hand), and the
+// parser knows each one.
+TEST(TruthArguments, HelpListsEveryOption) {
+  tessera::testing::expectHelpListsExactly(truthHelp(), {"-o", "--output", "--size", "--threads", "-h", "--help"},
+                                           [](const std::vector<std::string>& args) -> std::string {
+                                             try {
+                                               parseTruthArguments(args);
+                                             } catch (const std::exception& e) {
+                                               return e.what();
+                                             }
+                                             return "";
+                                           });
 }
 
 TEST(TruthArguments, OptionsDefaultsAndRepeats) {

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenes/image_io.h"
+#include "scenes/render_command.h"
 
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/cli_process.h"
@@ -37,24 +38,32 @@ TEST(Cli, VersionPrintsVersion) {
   EXPECT_TRUE(std::regex_search(r.out, std::regex("^tessera [0-9]+\\.[0-9]+\\.[0-9]+\n$"))) << r.out;
 }
 
+// `tessera --help` lists every command with the usage line that the
+// command's own help (generated from its options) starts with.
 TEST(Cli, HelpDescribesCommands) {
   TempDir dir("cli_help");
   const CliResult top = runCli(dir, {"--help"});
   EXPECT_EQ(top.exitCode, 0);
-  for (const char* command : {"tessera render", "tessera truth", "tessera accuracy", "tessera diff", "tessera glsl"}) {
-    EXPECT_TRUE(contains(top.out, command)) << command;
+  EXPECT_TRUE(top.out.starts_with("usage: tessera [options] COMMAND ...\n")) << top.out;
+  for (const char* command : {"render", "truth", "accuracy", "diff", "glsl"}) {
+    const CliResult help = runCli(dir, {command, "--help"});
+    EXPECT_EQ(help.exitCode, 0) << command;
+    const std::string usage = help.out.substr(0, help.out.find('\n'));
+    EXPECT_TRUE(usage.starts_with(std::string("usage: tessera ") + command + " ")) << usage;
+    EXPECT_TRUE(contains(top.out, "\n  " + std::string(command) + " ")) << command;
+    EXPECT_TRUE(contains(top.out, usage + "\n")) << usage;
   }
-  const CliResult render = runCli(dir, {"render", "--help"});
-  EXPECT_EQ(render.exitCode, 0);
-  EXPECT_TRUE(render.out.starts_with("usage: tessera render")) << render.out;
+  EXPECT_EQ(runCli(dir, {"render", "--help"}).out, renderHelp());
 }
 
 TEST(Cli, NoCommandOrUnknownCommandIsUsageError) {
   TempDir dir("cli_no_command");
-  EXPECT_EQ(runCli(dir, {}).exitCode, 2);
+  const CliResult none = runCli(dir, {});
+  EXPECT_EQ(none.exitCode, 2);
+  EXPECT_EQ(none.err, "tessera: no command (see tessera --help)\n");
   const CliResult r = runCli(dir, {"paint"});
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_TRUE(contains(r.err, "paint")) << r.err;
+  EXPECT_EQ(r.err, "tessera: unknown command 'paint' (see tessera --help)\n");
 }
 
 // The process's side of a usage error: exit status 2, one line on stderr

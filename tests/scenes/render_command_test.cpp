@@ -21,6 +21,7 @@
 #include "scenes/image_io.h"
 
 #include "tests/scenes/quad_scene.h"
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::scenes {
@@ -100,10 +101,17 @@ TEST(RenderArguments, HelpNeedsNoOutput) {
   const Result r = render({"--help"});
   EXPECT_EQ(r.exitCode, 0);
   EXPECT_EQ(r.out, renderHelp());
-  for (const char* option : {"-o", "--threads", "--tile-size", "--isa", "--size", "--repeat", "--stats",
-                             "--primitive-ids", "--srgb", "--png-compression", "--precision", "--help"}) {
-    EXPECT_TRUE(contains(r.out, option)) << option;
-  }
+  EXPECT_TRUE(r.out.starts_with("usage: tessera render [SCENE.json] -o OUT [options]\n")) << r.out;
+}
+
+// The generated help lists every option of `tessera render` (written out
+// here by hand), and the parser knows each one.
+TEST(RenderArguments, HelpListsEveryOption) {
+  tessera::testing::expectHelpListsExactly(renderHelp(),
+                                           {"-o", "--output", "--threads", "--tile-size", "--isa", "--size", "--repeat",
+                                            "--stats", "--primitive-ids", "--depth", "--exr-layers", "--half", "--srgb",
+                                            "--png-compression", "--precision", "--max-memory", "-h", "--help"},
+                                           usageError);
 }
 
 // Each bad command line is a UsageError whose message names the option
