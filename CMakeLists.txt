@@ -7,7 +7,8 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 #   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
 #   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
-#   tessera_scenes, tessera_compare -> tessera_cli (CLI11 option parsing, UsageError)
+#   tessera_scenes, tessera_compare -> tessera_cli (CLI11 option parsing, generated help,
+#                                    UsageError; StagedFile, the all-or-nothing output files)
 #   tessera_raster uses TBB privately; only tessera_scenes and tessera_compare see
 #   OpenImageIO and JSON (privately), only tessera_scenes assimp.
 

@@ -13,7 +13,8 @@
 #   Tessera::shading    the lecture's lighting and the built-in shader paths; -> raster
 #   Tessera::scenes     scene files, meshes, shapes, image I/O; -> shading; OpenImageIO,
 #                       assimp and nlohmann_json privately
-#   Tessera::compare    image comparison (`tessera diff`); OpenImageIO, nlohmann_json privately
+#   Tessera::cli        the command line (CLI11) and StagedFile (all-or-nothing outputs)
+#   Tessera::compare    image comparison (`tessera diff`); -> cli; OpenImageIO, nlohmann_json privately
 #   Tessera::reference  the analytic ground truth (`tessera truth`); -> scenes, compare
 #   Tessera::glsl       the lighting as GLSL (`tessera glsl`); -> scenes
 # Which headers are API and which are internal: docs/api.md.

@@ -1,12 +1,13 @@
 #include "compare/diff_command.h"
 
 #include "cli/command_line.h"
+#include "cli/output_file.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
+#include <optional>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -246,19 +247,6 @@ std::string statsRow(const std::string& name, const ErrorStats& s) {
          pad(num(s.psnr, 5), 11) + "\n";
 }
 
-// Writes text to PATH or, for "-", to `out`; throws FileError.
-void writeJson(const std::string& target, const Json& json, std::ostream& out) {
-  const std::string text = json.dump(2) + "\n";
-  if (target == "-") {
-    out << text << std::flush;
-    return;
-  }
-  std::ofstream file(target, std::ios::binary | std::ios::trunc);
-  file << text;
-  file.close();
-  if (!file) throw FileError(target, "cannot write the JSON file");
-}
-
 std::string describeMask(const DiffOptions& o) {
   std::vector<std::string> parts;
   if (o.maskAlpha) parts.push_back("alpha > 0 in both");
@@ -266,10 +254,25 @@ std::string describeMask(const DiffOptions& o) {
   return parts.empty() ? "none" : joined(parts, ", and ");
 }
 
-int finish(bool passed, const DiffOptions& o, const Json& json, const std::function<void()>& writeDiffImage,
+// Writes the JSON file and the heat map as `tessera render` writes its
+// outputs (cli/output_file.h): both are staged, and renamed into place only
+// once both are written, so a failure leaves every existing file as it was.
+// JSON for "-" goes to `out`, after the files.
+int finish(bool passed, const DiffOptions& o, const Json& json, const std::function<Rgb8Image()>& heatMap,
            std::ostream& out) {
-  if (o.json) writeJson(*o.json, json, out);
-  if (o.diffImage) writeDiffImage();
+  const std::string text = o.json ? json.dump(2) + "\n" : std::string();
+  std::optional<cli::StagedFile> jsonFile, image;
+  if (o.json && *o.json != "-") {
+    jsonFile.emplace(fs::path(*o.json));
+    jsonFile->write(text);
+  }
+  if (o.diffImage) {
+    image.emplace(*o.diffImage);
+    stageRgb8Image(*image, heatMap());
+  }
+  if (jsonFile) jsonFile->commit();
+  if (image) image->commit();
+  if (o.json && *o.json == "-") out << text << std::flush;
   return passed ? kDiffPass : kDiffFail;
 }
 
@@ -316,7 +319,7 @@ int runIds(const DiffOptions& o, const IdImage& a, const IdImage& b, std::ostrea
             {"different_triangle", jsonMismatch(r.different)},
             {"test", {{"spec", "exact"}, {"passed", passed}}},
             {"passed", passed}};
-  return finish(passed, o, json, [&] { writeRgb8Image(*o.diffImage, idHeatMap(a, b)); }, out);
+  return finish(passed, o, json, [&] { return idHeatMap(a, b); }, out);
 }
 
 int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostream& summary, std::ostream& out) {
@@ -407,7 +410,7 @@ int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostr
             {"over_threshold", over},
             {"test", testJson},
             {"passed", test.passed}};
-  return finish(test.passed, o, json, [&] { writeRgb8Image(*o.diffImage, colorHeatMap(a, b, mask, test.failMask)); },
+  return finish(test.passed, o, json, [&] { return colorHeatMap(a, b, mask, test.failMask); },
                 out);
 }
 
@@ -596,18 +599,17 @@ DiffOptions parseDiffArguments(std::span<const std::string> args) {
   }
   o.a = files[0];
   o.b = files[1];
-  // An output written over an input would destroy what was compared.
-  auto same = [](const fs::path& p, const fs::path& q) {
-    return fs::absolute(p).lexically_normal() == fs::absolute(q).lexically_normal();
-  };
-  for (const fs::path& input : {o.a, o.b}) {
-    if (o.diffImage && same(*o.diffImage, input)) {
-      throw DiffUsageError("--diff-image " + o.diffImage->string() + " would overwrite an input image");
-    }
-    if (o.json && *o.json != "-" && same(*o.json, input)) {
-      throw DiffUsageError("--json " + *o.json + " would overwrite an input image");
-    }
+  // An output written over an input would destroy what was compared, and
+  // two outputs in one file would leave only one (symlinks and hard links
+  // count as the same file: cli/output_file.h).
+  std::vector<cli::PathRole> outputs, inputs{{"image A", o.a}, {"image B", o.b}};
+  if (o.json && *o.json != "-") outputs.push_back({"--json", fs::path(*o.json)});
+  if (o.diffImage) outputs.push_back({"--diff-image", *o.diffImage});
+  if (o.maskIds) {
+    inputs.push_back({"--mask-ids A_IDS", o.maskIds->first});
+    inputs.push_back({"--mask-ids B_IDS", o.maskIds->second});
   }
+  if (auto conflict = cli::findPathConflict(outputs, inputs)) throw DiffUsageError(*conflict);
   if (o.ids) o.test = o.testGiven ? o.test : parseDiffTest("exact");
   return o;
 }

@@ -1,7 +1,8 @@
 // diff_command.h — the `tessera diff A B` command: parses its arguments into
 // DiffOptions, reads the two images, compares them (compare/image_compare.h),
-// prints a summary, optionally writes JSON and a heat map, and returns the
-// exit status against the chosen test.
+// prints a summary, optionally writes JSON and a heat map (both staged,
+// cli/output_file.h, and renamed into place only once both are written), and
+// returns the exit status against the chosen test.
 // Exit status: 0 the test passes, 1 it fails, 2 an error (bad usage, an
 // unreadable or unwritable file, images of different sizes or layouts).
 // Does not: render anything; it takes its arguments and streams as

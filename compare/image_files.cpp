@@ -1,7 +1,9 @@
 #include "compare/image_files.h"
 
 #include <memory>
+#include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "compare/oiio_threads.h"
@@ -81,21 +83,38 @@ IdImage readIdFile(const fs::path& file) {
   return image;
 }
 
-void writeRgb8Image(const fs::path& file, const Rgb8Image& image) {
+// Encoded into memory when the writer can (PNG, TIFF, EXR can) and the bytes
+// written by StagedFile::write, which checks every write(), fsync() and
+// close(): OpenImageIO 2.4's PNG writer does not report a failed write()
+// (EFBIG on a full disk; see scenes/image_io.cpp). A heat map is 3 bytes a
+// pixel, so the copy in memory is affordable. A writer without an in-memory
+// mode writes the temporary itself, and StagedFile::sync checks the rest.
+void stageRgb8Image(cli::StagedFile& out, const Rgb8Image& image) {
+  const fs::path& file = out.destination();
   configureOiioThreads();
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(file.string());
-  if (!out) throw FileError(file, "no OpenImageIO writer for this extension: " + OIIO::geterror());
+  std::unique_ptr<OIIO::ImageOutput> writer = OIIO::ImageOutput::create(file.string());
+  if (!writer) throw FileError(file, "no OpenImageIO writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
   spec.attribute("DateTime", "");  // no time stamp (OpenImageIO's TIFF and EXR writers add one otherwise)
   static_assert(sizeof(Rgb8) == 3);
-  if (!out->open(file.string(), spec)) throw FileError(file, "cannot open for writing: " + out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data())) {
-    const std::string error = out->geterror();
-    out->close();
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  const bool inMemory = writer->supports("ioproxy") && writer->set_ioproxy(&memory);
+  const std::string target = inMemory ? file.string() : out.temporary().string();
+  if (!writer->open(target, spec)) throw FileError(file, "cannot open for writing: " + writer->geterror());
+  if (!writer->write_image(OIIO::TypeDesc::UINT8, image.pixels.data())) {
+    const std::string error = writer->geterror();
+    writer->close();
     throw FileError(file, "write failed: " + error);
   }
-  if (!out->close()) throw FileError(file, "write failed on close: " + out->geterror());
+  if (!writer->close()) throw FileError(file, "write failed on close: " + writer->geterror());
+  writer.reset();
+  if (inMemory) {
+    out.write(encoded);
+  } else {
+    out.sync();
+  }
 }
 
 }  // namespace tessera::compare

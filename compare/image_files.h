@@ -2,25 +2,23 @@
 // its heat map, through OpenImageIO.
 // Inputs: any file OpenImageIO reads (PNG, EXR, TIFF, ...), subimage 0.
 // Outputs: compare::Image (normalized float) or compare::IdImage (uint32).
-// Does not: compare anything, or write through a temporary file (a heat map
-// is a diagnostic, rewritten on every run).
+// The heat map is staged (cli/output_file.h): written to a temporary file
+// beside its destination and renamed over it by the caller's commit().
+// Does not: compare anything.
 #pragma once
 
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
+#include "cli/output_file.h"
 #include "compare/heat_map.h"
 #include "compare/image_compare.h"
 
 namespace tessera::compare {
 
 // A file that cannot be read or written: the message starts with the file.
-struct FileError : std::runtime_error {
-  FileError(const std::filesystem::path& file, const std::string& message)
-      : std::runtime_error(file.string() + ": " + message), file(file) {}
-  std::filesystem::path file;
-};
+using cli::FileError;
 
 // What a file holds.
 struct ImageFile {
@@ -40,8 +38,9 @@ ImageFile readImageFile(const std::filesystem::path& file);
 // --primitive-ids` writes); throws FileError if `file` is anything else.
 IdImage readIdFile(const std::filesystem::path& file);
 
-// Writes `image` as 8-bit RGB tagged sRGB, format by extension (.png is the
-// natural choice). Throws FileError.
-void writeRgb8Image(const std::filesystem::path& file, const Rgb8Image& image);
+// Encodes `image` as 8-bit RGB tagged sRGB, format by the destination's
+// extension (.png is the natural choice), into `out`'s temporary file; the
+// caller commits. Throws FileError naming the destination.
+void stageRgb8Image(cli::StagedFile& out, const Rgb8Image& image);
 
 }  // namespace tessera::compare

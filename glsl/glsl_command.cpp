@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "cli/command_line.h"
+#include "cli/output_file.h"
 #include "glsl/emitter.h"
 #include "scenes/cli_args.h"
-#include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 
@@ -99,7 +99,7 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
       return 1;
     }
     // All files staged first, renamed only once all are written.
-    std::vector<scenes::StagedFile> files;
+    std::vector<cli::StagedFile> files;
     auto stage = [&](const std::string& name, const std::string& text) {
       files.emplace_back(output / name);
       files.back().write(text);
@@ -112,7 +112,7 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
       stage(stem + ".450.frag", p.fragment450);
     }
     stage("uniforms.json", uniformsJson(loaded, programs));
-    for (scenes::StagedFile& f : files) f.commit();
+    for (cli::StagedFile& f : files) f.commit();
     err << "tessera glsl: " << output.string() << ": " << programs.size() << " program(s), " << files.size()
         << " files\n";
     return 0;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "cli/command_line.h"
+#include "cli/output_file.h"
 #include "compare/image_compare.h"
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
@@ -82,8 +84,10 @@ std::unique_ptr<CLI::App> accuracyApp(AccuracyWords& w, AccuracyOptions& r) {
                           "Exit status: 0 success, 1 input or output error, 2 usage error.");
   cli::required(cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file (procedural shapes only)"));
   cli::required(cli::addValue(*app, "--csv", w.csv, "OUT.csv",
-                              "rows are appended as they are measured; rows already\n"
-                              "in the file (same case, size, threads, repeat) are skipped"));
+                              "rows are added as they are measured (the whole file is\n"
+                              "rewritten to a temporary and renamed over it each time);\n"
+                              "rows already in it (same case, size, threads, repeat)\n"
+                              "are skipped"));
   cli::addValue(*app, "--markdown", w.markdown, "OUT.md", "the table of every row of the CSV, written at the end");
   cli::addValue(*app, "--size", w.size, "WxH", "image size (default: the scene's)");
   cli::addValue(*app, "--threads", w.threads, "N", "render threads, 1..1024 (default: all hardware threads)");
@@ -138,6 +142,12 @@ AccuracyOptions parseAccuracyArguments(std::span<const std::string> args) {
   if (r.help) return r;
   if (!r.scene) throw UsageError("missing SCENE.json");
   if (!r.csv) throw UsageError("missing --csv OUT.csv");
+  // No output may overwrite the scene file or another output.
+  std::vector<cli::PathRole> outputs{{"--csv", *r.csv}};
+  if (r.markdown) outputs.push_back({"--markdown", *r.markdown});
+  if (r.heatFile) outputs.push_back({"--heat-map", *r.heatFile});
+  const cli::PathRole inputs[] = {{"the scene file", *r.scene}};
+  if (auto conflict = cli::findPathConflict(outputs, inputs)) throw UsageError(*conflict);
   return r;
 }
 
@@ -216,8 +226,9 @@ std::string formatDouble(double v, int digits) {
   return buf;
 }
 
-void writeMarkdown(const fs::path& csv, const fs::path& md) {
-  std::ifstream in(csv);
+// The markdown table of every row of `csvText` (a whole CSV, header first).
+std::string markdownTable(const std::string& csvText) {
+  std::istringstream in(csvText);
   std::string line;
   std::getline(in, line);
   std::ostringstream out;
@@ -234,9 +245,7 @@ void writeMarkdown(const fs::path& csv, const fs::path& md) {
         << (f[16] == "inf" ? std::string("inf") : formatDouble(std::stod(f[16]), 4)) << " | " << pct(f[17]) << " | "
         << pct(f[18]) << " | " << f[19] << " |\n";
   }
-  std::ofstream o(md);
-  o << out.str();
-  if (!o) throw std::runtime_error(md.string() + ": cannot write");
+  return out.str();
 }
 
 void progress(std::ostream& err, std::size_t done, std::size_t total, double elapsedS, const std::string& what) {
@@ -258,22 +267,36 @@ int run(const AccuracyOptions& args, std::ostream& err) {
   raster::Renderer renderer(raster::RenderOptions{args.threads, raster::kDefaultTileSize});
   const int threads = renderer.threads();
 
-  // Rows already measured.
-  std::set<std::string> present;
-  const bool exists = fs::exists(*args.csv) && fs::file_size(*args.csv) > 0;
-  if (exists) {
-    std::ifstream in(*args.csv);
+  // Every file is staged (cli/output_file.h), as `tessera render` writes
+  // its outputs. The CSV is the sweep's log: after each measured row the
+  // whole file (the rows before and the new one, csvText) is written to a
+  // temporary and renamed over it, so it is never half-written and an
+  // interrupted sweep keeps every row it measured. The heat map and the
+  // markdown table are renamed into place at the end, once both are written.
+  // Constructing a StagedFile checks its directory: now, before the sweep.
+  std::string csvText = std::string(kCsvHeader) + "\n";
+  std::set<std::string> present;  // the rows already measured
+  std::error_code ec;
+  if (fs::exists(*args.csv, ec) && fs::file_size(*args.csv, ec) > 0) {
+    std::ifstream in(*args.csv, std::ios::binary);
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    if (!in || ec) throw cli::FileError(*args.csv, "cannot read");
+    csvText = whole.str();
+    if (!csvText.ends_with('\n')) csvText += '\n';
+    std::istringstream lines(csvText);
     std::string line;
-    std::getline(in, line);
-    if (line != kCsvHeader) throw std::runtime_error(args.csv->string() + ": not a tessera accuracy CSV (header differs)");
-    while (std::getline(in, line)) {
+    std::getline(lines, line);
+    if (line != kCsvHeader) throw cli::FileError(*args.csv, "not a tessera accuracy CSV (header differs)");
+    while (std::getline(lines, line)) {
       const std::vector<std::string> f = splitCsv(line);
       if (f.size() >= 21) present.insert(keyOfCsvRow(f));
     }
   }
-  std::ofstream csv(*args.csv, std::ios::app);
-  if (!csv) throw std::runtime_error(args.csv->string() + ": cannot open for appending");
-  if (!exists) csv << kCsvHeader << "\n" << std::flush;
+  (void)cli::StagedFile(*args.csv);
+  std::optional<cli::StagedFile> heatFile, markdownFile;
+  if (args.heatFile) heatFile.emplace(*args.heatFile);
+  if (args.markdown) markdownFile.emplace(*args.markdown);
 
   struct Case {
     Tessellation t;
@@ -370,9 +393,9 @@ int run(const AccuracyOptions& args, std::ostream& err) {
 
     const std::string name = c.path + "," + c.model + "," + std::to_string(c.t.stacks) + "x" +
                              std::to_string(c.t.slices) + "," + c.precision;
-    if (args.heatCase && *args.heatCase == name) {
-      std::ofstream heat(*args.heatFile, std::ios::binary);
-      heat << w << " " << h << "\n";
+    if (heatFile && *args.heatCase == name) {
+      std::string heat = std::to_string(w) + " " + std::to_string(h) + "\n";
+      heat.reserve(heat.size() + std::size_t(w) * std::size_t(h) * sizeof(float));
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
           const bool r = fb.primitiveId(x, y) != raster::kNoPrimitive;
@@ -384,10 +407,12 @@ int run(const AccuracyOptions& args, std::ostream& err) {
             const glm::vec4 d = glm::abs(fb.color(x, y) - truth.color(x, y));
             e = std::max(d.r, std::max(d.g, d.b));
           }
-          heat.write(reinterpret_cast<const char*>(&e), sizeof e);
+          char bytes[sizeof e];  // the host's order: little-endian on every target Tessera builds for
+          std::memcpy(bytes, &e, sizeof e);
+          heat.append(bytes, sizeof e);
         }
       }
-      if (!heat) throw std::runtime_error(args.heatFile->string() + ": cannot write");
+      heatFile->write(heat);
     }
     const std::string key = rowKey(sceneName, w, h, threads, args.repeat, c.path, c.model, c.t, c.precision);
     if (present.count(key)) continue;  // measured before; only the heat map was wanted
@@ -398,13 +423,17 @@ int run(const AccuracyOptions& args, std::ostream& err) {
         << ',' << formatDouble(m.rmse, 6) << ',' << formatDouble(m.maxAbs, 6) << ',' << formatDouble(m.psnr, 6)
         << ',' << formatDouble(m.over1, 6) << ',' << formatDouble(m.over8, 6) << ',' << m.coverageDiff << ','
         << m.nonFinite;
-    csv << row.str() << "\n" << std::flush;
-    if (!csv) throw std::runtime_error(args.csv->string() + ": write failed");
+    csvText += row.str() + "\n";
+    cli::StagedFile csv(*args.csv);
+    csv.write(csvText);
+    csv.commit();
     present.insert(key);
   }
   progress(err, todo.size(), todo.size(), elapsed(), "done");
   err << "\n";
-  if (args.markdown) writeMarkdown(*args.csv, *args.markdown);
+  if (markdownFile) markdownFile->write(markdownTable(csvText));
+  if (heatFile) heatFile->commit();
+  if (markdownFile) markdownFile->commit();
   char line[256];
   std::snprintf(line, sizeof line, "tessera: %s: %zu case(s) measured at %dx%d, %d thread(s), %d frame(s) each\n",
                 args.csv->string().c_str(), todo.size(), w, h, threads, args.repeat);

@@ -3,10 +3,11 @@
 // scene of procedural spheres, renders each case with the rasterizer
 // (median frame time over repeated frames) and compares it with the
 // analytic ground truth (truth_renderer.h) over the pixels covered in both.
-// Arguments (after "accuracy") -> exit status; rows are appended to a CSV as
+// Arguments (after "accuracy") -> exit status; rows are added to a CSV as
 // they are measured (a rerun skips the rows already present), a markdown
 // table is written from the whole CSV at the end, the progress bar goes to
-// `err`.
+// `err`. Every file is staged (cli/output_file.h): the CSV is replaced whole
+// after each row, the table and the heat map at the end.
 // Does not: plot (tools/plot_accuracy.py does), or re-tessellate shapes other
 // than spheres (cubes, planes, tori are drawn as the scene gives them).
 #pragma once

@@ -8,7 +8,6 @@ add_library(tessera_scenes
   input_file.cpp
   memory_budget.cpp
   mesh_loader.cpp
-  output_file.cpp
   render.cpp
   render_command.cpp
   scene_file.cpp

@@ -1,7 +1,7 @@
 // image_io.h — writes the framebuffer's colour and primitive-ID buffers to
 // image files through OpenImageIO, and reads such files back (for tests and
 // image comparison). The format follows the file extension.
-// Every write goes through a StagedFile (output_file.h): a temporary file in
+// Every write goes through a StagedFile (cli/output_file.h): a temporary file in
 // the destination's directory, written, fsync'd and closed with every error
 // checked, renamed over the destination only once complete, so a failure
 // never leaves a half-written image (and the temporary file is removed).
@@ -15,9 +15,16 @@
 #include <vector>
 
 #include "raster/framebuffer.h"
-#include "scenes/output_file.h"
+#include "cli/output_file.h"
 
 namespace tessera::scenes {
+
+// The staged-output protocol of every command (cli/output_file.h), under the
+// names scenes/ has always used.
+using cli::FileError;
+using cli::findPathConflict;
+using cli::PathRole;
+using cli::StagedFile;
 
 // Any failure to write or read an image: the message starts with the file.
 using ImageError = FileError;

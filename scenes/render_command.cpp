@@ -19,7 +19,6 @@
 #include "scenes/default_scene.h"
 #include "scenes/image_io.h"
 #include "scenes/memory_budget.h"
-#include "scenes/output_file.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"

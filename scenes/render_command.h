@@ -2,7 +2,7 @@
 // (RenderCommandOptions, parsed by parseRenderArguments), and the run that
 // loads the scene (or the built-in default), renders it one or more times and
 // writes the image, the primitive-ID buffer and the statistics.
-// Every output is staged (output_file.h) and all are renamed into place only
+// Every output is staged (cli/output_file.h) and all are renamed into place only
 // once all are written.
 // Arguments are the words after "render"; messages go to the given streams,
 // so tests run the command in-process.

@@ -1,6 +1,9 @@
 // `tessera diff` end to end through the built binary (TESSERA_CLI): images
-// rendered by `tessera render` compared with each other, and the help texts.
+// rendered by `tessera render` compared with each other, the help texts, and
+// a write that fails (a file-size limit in the child, as a full disk would).
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,7 @@ namespace {
 
 using tessera::testing::CliResult;
 using tessera::testing::runCli;
+using tessera::testing::runCliWithFileSizeLimit;
 using tessera::testing::TempDir;
 
 bool contains(const std::string& haystack, const std::string& needle) {
@@ -30,6 +34,43 @@ TEST(DiffCli, HelpTexts) {
   const CliResult bad = runCli(dir, {"diff", "only-one.png"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_TRUE(bad.err.starts_with("tessera diff: want two images")) << bad.err;
+}
+
+std::string fileText(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// --json and --diff-image are staged as render's outputs are: when a write
+// fails (EFBIG under a 256-byte file-size limit, as ENOSPC on a full disk)
+// the previous files stay as they were and no temporary is left; the JSON
+// (several KiB) fails first, and then, alone, the heat map (a PNG of about
+// 560 bytes: its header alone is 150). The error line on stderr (a file in
+// the child's directory) stays under the limit.
+TEST(DiffCli, AFailingWriteKeepsThePreviousFiles) {
+  TempDir dir("diff_cli_fsize");
+  ASSERT_EQ(runCli(dir, {"render", "-o", "a.png", "--size", "128x96"}).exitCode, 0);
+  ASSERT_EQ(runCli(dir, {"render", "-o", "b.png", "--size", "128x96", "--srgb"}).exitCode, 0);
+  std::ofstream(dir / "d.json") << "previous json";
+  std::ofstream(dir / "d.png") << "previous image";
+  const CliResult both =
+      runCliWithFileSizeLimit(dir, {"diff", "a.png", "b.png", "--json", "d.json", "--diff-image", "d.png"}, 256);
+  EXPECT_EQ(both.exitCode, 2) << both.err;
+  EXPECT_TRUE(both.err.starts_with("tessera diff: d.json: write failed")) << both.err;
+  const CliResult image = runCliWithFileSizeLimit(dir, {"diff", "a.png", "b.png", "--diff-image", "d.png"}, 256);
+  EXPECT_EQ(image.exitCode, 2) << image.err;
+  EXPECT_TRUE(image.err.starts_with("tessera diff: d.png: write failed")) << image.err;
+  EXPECT_EQ(fileText(dir / "d.json"), "previous json");
+  EXPECT_EQ(fileText(dir / "d.png"), "previous image");
+  EXPECT_EQ(dir.entryCount(), 4u);  // a.png, b.png, d.json, d.png: no temporary
+  // The limit is what fails: without it the same command replaces both.
+  const CliResult ok = runCliWithFileSizeLimit(
+      dir, {"diff", "a.png", "b.png", "--json", "d.json", "--diff-image", "d.png"}, RLIM_INFINITY);
+  EXPECT_EQ(ok.exitCode, 1) << ok.err;  // the images differ: the test fails, the files are written
+  EXPECT_TRUE(fileText(dir / "d.json").starts_with("{")) << fileText(dir / "d.json");
+  EXPECT_TRUE(fileText(dir / "d.png").starts_with("\x89PNG"));
 }
 
 // The same scene rendered twice is identical whatever the thread count

@@ -205,7 +205,44 @@ TEST_F(GreyPair, UnreadableFilesAreErrorsNamingTheFile) {
 TEST_F(GreyPair, UnwritableJsonIsAnError) {
   const DiffRun r = diff({a, a, "--json", (dir / "no" / "such" / "dir.json").string()});
   EXPECT_EQ(r.status, kDiffError);
-  EXPECT_TRUE(contains(r.err, "dir.json: cannot write")) << r.err;
+  EXPECT_TRUE(contains(r.err, "dir.json: directory ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "does not exist")) << r.err;
+}
+
+std::string fileBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// An output naming an input (however spelt: a symlink counts) or the other
+// output is a usage error, and nothing is written: the inputs keep their
+// bytes and no other file appears.
+TEST_F(GreyPair, AnOutputNamingAnInputOrTheOtherOutputWritesNothing) {
+  const std::string bytesA = fileBytes(a), bytesB = fileBytes(b);
+  fs::create_symlink(b, dir / "link.png");
+  writeIds(dir / "ids.tif", 4, 4, std::vector<std::uint32_t>(16, 0));
+  const std::string ids = (dir / "ids.tif").string(), idsBytes = fileBytes(ids);
+  const std::string j = (dir / "d.json").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{a, b, "--json", a}, "--json (" + a + ") names image A (" + a + "), which would be overwritten"},
+      {{a, b, "--diff-image", (dir / "link.png").string()}, "--diff-image"},
+      {{a, b, "--diff-image", (dir / "." / "b.png").string()}, "names image B"},
+      {{a, b, "--mask-ids", ids, ids, "--json", ids}, "names --mask-ids A_IDS"},
+      {{a, b, "--json", j, "--diff-image", j}, "name the same file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const DiffRun r = diff(args);
+    EXPECT_EQ(r.status, kDiffError) << message;
+    EXPECT_TRUE(r.err.starts_with("tessera diff: ")) << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_EQ(fileBytes(a), bytesA);
+  EXPECT_EQ(fileBytes(b), bytesB);
+  EXPECT_EQ(fileBytes(ids), idsBytes);
+  EXPECT_EQ(dir.entryCount(), 4u);  // a.png, b.png, link.png, ids.tif: no output, no temporary
 }
 
 TEST_F(GreyPair, UsageErrors) {

@@ -1,5 +1,6 @@
 // `tessera accuracy` in-process: the CSV it appends, resuming, the markdown
-// table, the heat map, and usage errors.
+// table, the heat map, and usage errors; through the built binary, a write
+// that fails (a file-size limit in the child, as a full disk would).
 #include "reference/accuracy_command.h"
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/cli_process.h"
 #include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
@@ -72,6 +74,93 @@ TEST(AccuracyCommand, AppendsRowsResumesAndWritesTheTable) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(lines(csv).size(), 9u);
   EXPECT_NE(r.err.find("0 case(s) measured"), std::string::npos) << r.err;
+}
+
+std::string fileText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// An output naming the scene file (however spelt) or another output is a
+// usage error before anything is written: the scene keeps its bytes and no
+// CSV, table or heat map appears.
+TEST(AccuracyCommand, AnOutputNamingTheSceneOrAnotherOutputWritesNothing) {
+  TempDir dir("accuracy_conflict");
+  const fs::path scene = dir.path() / "s.json";
+  std::ofstream(scene) << kScene;
+  const std::string s = scene.string(), dotted = (dir.path() / "." / "s.json").string(),
+                    csv = (dir.path() / "a.csv").string();
+  const std::vector<std::string> sweep = {"--paths", "phong", "--models", "blinn", "--precisions", "float",
+                                          "--tessellations", "4x8", "--repeat", "1"};
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{s, "--csv", dotted}, "--csv (" + dotted + ") names the scene file (" + s + "), which would be overwritten"},
+      {{s, "--csv", csv, "--markdown", s}, "--markdown (" + s + ") names the scene file"},
+      {{s, "--csv", csv, "--heat-map", "phong,blinn,4x8,float=" + s}, "--heat-map (" + s + ") names the scene file"},
+      {{s, "--csv", csv, "--markdown", csv}, "--csv (" + csv + ") and --markdown (" + csv + ") name the same file"},
+  };
+  for (auto [args, message] : cases) {
+    args.insert(args.end(), sweep.begin(), sweep.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 2) << message;
+    EXPECT_TRUE(r.err.starts_with("tessera: ")) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(fileText(scene), kScene);
+  EXPECT_EQ(dir.entryCount(), 1u);
+}
+
+// Every output is staged: when a write fails (EFBIG under an 800-byte
+// file-size limit, as ENOSPC on a full disk) the previous file stays as it
+// was and no temporary is left. The CSV is replaced whole after each row, so
+// the rows measured before the failure are kept; the heat map and the table
+// are replaced only at the end. (The limit is above what the progress bar
+// and the message write to stderr, which is a file in the child's directory.)
+TEST(AccuracyCommand, AFailingWriteKeepsThePreviousFiles) {
+  TempDir dir("accuracy_fsize");
+  std::ofstream(dir / "s.json") << kScene;
+  constexpr rlim_t kLimit = 800;
+  auto sweep = [](const std::string& paths, std::vector<std::string> extra, const std::string& tessellation = "4x8") {
+    std::vector<std::string> args = {"accuracy", "s.json", "--csv", "a.csv", "--paths", paths, "--models", "blinn",
+                                     "--tessellations", tessellation, "--repeat", "1", "--threads", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const std::string all = "flat_constant,flat,gouraud,phong";
+  ASSERT_EQ(tessera::testing::runCli(dir, sweep(all, {})).exitCode, 0);
+  const std::string eightRows = fileText(dir / "a.csv");
+  ASSERT_EQ(lines(dir / "a.csv").size(), 9u);
+  ASSERT_GT(eightRows.size(), kLimit);
+  // A new case: the CSV with its row is over the limit, so its write fails.
+  tessera::testing::CliResult r =
+      tessera::testing::runCliWithFileSizeLimit(dir, sweep("phong", {}, "8x16"), kLimit);
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("a.csv: write failed"), std::string::npos) << r.err;
+  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
+  // The measured cases again (the CSV is not rewritten), with a heat map or a
+  // table over the limit: each keeps its previous contents.
+  std::ofstream(dir / "h.f32") << "previous heat map";
+  std::ofstream(dir / "a.md") << "previous table";
+  for (const std::vector<std::string>& extra : std::vector<std::vector<std::string>>{
+           {"--heat-map", "phong,blinn,4x8,float=h.f32"}, {"--markdown", "a.md"}}) {
+    r = tessera::testing::runCliWithFileSizeLimit(dir, sweep(all, extra), kLimit);
+    EXPECT_EQ(r.exitCode, 1) << extra[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(extra[0] == "--markdown" ? "a.md: write failed" : "h.f32: write failed"), std::string::npos)
+        << r.err;
+  }
+  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
+  EXPECT_EQ(fileText(dir / "h.f32"), "previous heat map");
+  EXPECT_EQ(fileText(dir / "a.md"), "previous table");
+  EXPECT_EQ(dir.entryCount(), 4u);  // s.json, a.csv, h.f32, a.md: no temporary
+  // The limit is what fails: without it the same command replaces both.
+  r = tessera::testing::runCliWithFileSizeLimit(
+      dir, sweep(all, {"--heat-map", "phong,blinn,4x8,float=h.f32", "--markdown", "a.md"}), RLIM_INFINITY);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(fs::file_size(dir / "h.f32"), std::string("48 36\n").size() + 48u * 36u * 4u);
+  EXPECT_EQ(lines(dir / "a.md").size(), 10u);
+  EXPECT_GT(fs::file_size(dir / "a.md"), kLimit);
+  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
 }
 
 TEST(AccuracyArguments, ListsAndRepeats) {

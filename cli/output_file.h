@@ -5,7 +5,9 @@
 // destination. Several outputs are staged first and renamed afterwards, so a
 // failure while writing any of them leaves every existing destination as it
 // was. Also: the check that no output names an input or another output.
-// Does not: encode images (image_io.h) or pick formats.
+// Used by every command that writes files (render, diff, accuracy, glsl),
+// so it lives in cli/, the lowest room they all share.
+// Does not: encode images (scenes/image_io.h) or pick formats.
 #pragma once
 
 #include <filesystem>
@@ -15,7 +17,7 @@
 #include <string>
 #include <string_view>
 
-namespace tessera::scenes {
+namespace tessera::cli {
 
 // Any failure to read or write a file; the message starts with the file.
 struct FileError : std::runtime_error {
@@ -80,4 +82,4 @@ struct PathRole {
 // gives equal paths.
 std::optional<std::string> findPathConflict(std::span<const PathRole> outputs, std::span<const PathRole> inputs);
 
-}  // namespace tessera::scenes
+}  // namespace tessera::cli

@@ -1,5 +1,5 @@
 // output_file.cpp — temporary file, fsync, close, rename; see output_file.h.
-#include "scenes/output_file.h"
+#include "cli/output_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 #include <system_error>
 #include <utility>
 
-namespace tessera::scenes {
+namespace tessera::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -152,4 +152,4 @@ std::optional<std::string> findPathConflict(std::span<const PathRole> outputs, s
   return std::nullopt;
 }
 
-}  // namespace tessera::scenes
+}  // namespace tessera::cli

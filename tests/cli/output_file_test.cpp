@@ -1,6 +1,6 @@
 // StagedFile's temporary-then-rename protocol and findPathConflict's notion
 // of "the same file", in-process (the CLI's use of both is in cli_test.cpp).
-#include "scenes/output_file.h"
+#include "cli/output_file.h"
 
 #include <filesystem>
 #include <fstream>
@@ -12,7 +12,7 @@
 
 #include "tests/support/temp_dir.h"
 
-namespace tessera::scenes {
+namespace tessera::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -96,4 +96,4 @@ TEST(PathConflict, SameFileHoweverSpelt) {
 }
 
 }  // namespace
-}  // namespace tessera::scenes
+}  // namespace tessera::cli
