@@ -23,10 +23,19 @@
 
 include(CMakePackageConfigHelpers)
 
+# Position-independent code for the installed static libraries, so that a
+# consumer can link them into a shared library of its own (a plugin, a
+# Python module); InstalledPackageBuildsTheExample builds one. Debian's GCC
+# compiles PIE (-fPIE) by default already, so -fPIC only adds symbol
+# interposition; measured on the bunny's raster stage (1080p, Phong, 2
+# threads, loaded machine): 55.0 against 53.7 ms, about 2.5 %, and no
+# difference in the whole frame (README, "Use it as a library").
+# TESSERA_PIC=OFF drops it for a build that only runs the tessera command.
+option(TESSERA_PIC "Build the installed static libraries as position-independent code (-fPIC)" ON)
 set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_scenes tessera_compare tessera_reference tessera_glsl)
 foreach(library IN LISTS TESSERA_LIBRARIES)
   string(REPLACE "tessera_" "" name ${library})
-  set_target_properties(${library} PROPERTIES EXPORT_NAME ${name})
+  set_target_properties(${library} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ${TESSERA_PIC})
   add_library(Tessera::${name} ALIAS ${library})
 endforeach()
 add_executable(Tessera::tessera ALIAS tessera)

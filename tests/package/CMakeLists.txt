@@ -1,7 +1,9 @@
 # InstalledPackageBuildsTheExample: Tessera as a library, end to end.
 # cmake --install of this build into a temporary prefix, then examples/
 # configured against it with CMAKE_PREFIX_PATH, built, run, and its image
-# checked pixel by pixel against the exact sphere (check_example_image.cpp).
+# checked pixel by pixel against the exact sphere (check_example_image.cpp);
+# with TESSERA_PIC (the default), also a shared library linking the installed
+# static libraries, and a program using it.
 # Needs the whole build (the install takes every installed target).
 # Not under the sanitizer presets: their libraries need the sanitizer
 # runtimes, which the example is not built with (nothing here is about memory).
@@ -18,7 +20,8 @@ if(TESSERA_SANITIZE STREQUAL "")
                    -DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                    -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                    -DCHECKER=$<TARGET_FILE:tessera_example_image_check>
+                   -DPIC=${TESSERA_PIC}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_package_test.cmake)
-  # Configure + one compile + link: ~25 s on an idle core.
+  # Configure + two compiles + links: ~60 s on an idle core.
   set_tests_properties(InstalledPackageBuildsTheExample PROPERTIES TIMEOUT 600)
 endif()

@@ -7,7 +7,9 @@
 #      for the raster and shading components only), and an unknown
 #      component is refused by name;
 #   3. examples/ configured with CMAKE_PREFIX_PATH=WORK_DIR/prefix, built, run;
-#   4. CHECKER passes on the image it wrote.
+#   4. CHECKER passes on the image it wrote;
+#   5. a shared library linking the installed static libraries (they are
+#      position-independent code), and a program using it, built and run.
 foreach(var BUILD_DIR EXAMPLE_DIR WORK_DIR GENERATOR CXX_COMPILER CHECKER)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "installed_package_test.cmake: -D${var}=... is required")
@@ -99,3 +101,102 @@ run("run the example" ${WORK_DIR}/build/tessera-example-normals ${WORK_DIR}/norm
 
 # 4. Its pixels against the exact sphere.
 run("check the image" ${CHECKER} ${WORK_DIR}/normals.png)
+
+# 5. (With TESSERA_PIC, the default.) A shared library (a plugin, say) that links the installed static
+# libraries: every object it pulls in must be position-independent code, or
+# the link fails ("relocation R_X86_64_32 ... recompile with -fPIC"). It
+# calls into raster and shading (the ISA kernels included), scenes, cli,
+# reference, compare and glsl, so that objects of every library are pulled
+# in; the program checks what it computed: the default scene's sphere covers
+# as many pixels rasterized as in the analytic truth (within 2 %, the edge
+# pixels), the two images agree to over 30 dB where both cover, and one
+# GLSL program is emitted for its one object.
+if(NOT PIC)
+  message("TESSERA_PIC is off: the libraries are not position-independent, no shared library is built")
+  return()
+endif()
+set(shared ${WORK_DIR}/shared-consumer)
+file(WRITE ${shared}/plugin.cpp [=[
+#include <cstdint>
+#include <vector>
+
+#include "cli/output_file.h"
+#include "compare/image_compare.h"
+#include "glsl/emitter.h"
+#include "raster/framebuffer.h"
+#include "raster/pipeline.h"
+#include "reference/truth_renderer.h"
+#include "scenes/default_scene.h"
+#include "scenes/render.h"
+
+using namespace tessera;
+
+namespace {
+compare::Image rgb(const raster::Framebuffer& fb) {
+  compare::Image image;
+  image.width = fb.width();
+  image.height = fb.height();
+  image.channels = 3;
+  image.channelNames = {"R", "G", "B"};
+  for (const glm::vec4& c : fb.colors()) image.pixels.insert(image.pixels.end(), {c.r, c.g, c.b});
+  return image;
+}
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int pluginCoverage(long* rasterized, long* truth, double* psnr) {
+  scenes::Scene scene = scenes::defaultScene();
+  scenes::setImageSize(scene, 64, 48);
+  scenes::prepareObjects(scene);
+  raster::Renderer renderer(raster::RenderOptions{1, raster::kDefaultTileSize});
+  raster::Framebuffer fb(64, 48);
+  scenes::renderScene(scene, renderer, fb);
+  raster::Framebuffer exact(64, 48, raster::PrimitiveIdPlane::No);
+  reference::TruthRenderer(scene).render(exact, 1);
+  compare::Mask both{64, 48, std::vector<std::uint8_t>(64 * 48, 0)};
+  *rasterized = *truth = 0;
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const bool r = fb.primitiveId(x, y) != raster::kNoPrimitive, t = reference::truthCovers(exact, x, y);
+      *rasterized += r;
+      *truth += t;
+      both.covered[std::size_t(y) * 64 + std::size_t(x)] = r && t;
+    }
+  }
+  const compare::Image a = rgb(exact), b = rgb(fb);
+  const double thresholds[] = {1.0 / 255.0};
+  *psnr = compare::computeStats(a, b, both, compare::findNonFiniteMismatches(a, b, both), thresholds).overall.psnr;
+  const cli::PathRole outputs[] = {{"-o", "a.png"}, {"--json", "b.json"}};
+  if (cli::findPathConflict(outputs, {})) return -1;
+  return int(glsl::emitScene(scene).size());
+}
+]=])
+file(WRITE ${shared}/main.cpp [=[
+#include <cstdio>
+#include <cstdlib>
+
+extern "C" int pluginCoverage(long* rasterized, long* truth, double* psnr);
+
+int main() {
+  long rasterized = 0, truth = 0;
+  double psnr = 0;
+  const int programs = pluginCoverage(&rasterized, &truth, &psnr);
+  std::printf("through the shared library: %ld pixels rasterized, %ld covered by the truth, %.1f dB, %d program(s)\n",
+              rasterized, truth, psnr, programs);
+  const bool ok = programs == 1 && truth > 0 && std::labs(rasterized - truth) * 50 <= truth && psnr > 30;
+  return ok ? 0 : 1;
+}
+]=])
+file(WRITE ${shared}/CMakeLists.txt [=[
+cmake_minimum_required(VERSION 3.22)
+project(SharedConsumer LANGUAGES CXX)
+find_package(Tessera REQUIRED)
+add_library(tessera_plugin SHARED plugin.cpp)
+target_compile_features(tessera_plugin PRIVATE cxx_std_20)
+target_link_libraries(tessera_plugin PRIVATE Tessera::reference Tessera::compare Tessera::glsl)
+add_executable(plugin_user main.cpp)
+target_link_libraries(plugin_user PRIVATE tessera_plugin)
+]=])
+run("configure a shared-library consumer" ${CMAKE_COMMAND} -S ${shared} -B ${shared}/build -G ${GENERATOR}
+    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${launcher} -DCMAKE_PREFIX_PATH=${prefix})
+run("build the shared library and its program" ${CMAKE_COMMAND} --build ${shared}/build)
+run("run the program" ${shared}/build/plugin_user)
