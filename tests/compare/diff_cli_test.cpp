@@ -17,6 +17,7 @@ namespace {
 using tessera::testing::CliResult;
 using tessera::testing::runCli;
 using tessera::testing::runCliWithFileSizeLimit;
+using tessera::testing::readWholeFile;
 using tessera::testing::TempDir;
 
 bool contains(const std::string& haystack, const std::string& needle) {
@@ -34,13 +35,6 @@ TEST(DiffCli, HelpTexts) {
   const CliResult bad = runCli(dir, {"diff", "only-one.png"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_TRUE(bad.err.starts_with("tessera diff: want two images")) << bad.err;
-}
-
-std::string fileText(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // --json and --diff-image are staged as render's outputs are: when a write
@@ -62,15 +56,15 @@ TEST(DiffCli, AFailingWriteKeepsThePreviousFiles) {
   const CliResult image = runCliWithFileSizeLimit(dir, {"diff", "a.png", "b.png", "--diff-image", "d.png"}, 256);
   EXPECT_EQ(image.exitCode, 2) << image.err;
   EXPECT_TRUE(image.err.starts_with("tessera diff: d.png: write failed")) << image.err;
-  EXPECT_EQ(fileText(dir / "d.json"), "previous json");
-  EXPECT_EQ(fileText(dir / "d.png"), "previous image");
+  EXPECT_EQ(readWholeFile(dir / "d.json"), "previous json");
+  EXPECT_EQ(readWholeFile(dir / "d.png"), "previous image");
   EXPECT_EQ(dir.entryCount(), 4u);  // a.png, b.png, d.json, d.png: no temporary
   // The limit is what fails: without it the same command replaces both.
   const CliResult ok = runCliWithFileSizeLimit(
       dir, {"diff", "a.png", "b.png", "--json", "d.json", "--diff-image", "d.png"}, RLIM_INFINITY);
   EXPECT_EQ(ok.exitCode, 1) << ok.err;  // the images differ: the test fails, the files are written
-  EXPECT_TRUE(fileText(dir / "d.json").starts_with("{")) << fileText(dir / "d.json");
-  EXPECT_TRUE(fileText(dir / "d.png").starts_with("\x89PNG"));
+  EXPECT_TRUE(readWholeFile(dir / "d.json").starts_with("{")) << readWholeFile(dir / "d.json");
+  EXPECT_TRUE(readWholeFile(dir / "d.png").starts_with("\x89PNG"));
 }
 
 // The same scene rendered twice is identical whatever the thread count

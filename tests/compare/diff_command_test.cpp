@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using tessera::testing::TempDir;
+using tessera::testing::readWholeFile;
 
 void writePixels(const fs::path& file, int w, int h, int channels, OIIO::TypeDesc type, const void* data) {
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(file.string());
@@ -209,21 +210,14 @@ TEST_F(GreyPair, UnwritableJsonIsAnError) {
   EXPECT_TRUE(contains(r.err, "does not exist")) << r.err;
 }
 
-std::string fileBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // An output naming an input (however spelt: a symlink counts) or the other
 // output is a usage error, and nothing is written: the inputs keep their
 // bytes and no other file appears.
 TEST_F(GreyPair, AnOutputNamingAnInputOrTheOtherOutputWritesNothing) {
-  const std::string bytesA = fileBytes(a), bytesB = fileBytes(b);
+  const std::string bytesA = readWholeFile(a), bytesB = readWholeFile(b);
   fs::create_symlink(b, dir / "link.png");
   writeIds(dir / "ids.tif", 4, 4, std::vector<std::uint32_t>(16, 0));
-  const std::string ids = (dir / "ids.tif").string(), idsBytes = fileBytes(ids);
+  const std::string ids = (dir / "ids.tif").string(), idsBytes = readWholeFile(ids);
   const std::string j = (dir / "d.json").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{a, b, "--json", a}, "--json (" + a + ") names image A (" + a + "), which would be overwritten"},
@@ -239,9 +233,9 @@ TEST_F(GreyPair, AnOutputNamingAnInputOrTheOtherOutputWritesNothing) {
     EXPECT_TRUE(contains(r.err, message)) << r.err;
     EXPECT_EQ(r.out, "");
   }
-  EXPECT_EQ(fileBytes(a), bytesA);
-  EXPECT_EQ(fileBytes(b), bytesB);
-  EXPECT_EQ(fileBytes(ids), idsBytes);
+  EXPECT_EQ(readWholeFile(a), bytesA);
+  EXPECT_EQ(readWholeFile(b), bytesB);
+  EXPECT_EQ(readWholeFile(ids), idsBytes);
   EXPECT_EQ(dir.entryCount(), 4u);  // a.png, b.png, link.png, ids.tif: no output, no temporary
 }
 
@@ -285,14 +279,9 @@ TEST(DiffCommand, HelpListsEveryOption) {
   tessera::testing::expectHelpListsExactly(diffHelp(),
                                            {"--test", "--threshold", "--mask", "--mask-ids", "--ids", "--json",
                                             "--diff-image", "-h", "--help"},
-                                           [](const std::vector<std::string>& args) -> std::string {
-                                             try {
-                                               parseDiffArguments(args);
-                                             } catch (const std::exception& e) {
-                                               return e.what();
-                                             }
-                                             return "";
-                                           });
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return parseDiffArguments(args);
+                                           }));
 }
 
 TEST(DiffCommand, ParsesTestSpecs) {

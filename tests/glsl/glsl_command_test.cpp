@@ -95,14 +95,9 @@ TEST(GlslCommand, HelpAndErrorsInProcess) {
   // The generated help lists every option (written out here by hand), and
   // the parser knows each one.
   tessera::testing::expectHelpListsExactly(tessera::glsl::glslHelp(), {"-o", "--output", "--size", "-h", "--help"},
-                                           [](const std::vector<std::string>& args) -> std::string {
-                                             try {
-                                               tessera::glsl::parseGlslArguments(args);
-                                             } catch (const std::exception& e) {
-                                               return e.what();
-                                             }
-                                             return "";
-                                           });
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return tessera::glsl::parseGlslArguments(args);
+                                           }));
   EXPECT_EQ(run({}).status, 2);
   EXPECT_EQ(run({std::string(TESSERA_SOURCE_DIR) + "/scenes/default.json"}).status, 2);
   const Result missing = run({(dir / "missing.json").string(), "-o", (dir / "out").string()});

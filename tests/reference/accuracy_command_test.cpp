@@ -20,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using tessera::testing::TempDir;
+using tessera::testing::readWholeFile;
 
 struct Result {
   int status;
@@ -76,13 +77,6 @@ TEST(AccuracyCommand, AppendsRowsResumesAndWritesTheTable) {
   EXPECT_NE(r.err.find("0 case(s) measured"), std::string::npos) << r.err;
 }
 
-std::string fileText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // An output naming the scene file (however spelt) or another output is a
 // usage error before anything is written: the scene keeps its bytes and no
 // CSV, table or heat map appears.
@@ -107,7 +101,7 @@ TEST(AccuracyCommand, AnOutputNamingTheSceneOrAnotherOutputWritesNothing) {
     EXPECT_TRUE(r.err.starts_with("tessera: ")) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
   }
-  EXPECT_EQ(fileText(scene), kScene);
+  EXPECT_EQ(readWholeFile(scene), kScene);
   EXPECT_EQ(dir.entryCount(), 1u);
 }
 
@@ -129,7 +123,7 @@ TEST(AccuracyCommand, AFailingWriteKeepsThePreviousFiles) {
   };
   const std::string all = "flat_constant,flat,gouraud,phong";
   ASSERT_EQ(tessera::testing::runCli(dir, sweep(all, {})).exitCode, 0);
-  const std::string eightRows = fileText(dir / "a.csv");
+  const std::string eightRows = readWholeFile(dir / "a.csv");
   ASSERT_EQ(lines(dir / "a.csv").size(), 9u);
   ASSERT_GT(eightRows.size(), kLimit);
   // A new case: the CSV with its row is over the limit, so its write fails.
@@ -137,7 +131,7 @@ TEST(AccuracyCommand, AFailingWriteKeepsThePreviousFiles) {
       tessera::testing::runCliWithFileSizeLimit(dir, sweep("phong", {}, "8x16"), kLimit);
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("a.csv: write failed"), std::string::npos) << r.err;
-  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
+  EXPECT_EQ(readWholeFile(dir / "a.csv"), eightRows);
   // The measured cases again (the CSV is not rewritten), with a heat map or a
   // table over the limit: each keeps its previous contents.
   std::ofstream(dir / "h.f32") << "previous heat map";
@@ -149,9 +143,9 @@ TEST(AccuracyCommand, AFailingWriteKeepsThePreviousFiles) {
     EXPECT_NE(r.err.find(extra[0] == "--markdown" ? "a.md: write failed" : "h.f32: write failed"), std::string::npos)
         << r.err;
   }
-  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
-  EXPECT_EQ(fileText(dir / "h.f32"), "previous heat map");
-  EXPECT_EQ(fileText(dir / "a.md"), "previous table");
+  EXPECT_EQ(readWholeFile(dir / "a.csv"), eightRows);
+  EXPECT_EQ(readWholeFile(dir / "h.f32"), "previous heat map");
+  EXPECT_EQ(readWholeFile(dir / "a.md"), "previous table");
   EXPECT_EQ(dir.entryCount(), 4u);  // s.json, a.csv, h.f32, a.md: no temporary
   // The limit is what fails: without it the same command replaces both.
   r = tessera::testing::runCliWithFileSizeLimit(
@@ -160,7 +154,7 @@ TEST(AccuracyCommand, AFailingWriteKeepsThePreviousFiles) {
   EXPECT_EQ(fs::file_size(dir / "h.f32"), std::string("48 36\n").size() + 48u * 36u * 4u);
   EXPECT_EQ(lines(dir / "a.md").size(), 10u);
   EXPECT_GT(fs::file_size(dir / "a.md"), kLimit);
-  EXPECT_EQ(fileText(dir / "a.csv"), eightRows);
+  EXPECT_EQ(readWholeFile(dir / "a.csv"), eightRows);
 }
 
 TEST(AccuracyArguments, ListsAndRepeats) {
@@ -203,14 +197,9 @@ TEST(AccuracyArguments, HelpListsEveryOption) {
                                            {"--csv", "--markdown", "--size", "--threads", "--repeat", "--paths",
                                             "--models", "--tessellations", "--precisions", "--heat-map", "-h",
                                             "--help"},
-                                           [](const std::vector<std::string>& args) -> std::string {
-                                             try {
-                                               parseAccuracyArguments(args);
-                                             } catch (const std::exception& e) {
-                                               return e.what();
-                                             }
-                                             return "";
-                                           });
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return parseAccuracyArguments(args);
+                                           }));
 }
 
 }  // namespace

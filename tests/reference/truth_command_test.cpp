@@ -95,14 +95,9 @@ TEST(TruthCommand, UsageErrorsAndHelp) {
 // parser knows each one.
 TEST(TruthArguments, HelpListsEveryOption) {
   tessera::testing::expectHelpListsExactly(truthHelp(), {"-o", "--output", "--size", "--threads", "-h", "--help"},
-                                           [](const std::vector<std::string>& args) -> std::string {
-                                             try {
-                                               parseTruthArguments(args);
-                                             } catch (const std::exception& e) {
-                                               return e.what();
-                                             }
-                                             return "";
-                                           });
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return parseTruthArguments(args);
+                                           }));
 }
 
 TEST(TruthArguments, OptionsDefaultsAndRepeats) {

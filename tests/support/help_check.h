@@ -6,6 +6,7 @@
 // either side fails the test; the list in the test is the independent side.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <set>
 #include <sstream>
@@ -35,6 +36,20 @@ inline std::set<std::string> helpOptionNames(const std::string& help) {
   return names;
 }
 
+// The message of the exception `parse(args)` throws, or "" when it accepts
+// `args`: the usageError argument of expectHelpListsExactly.
+template <class Parse>
+std::function<std::string(const std::vector<std::string>&)> messageOf(Parse parse) {
+  return [parse](const std::vector<std::string>& args) -> std::string {
+    try {
+      parse(args);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+}
+
 // `help` lists exactly `options`, and `usageError(args)` (the parser's
 // message for `args`, "" when it accepts them) never calls one of them
 // unknown, alone or with a value.
@@ -42,7 +57,8 @@ inline void expectHelpListsExactly(const std::string& help, const std::set<std::
                                    const std::function<std::string(const std::vector<std::string>&)>& usageError) {
   EXPECT_EQ(helpOptionNames(help), options) << help;
   for (const std::string& option : options) {
-    for (const std::vector<std::string>& args : {std::vector<std::string>{option}, std::vector<std::string>{option, "1"}}) {
+    const std::vector<std::string> alone{option}, withValue{option, "1"};
+    for (const std::vector<std::string>& args : {alone, withValue}) {
       const std::string message = usageError(args);
       EXPECT_FALSE(message.starts_with("unknown option")) << option << ": " << message;
     }

@@ -4,11 +4,21 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iterator>
 #include <string>
 #include <system_error>
 
 namespace tessera::testing {
+
+// The whole of a file's bytes ("" if it cannot be read).
+inline std::string readWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 class TempDir {
  public:
