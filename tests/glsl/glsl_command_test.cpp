@@ -17,6 +17,7 @@
 
 #include "tests/support/cli_process.h"
 #include "tests/support/help_check.h"
+#include "tests/support/in_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
@@ -24,15 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using tessera::testing::TempDir;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = tessera::testing::CommandResult;
 
 Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = tessera::glsl::runGlslCommand(args, out, err);
-  return {status, out.str(), err.str()};
+  return tessera::testing::runInProcess(tessera::glsl::runGlslCommand, args);
 }
 
 std::string readFile(const fs::path& path) {

@@ -13,6 +13,7 @@
 
 #include "tests/support/cli_process.h"
 #include "tests/support/help_check.h"
+#include "tests/support/in_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::reference {
@@ -22,16 +23,9 @@ namespace fs = std::filesystem;
 using tessera::testing::TempDir;
 using tessera::testing::readWholeFile;
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = tessera::testing::CommandResult;
 
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = runAccuracyCommand(args, out, err);
-  return {status, out.str(), err.str()};
-}
+Result run(const std::vector<std::string>& args) { return tessera::testing::runInProcess(runAccuracyCommand, args); }
 
 std::vector<std::string> lines(const fs::path& p) {
   std::ifstream in(p);

@@ -14,6 +14,7 @@
 #include "scenes/image_io.h"
 
 #include "tests/support/help_check.h"
+#include "tests/support/in_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::reference {
@@ -24,16 +25,9 @@ using tessera::testing::TempDir;
 
 void writeFile(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = tessera::testing::CommandResult;
 
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = runTruthCommand(args, out, err);
-  return {status, out.str(), err.str()};
-}
+Result run(const std::vector<std::string>& args) { return tessera::testing::runInProcess(runTruthCommand, args); }
 
 constexpr const char* kSphereScene = R"({
   "image": {"width": 40, "height": 30, "background": [0.1, 0.2, 0.3, 1]},
