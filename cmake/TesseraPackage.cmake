@@ -13,7 +13,8 @@
 #   Tessera::shading    the lecture's lighting and the built-in shader paths; -> raster
 #   Tessera::scenes     scene files, meshes, shapes, image I/O; -> shading; OpenImageIO,
 #                       assimp and nlohmann_json privately
-#   Tessera::compare    image comparison (`tessera diff`); OpenImageIO, nlohmann_json privately
+#   Tessera::cli        the command line (CLI11) and StagedFile (all-or-nothing outputs)
+#   Tessera::compare    image comparison (`tessera diff`); -> cli; OpenImageIO, nlohmann_json privately
 #   Tessera::reference  the analytic ground truth (`tessera truth`); -> scenes, compare
 #   Tessera::glsl       the lighting as GLSL (`tessera glsl`); -> scenes
 # Which headers are API and which are internal: docs/api.md.
@@ -22,10 +23,19 @@
 
 include(CMakePackageConfigHelpers)
 
+# Position-independent code for the installed static libraries, so that a
+# consumer can link them into a shared library of its own (a plugin, a
+# Python module); InstalledPackageBuildsTheExample builds one. Debian's GCC
+# compiles PIE (-fPIE) by default already, so -fPIC only adds symbol
+# interposition; measured on the bunny's raster stage (1080p, Phong, 2
+# threads, loaded machine): 55.0 against 53.7 ms, about 2.5 %, and no
+# difference in the whole frame (README, "Use it as a library").
+# TESSERA_PIC=OFF drops it for a build that only runs the tessera command.
+option(TESSERA_PIC "Build the installed static libraries as position-independent code (-fPIC)" ON)
 set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_scenes tessera_compare tessera_reference tessera_glsl)
 foreach(library IN LISTS TESSERA_LIBRARIES)
   string(REPLACE "tessera_" "" name ${library})
-  set_target_properties(${library} PROPERTIES EXPORT_NAME ${name})
+  set_target_properties(${library} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ${TESSERA_PIC})
   add_library(Tessera::${name} ALIAS ${library})
 endforeach()
 add_executable(Tessera::tessera ALIAS tessera)

@@ -1,7 +1,8 @@
 // diff_command.h — the `tessera diff A B` command: parses its arguments into
 // DiffOptions, reads the two images, compares them (compare/image_compare.h),
-// prints a summary, optionally writes JSON and a heat map, and returns the
-// exit status against the chosen test.
+// prints a summary, optionally writes JSON and a heat map (both staged,
+// cli/output_file.h, and renamed into place only once both are written), and
+// returns the exit status against the chosen test.
 // Exit status: 0 the test passes, 1 it fails, 2 an error (bad usage, an
 // unreadable or unwritable file, images of different sizes or layouts).
 // Does not: render anything; it takes its arguments and streams as
@@ -62,8 +63,8 @@ struct DiffOptions {
 // (a bad or repeated option, not two images, an output naming an input).
 DiffOptions parseDiffArguments(std::span<const std::string> args);
 
-// `tessera diff --help`.
-std::string_view diffHelp();
+// `tessera diff --help`, generated from the declared options (cli/help.h).
+std::string diffHelp();
 
 // Runs `tessera diff ARGS...`: the summary goes to `out` (to `err` when the
 // JSON goes to stdout with --json -), errors to `err` as one line

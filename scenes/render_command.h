@@ -2,7 +2,7 @@
 // (RenderCommandOptions, parsed by parseRenderArguments), and the run that
 // loads the scene (or the built-in default), renders it one or more times and
 // writes the image, the primitive-ID buffer and the statistics.
-// Every output is staged (output_file.h) and all are renamed into place only
+// Every output is staged (cli/output_file.h) and all are renamed into place only
 // once all are written.
 // Arguments are the words after "render"; messages go to the given streams,
 // so tests run the command in-process.
@@ -64,7 +64,7 @@ int runRender(const RenderCommandOptions& options, std::ostream& out, std::ostre
 // error) or 2 (usage error).
 int renderCommand(std::span<const std::string> args, std::ostream& out, std::ostream& err);
 
-// `tessera render --help`.
-std::string_view renderHelp();
+// `tessera render --help`, generated from the declared options (cli/help.h).
+std::string renderHelp();
 
 }  // namespace tessera::scenes

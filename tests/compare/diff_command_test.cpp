@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::compare {
@@ -23,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using tessera::testing::TempDir;
+using tessera::testing::readWholeFile;
 
 void writePixels(const fs::path& file, int w, int h, int channels, OIIO::TypeDesc type, const void* data) {
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(file.string());
@@ -204,7 +206,37 @@ TEST_F(GreyPair, UnreadableFilesAreErrorsNamingTheFile) {
 TEST_F(GreyPair, UnwritableJsonIsAnError) {
   const DiffRun r = diff({a, a, "--json", (dir / "no" / "such" / "dir.json").string()});
   EXPECT_EQ(r.status, kDiffError);
-  EXPECT_TRUE(contains(r.err, "dir.json: cannot write")) << r.err;
+  EXPECT_TRUE(contains(r.err, "dir.json: directory ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "does not exist")) << r.err;
+}
+
+// An output naming an input (however spelt: a symlink counts) or the other
+// output is a usage error, and nothing is written: the inputs keep their
+// bytes and no other file appears.
+TEST_F(GreyPair, AnOutputNamingAnInputOrTheOtherOutputWritesNothing) {
+  const std::string bytesA = readWholeFile(a), bytesB = readWholeFile(b);
+  fs::create_symlink(b, dir / "link.png");
+  writeIds(dir / "ids.tif", 4, 4, std::vector<std::uint32_t>(16, 0));
+  const std::string ids = (dir / "ids.tif").string(), idsBytes = readWholeFile(ids);
+  const std::string j = (dir / "d.json").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{a, b, "--json", a}, "--json (" + a + ") names image A (" + a + "), which would be overwritten"},
+      {{a, b, "--diff-image", (dir / "link.png").string()}, "--diff-image"},
+      {{a, b, "--diff-image", (dir / "." / "b.png").string()}, "names image B"},
+      {{a, b, "--mask-ids", ids, ids, "--json", ids}, "names --mask-ids A_IDS"},
+      {{a, b, "--json", j, "--diff-image", j}, "name the same file"},
+  };
+  for (const auto& [args, message] : cases) {
+    const DiffRun r = diff(args);
+    EXPECT_EQ(r.status, kDiffError) << message;
+    EXPECT_TRUE(r.err.starts_with("tessera diff: ")) << r.err;
+    EXPECT_TRUE(contains(r.err, message)) << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_EQ(readWholeFile(a), bytesA);
+  EXPECT_EQ(readWholeFile(b), bytesB);
+  EXPECT_EQ(readWholeFile(ids), idsBytes);
+  EXPECT_EQ(dir.entryCount(), 4u);  // a.png, b.png, link.png, ids.tif: no output, no temporary
 }
 
 TEST_F(GreyPair, UsageErrors) {
@@ -233,13 +265,23 @@ TEST_F(GreyPair, UsageErrors) {
   }
 }
 
+// The generated help lists every option (written out here by hand) and
+// every test spec, and the parser knows each option.
 TEST(DiffCommand, HelpListsEveryOption) {
   std::ostringstream out, err;
   EXPECT_EQ(runDiff({"--help"}, out, err), kDiffPass);
-  for (const char* option : {"--test", "--threshold", "--mask alpha", "--mask-ids", "--ids", "--json",
-                             "--diff-image", "threshold:T", "deviation:T,N", "fuzzy:E", "psnr:DB", "exact"}) {
+  EXPECT_EQ(out.str(), diffHelp());
+  EXPECT_TRUE(out.str().starts_with("usage: tessera diff A B [options]\n")) << out.str();
+  for (const char* option : {"--mask alpha", "--mask-ids A_IDS B_IDS", "threshold:T", "deviation:T,N", "fuzzy:E",
+                             "psnr:DB", "exact"}) {
     EXPECT_TRUE(contains(out.str(), option)) << option;
   }
+  tessera::testing::expectHelpListsExactly(diffHelp(),
+                                           {"--test", "--threshold", "--mask", "--mask-ids", "--ids", "--json",
+                                            "--diff-image", "-h", "--help"},
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return parseDiffArguments(args);
+                                           }));
 }
 
 TEST(DiffCommand, ParsesTestSpecs) {

@@ -13,6 +13,8 @@
 
 #include "scenes/image_io.h"
 
+#include "tests/support/help_check.h"
+#include "tests/support/in_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::reference {
@@ -23,16 +25,9 @@ using tessera::testing::TempDir;
 
 void writeFile(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-struct Result {
-  int status;
-  std::string out, err;
-};
+using Result = tessera::testing::CommandResult;
 
-Result run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = runTruthCommand(args, out, err);
-  return {status, out.str(), err.str()};
-}
+Result run(const std::vector<std::string>& args) { return tessera::testing::runInProcess(runTruthCommand, args); }
 
 constexpr const char* kSphereScene = R"({
   "image": {"width": 40, "height": 30, "background": [0.1, 0.2, 0.3, 1]},
@@ -85,8 +80,18 @@ TEST(TruthCommand, UsageErrorsAndHelp) {
   EXPECT_EQ(run({"-o", "x.exr", "--frobnicate"}).status, 2);        // unknown option
   const Result help = run({"--help"});
   EXPECT_EQ(help.status, 0);
-  EXPECT_NE(help.out.find("usage: tessera truth"), std::string::npos);
+  EXPECT_TRUE(help.out.starts_with("usage: tessera truth [SCENE.json] -o OUT [options]\n")) << help.out;
+  EXPECT_EQ(help.out, truthHelp());
   EXPECT_EQ(run({"missing.json", "-o", "x.exr"}).status, 1);
+}
+
+// The generated help lists every option (written out here by hand), and the
+// parser knows each one.
+TEST(TruthArguments, HelpListsEveryOption) {
+  tessera::testing::expectHelpListsExactly(truthHelp(), {"-o", "--output", "--size", "--threads", "-h", "--help"},
+                                           tessera::testing::messageOf([](const std::vector<std::string>& args) {
+                                             return parseTruthArguments(args);
+                                           }));
 }
 
 TEST(TruthArguments, OptionsDefaultsAndRepeats) {
