@@ -18,7 +18,7 @@ bool mayCover(const SetupTriangle& t, int x0, int y0, int x1, int y1) {
   for (const EdgeFunction& e : t.edge) {
     const std::int64_t x = (e.a > 0 ? x1 : x0) * kSubpixelOne + kSubpixelHalf;
     const std::int64_t y = (e.b > 0 ? y1 : y0) * kSubpixelOne + kSubpixelHalf;
-    if (e.at(x, y) <= e.threshold) return false;
+    if (e.at(x, y) <= e.threshold()) return false;
   }
   return true;
 }

@@ -218,7 +218,7 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
     const std::int64_t spanX = e.stepX * (kBlockSize - 1), spanY = e.stepY * (kBlockSize - 1);
     e.lowest = (spanX < 0 ? spanX : 0) + (spanY < 0 ? spanY : 0);
     e.highest = (spanX > 0 ? spanX : 0) + (spanY > 0 ? spanY : 0);
-    e.threshold = t.edge[k].threshold;
+    e.threshold = t.edge[k].threshold();
     for (int l = 0; l < kLanes; ++l) {
       e.laneStep[l] = Int(e.stepX * l);
       e.laneStepDouble[l] = double(e.stepX * l);

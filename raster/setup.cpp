@@ -12,13 +12,9 @@ namespace {
 template <class Corner>
 EdgeFunction makeEdge(const Corner& i, const Corner& j) {
   EdgeFunction e;
-  e.a = i.y - j.y;
-  e.b = j.x - i.x;
+  e.a = std::int32_t(i.y - j.y);  // |a|, |b| < 2^24 (setup.h)
+  e.b = std::int32_t(j.x - i.x);
   e.c = -(e.a * i.x + e.b * i.y);
-  // With this winding a top edge runs exactly horizontally to the right
-  // (a == 0, b > 0) and a left edge runs upwards (y decreasing: a > 0).
-  const bool topOrLeft = e.a > 0 || (e.a == 0 && e.b > 0);
-  e.threshold = topOrLeft ? -1 : 0;
   return e;
 }
 
@@ -90,7 +86,7 @@ void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const 
   t.frontFacing = frontFacing;
   t.blockEdges32 = true;
   for (const EdgeFunction& e : t.edge) {
-    if (std::abs(e.a) + std::abs(e.b) >= kBlockEdgeLimit32) t.blockEdges32 = false;
+    if (std::abs(std::int64_t(e.a)) + std::abs(std::int64_t(e.b)) >= kBlockEdgeLimit32) t.blockEdges32 = false;
   }
   out.triangles.push_back(t);
   for (int k = 0; k < 3; ++k) out.varyings.insert(out.varyings.end(), p[k].varyings, p[k].varyings + varyingFloats);

@@ -47,12 +47,17 @@ inline std::int64_t roundHalfAwayFromZero(double v) {
 }
 
 // E(X, Y) = a X + b Y + c over fixed-point window coordinates. A pixel centre
-// is inside the edge when E > threshold: threshold is -1 for top and left
-// edges (E == 0 counts as inside) and 0 for the others (E == 0 is outside).
+// is inside the edge when E > threshold(): -1 for top and left edges (E == 0
+// counts as inside) and 0 for the others (E == 0 is outside). With the
+// setup's winding (E > 0 inside) a top edge runs exactly horizontally to the
+// right (a == 0, b > 0) and a left edge runs upwards (a > 0). a and b are
+// below 2^24 in magnitude (bit budget above), so they are stored in 32 bits:
+// 16 bytes per edge, which keeps a SetupTriangle at 104 bytes.
 struct EdgeFunction {
-  std::int64_t a, b, c;
-  std::int64_t threshold;
+  std::int64_t c;
+  std::int32_t a, b;
   std::int64_t at(std::int64_t x, std::int64_t y) const { return a * x + b * y + c; }
+  std::int64_t threshold() const { return a > 0 || (a == 0 && b > 0) ? -1 : 0; }
 };
 
 struct SetupTriangle {
