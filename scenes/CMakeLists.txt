@@ -5,6 +5,7 @@ add_library(tessera_scenes
   cli_args.cpp
   default_scene.cpp
   image_io.cpp
+  import_estimate.cpp
   input_file.cpp
   memory_budget.cpp
   mesh_loader.cpp

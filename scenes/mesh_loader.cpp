@@ -21,7 +21,9 @@
 #include <glm/matrix.hpp>
 
 #include "scenes/child_import.h"
+#include "scenes/import_estimate.h"
 #include "scenes/input_file.h"
+#include "scenes/memory_budget.h"
 #include "scenes/scene.h"
 
 namespace tessera::scenes {
@@ -171,6 +173,18 @@ shading::Mesh importMesh(const std::filesystem::path& meshFile, const std::strin
   {
     std::ifstream in(meshFile, std::ios::binary);
     if (const std::string offError = checkOffHeader(in, fileSize); !offError.empty()) fail(offError);
+  }
+  // What assimp will allocate, from the file, before it allocates it: the
+  // child's address-space cap is not applied in sanitizer builds, and with
+  // it an over-large import would only end in an out-of-memory message.
+  if (options.memoryBytes != 0) {
+    std::ifstream in(meshFile, std::ios::binary);
+    const ImportEstimate need = estimateImport(in, fileSize, meshFile.extension().string());
+    if (need.bytes > options.memoryBytes) {
+      fail("importing it needs about " + formatBytes(need.bytes) + " (" + need.basis +
+           "), more than the memory limit of " + formatBytes(options.memoryBytes) +
+           " (--max-memory); it was not imported");
+    }
   }
 
   auto import = [&] {

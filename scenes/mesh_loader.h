@@ -31,7 +31,8 @@ inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 // finite and non-zero; otherwise the result has none (shading computes smooth
 // normals). Errors (InputError{sceneFile, field, ...}): file missing, a
 // symlink loop, not a regular file (a directory, FIFO or device), larger
-// than kMaxMeshFileBytes, unreadable, not a format assimp reads, an import failure, no triangles,
+// than kMaxMeshFileBytes, an import estimate over MeshImportOptions::memoryBytes,
+// unreadable, not a format assimp reads, an import failure, no triangles,
 // an out-of-range index, a non-finite position, more than 2^32 - 1 vertices,
 // running out of memory (std::bad_alloc, rethrown with the file and field).
 shading::Mesh loadMesh(const std::filesystem::path& meshFile, const std::string& sceneFile,
@@ -46,7 +47,10 @@ struct MeshImportOptions {
   // Wall-time limit of the child; 0: kImportBaseSeconds plus one second per
   // kImportBytesPerSecond of file (assimp reads a few to tens of MB/s).
   double seconds = 0;
-  // Address space the child may add (RLIMIT_AS; not in sanitizer builds); 0: none.
+  // The memory limit (--max-memory); 0: none. A file whose import estimate
+  // (import_estimate.h, from the file before assimp opens it) exceeds it is
+  // refused, naming the limit; the child's address space is capped at it
+  // too (RLIMIT_AS; not in sanitizer builds).
   std::uint64_t memoryBytes = 0;
 };
 inline constexpr double kImportBaseSeconds = 60;
