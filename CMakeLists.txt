@@ -8,8 +8,11 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
 #   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
 #   tessera_scenes, tessera_compare -> tessera_cli (CLI11 option parsing, UsageError)
+#   tessera_scenes, tessera_compare -> tessera_codec (image files: the loader of
+#     the module libtessera_image_codec.so, dlopen'ed on first use; only that
+#     module links OpenImageIO, so `tessera --version` does not load it)
 #   tessera_raster uses TBB privately; only tessera_scenes and tessera_compare see
-#   OpenImageIO and JSON (privately), only tessera_scenes assimp.
+#   JSON (privately), only tessera_scenes assimp.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -53,6 +56,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_subdirectory(cli)
+add_subdirectory(codec)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)

@@ -5,15 +5,19 @@
 #     P/include/tessera/<room>/*.h      headers, included as "raster/pipeline.h"
 #                                       (P/include/tessera is the targets' include directory)
 #     P/lib/libtessera_<room>.a         static libraries
+#     P/lib/tessera/libtessera_image_codec.so   the image module (OpenImageIO), dlopen'ed on
+#                                       first use (codec/image_codec.h says where it is looked for)
 #     P/bin/tessera                     the command-line tool (Tessera::tessera)
 #     P/lib/cmake/Tessera/              TesseraConfig.cmake, its version file, the export
 #
 # Targets, in- and outside the build tree (Tessera::x is an ALIAS of tessera_x here):
 #   Tessera::raster     the pipeline and the shader contract; glm (public), oneTBB (private)
 #   Tessera::shading    the lecture's lighting and the built-in shader paths; -> raster
-#   Tessera::scenes     scene files, meshes, shapes, image I/O; -> shading; OpenImageIO,
+#   Tessera::codec      the image module's loader (internal); its users' executables
+#                       get P/lib/tessera in their RUNPATH, so that the module is found
+#   Tessera::scenes     scene files, meshes, shapes, image I/O; -> shading; codec,
 #                       assimp and nlohmann_json privately
-#   Tessera::compare    image comparison (`tessera diff`); OpenImageIO, nlohmann_json privately
+#   Tessera::compare    image comparison (`tessera diff`); codec, nlohmann_json privately
 #   Tessera::reference  the analytic ground truth (`tessera truth`); -> scenes, compare
 #   Tessera::glsl       the lighting as GLSL (`tessera glsl`); -> scenes
 # Which headers are API and which are internal: docs/api.md.
@@ -22,7 +26,7 @@
 
 include(CMakePackageConfigHelpers)
 
-set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_scenes tessera_compare tessera_reference tessera_glsl)
+set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_codec tessera_scenes tessera_compare tessera_reference tessera_glsl)
 foreach(library IN LISTS TESSERA_LIBRARIES)
   string(REPLACE "tessera_" "" name ${library})
   set_target_properties(${library} PROPERTIES EXPORT_NAME ${name})
@@ -43,17 +47,22 @@ install(TARGETS ${TESSERA_LIBRARIES} tessera_warnings tessera
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# An executable outside this build that links Tessera::scenes or
+# Tessera::compare finds the image module through its RUNPATH (the loader's
+# last candidate, dlopen by bare name); $<INSTALL_PREFIX> is the prefix the
+# package is found at, so a relocated install works too.
+target_link_options(tessera_codec INTERFACE
+  "$<INSTALL_INTERFACE:LINKER:-rpath,$<INSTALL_PREFIX>/${CMAKE_INSTALL_LIBDIR}/tessera>")
+
 # Every header of the installed rooms, in its room's directory, so the
 # installed tree includes exactly as the source tree does. Left out: headers
-# of targets that are not installed, and compare/oiio_threads.h (private to
-# compare/, it includes OpenImageIO).
+# of targets that are not installed.
 install(DIRECTORY
     ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/shading ${PROJECT_SOURCE_DIR}/scenes
     ${PROJECT_SOURCE_DIR}/compare ${PROJECT_SOURCE_DIR}/reference ${PROJECT_SOURCE_DIR}/glsl
-    ${PROJECT_SOURCE_DIR}/cli
+    ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/codec
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera
   FILES_MATCHING PATTERN "*.h"
-  PATTERN "oiio_threads.h" EXCLUDE
   PATTERN "osmesa_renderer.h" EXCLUDE
   PATTERN "cross_check.h" EXCLUDE)
 

@@ -9,4 +9,4 @@ add_library(tessera_compare
 )
 target_include_directories(tessera_compare PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
-target_link_libraries(tessera_compare PUBLIC tessera_cli PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json tessera_warnings)
+target_link_libraries(tessera_compare PUBLIC tessera_cli PRIVATE tessera_codec nlohmann_json::nlohmann_json tessera_warnings)

@@ -5,10 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
-#include "compare/oiio_threads.h"
+#include "codec/image_codec.h"
 
 namespace tessera::compare {
 namespace {
@@ -96,22 +93,22 @@ bool withinThreshold(const std::uint8_t* p, const std::uint8_t* q, const std::ve
   return true;
 }
 
-// --- Statistics through ImageBufAlgo::compare ------------------------------
+// --- Statistics through ImageBufAlgo::compare (in the image module) --------
 
-ErrorStats toErrorStats(const OIIO::ImageBufAlgo::CompareResults& r, double rescale) {
+ErrorStats toErrorStats(const codec::CompareResult& r, double rescale) {
   ErrorStats s;
   // ImageBufAlgo::compare divides its sums by every value in the ROI;
   // masked-out pixels are zero in both copies, so they add nothing to the
   // sums, and the means over the compared pixels are the image's means times
   // pixels / compared pixels.
-  s.meanAbs = r.meanerror * rescale;
-  s.rmse = r.rms_error * std::sqrt(rescale);
+  s.meanAbs = r.meanError * rescale;
+  s.rmse = r.rmsError * std::sqrt(rescale);
   s.psnr = s.rmse > 0 ? 20.0 * std::log10(1.0 / s.rmse) : std::numeric_limits<double>::infinity();
-  s.maxAbs = r.maxerror;
-  if (r.maxerror > 0) {
-    s.worstX = r.maxx;
-    s.worstY = r.maxy;
-    s.worstChannel = r.maxc;
+  s.maxAbs = r.maxError;
+  if (r.maxError > 0) {
+    s.worstX = r.maxX;
+    s.worstY = r.maxY;
+    s.worstChannel = r.maxC;
   }
   return s;
 }
@@ -329,21 +326,26 @@ ImageStats computeStats(const Image& a, const Image& b, const Mask& mask, const 
   for (double t : thresholds) stats.overThreshold.push_back({t, 0, 0.0});
   if (stats.comparedPixels == 0) return stats;
 
-  const OIIO::ImageSpec spec(a.width, a.height, a.channels, OIIO::TypeDesc::FLOAT);
-  const OIIO::ImageBuf bufA(spec, copyA.data()), bufB(spec, copyB.data());  // wrap, no copy
+  const codec::Codec& codec = codec::imageCodec();
+  codec::CompareRequest request;
+  request.a = copyA.data();
+  request.b = copyB.data();
+  request.width = a.width;
+  request.height = a.height;
+  request.channels = a.channels;
   const double rescale = double(pixels) / double(stats.comparedPixels);
-  namespace IBA = OIIO::ImageBufAlgo;
-  stats.overall = toErrorStats(IBA::compare(bufA, bufB, 0.0f, 0.0f, OIIO::ROI(), kOiioThreads), rescale);
+  stats.overall = toErrorStats(codec.compare(request), rescale);
   for (std::size_t c = 0; c < channels; ++c) {
-    OIIO::ROI roi = bufA.roi();
-    roi.chbegin = int(c);
-    roi.chend = int(c) + 1;
-    stats.channels[c] = toErrorStats(IBA::compare(bufA, bufB, 0.0f, 0.0f, roi, kOiioThreads), rescale);
+    codec::CompareRequest channel = request;
+    channel.channelBegin = int(c);
+    channel.channelEnd = int(c) + 1;
+    stats.channels[c] = toErrorStats(codec.compare(channel), rescale);
   }
   for (ThresholdCount& tc : stats.overThreshold) {
-    // nfail counts the pixels with some channel over failthresh (strictly).
-    const float failThreshold = float(tc.threshold > 0 ? tc.threshold + kThresholdSlack : 0.0);
-    tc.pixels = IBA::compare(bufA, bufB, failThreshold, failThreshold, OIIO::ROI(), kOiioThreads).nfail;
+    // failCount counts the pixels with some channel over failThreshold (strictly).
+    codec::CompareRequest counted = request;
+    counted.failThreshold = counted.warnThreshold = float(tc.threshold > 0 ? tc.threshold + kThresholdSlack : 0.0);
+    tc.pixels = codec.compare(counted).failCount;
     tc.share = double(tc.pixels) / double(stats.comparedPixels);
   }
   return stats;

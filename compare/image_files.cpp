@@ -1,101 +1,82 @@
 #include "compare/image_files.h"
 
-#include <memory>
+#include <utility>
 
-#include <OpenImageIO/imageio.h>
-
-#include "compare/oiio_threads.h"
+#include "codec/image_codec.h"
 
 namespace tessera::compare {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<OIIO::ImageInput> openForReading(const fs::path& file) {
-  configureOiioThreads();
+// The image module (codec/image_codec.h), loaded on first use; its absence
+// is an error naming the file being read or written.
+const codec::Codec& codecFor(const fs::path& file) { return codec::imageCodecFor<FileError>(file); }
+
+codec::ReadResult readFile(const fs::path& file) {
   std::error_code ec;
   if (!fs::exists(file, ec)) throw FileError(file, "no such file");
   if (fs::is_directory(file, ec)) throw FileError(file, "is a directory, not an image");
-  // Without this hint OpenImageIO premultiplies colour by alpha when it reads
-  // a PNG (or a TIFF with unassociated alpha); a comparison wants the stored values.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
-  if (!in) throw FileError(file, "cannot read image: " + OIIO::geterror());
-  return in;
+  // The module reads without (de)associating alpha: a comparison wants the stored values.
+  codec::ReadResult r = codecFor(file).read(file.string(), true);
+  if (!r.error.empty()) throw FileError(file, r.error);
+  return r;
 }
 
-bool isIdSpec(const OIIO::ImageSpec& spec) { return spec.nchannels == 1 && spec.format == OIIO::TypeDesc::UINT32; }
-
-IdImage readIds(const fs::path& file, OIIO::ImageInput& in) {
-  const OIIO::ImageSpec& spec = in.spec();
+IdImage toIds(codec::ReadResult& r) {
   IdImage image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.ids.resize(std::size_t(spec.width) * std::size_t(spec.height));
-  if (!in.read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT32, image.ids.data())) {
-    throw FileError(file, "cannot read pixels: " + in.geterror());
-  }
+  image.width = r.description.width;
+  image.height = r.description.height;
+  image.ids = std::move(r.ids);
   return image;
 }
 
 }  // namespace
 
 ImageFile readImageFile(const fs::path& file) {
-  std::unique_ptr<OIIO::ImageInput> in = openForReading(file);
-  const OIIO::ImageSpec& spec = in->spec();
+  codec::ReadResult r = readFile(file);
+  const codec::ImageDescription& d = r.description;
   ImageFile out;
-  out.storedType = spec.format.c_str();
-  if (isIdSpec(spec)) {
+  out.storedType = d.storedType;
+  if (r.isIds) {
     out.isIds = true;
-    out.ids = readIds(file, *in);
-    in->close();
+    out.ids = toIds(r);
     return out;
   }
   Image& image = out.color;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channels = spec.nchannels;
-  image.alphaChannel = spec.alpha_channel;
-  for (int c = 0; c < spec.nchannels; ++c) {
-    image.channelNames.push_back(c < int(spec.channelnames.size()) ? spec.channelnames[std::size_t(c)]
-                                                                    : "channel" + std::to_string(c));
+  image.width = d.width;
+  image.height = d.height;
+  image.channels = d.channels;
+  image.alphaChannel = d.alphaChannel;
+  for (int c = 0; c < d.channels; ++c) {
+    image.channelNames.push_back(c < int(d.channelNames.size()) ? d.channelNames[std::size_t(c)]
+                                                                 : "channel" + std::to_string(c));
   }
-  image.pixels.resize(image.pixelCount() * std::size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
-    throw FileError(file, "cannot read pixels: " + in->geterror());
-  }
-  in->close();
+  image.pixels = std::move(r.pixels);
   return out;
 }
 
 IdImage readIdFile(const fs::path& file) {
-  std::unique_ptr<OIIO::ImageInput> in = openForReading(file);
-  const OIIO::ImageSpec& spec = in->spec();
-  if (!isIdSpec(spec)) {
+  codec::ReadResult r = readFile(file);
+  if (!r.isIds) {
     throw FileError(file, "not a primitive-ID image (want one uint32 channel, found " +
-                              std::to_string(spec.nchannels) + " channel(s) of " + spec.format.c_str() + ")");
+                              std::to_string(r.description.channels) + " channel(s) of " + r.description.storedType +
+                              ")");
   }
-  IdImage image = readIds(file, *in);
-  in->close();
-  return image;
+  return toIds(r);
 }
 
 void writeRgb8Image(const fs::path& file, const Rgb8Image& image) {
-  configureOiioThreads();
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(file.string());
-  if (!out) throw FileError(file, "no OpenImageIO writer for this extension: " + OIIO::geterror());
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  spec.attribute("DateTime", "");  // no time stamp (OpenImageIO's TIFF and EXR writers add one otherwise)
   static_assert(sizeof(Rgb8) == 3);
-  if (!out->open(file.string(), spec)) throw FileError(file, "cannot open for writing: " + out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data())) {
-    const std::string error = out->geterror();
-    out->close();
-    throw FileError(file, "write failed: " + error);
-  }
-  if (!out->close()) throw FileError(file, "write failed on close: " + out->geterror());
+  codec::WriteRequest request;
+  request.destination = request.target = file.string();
+  request.description = codec::describe(image.width, image.height, 3, codec::PixelType::UInt8);
+  request.description.textAttributes = {{"oiio:ColorSpace", "sRGB"},
+                                        {"DateTime", ""}};  // no time stamp (OpenImageIO's TIFF and EXR writers add one otherwise)
+  request.dataType = codec::PixelType::UInt8;
+  request.pixels = image.pixels.data();
+  const codec::WriteResult result = codecFor(file).write(request);
+  if (!result.error.empty()) throw FileError(file, result.error);
 }
 
 }  // namespace tessera::compare

@@ -17,7 +17,7 @@ add_library(tessera_scenes
 )
 target_link_libraries(tessera_scenes
   PUBLIC tessera_shading tessera_cli
-  PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
+  PRIVATE tessera_codec nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
 target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 
 add_executable(tessera main.cpp)

@@ -4,22 +4,18 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <functional>
-#include <memory>
 #include <system_error>
+#include <utility>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include "codec/image_codec.h"
 
 namespace tessera::scenes {
 namespace {
 
 namespace fs = std::filesystem;
+using codec::ImageDescription;
+using codec::PixelType;
 
-// Under ThreadSanitizer, OpenImageIO's and OpenEXR's own worker pools live in
-// uninstrumented Debian libraries, so TSan cannot see their hand-offs and
-// reports races inside them. Image files are read and written on the calling
-// thread there; elsewhere the libraries keep their defaults.
 // libpng's PNG_FILTER_UP (png.h): each row stored as its difference from
 // the row above. Rendered frames are smooth vertically; one fixed filter
 // spares libpng the per-row trial of all five.
@@ -35,16 +31,9 @@ constexpr int kPngFilterUp = 0x20;
 // Performance). zlib ignores the level under Z_RLE, so 2..9 keep LZ77.
 const char* pngStrategy(int level) { return level == 1 ? "rle" : "default"; }
 
-void configureImageLibrary() {
-#if defined(__SANITIZE_THREAD__)
-  static const bool configured = [] {
-    OIIO::attribute("threads", 1);
-    OIIO::attribute("exr_threads", -1);  // OpenImageIO: -1 = no OpenEXR worker threads
-    return true;
-  }();
-  (void)configured;
-#endif
-}
+// The image module (codec/image_codec.h), loaded on first use; its absence
+// is an error naming the file being read or written.
+const codec::Codec& codecFor(const fs::path& file) { return codec::imageCodecFor<ImageError>(file); }
 
 std::string lowerExtension(const fs::path& file) {
   std::string ext = file.extension().string();
@@ -99,16 +88,9 @@ void quantizeRgba8(const glm::vec4* colors, std::size_t pixels, bool srgb, std::
 // copy of the image (8 MiB at 1080p, page-faulted in for one pass).
 constexpr int kPngBandRows = 16;
 
-// Writes the pixels through an opened ImageOutput; false on failure.
-using PixelWriter = std::function<bool(OIIO::ImageOutput&)>;
-
-// The whole buffer `pixels` of `type` in one call.
-PixelWriter wholeImage(OIIO::TypeDesc type, const void* pixels) {
-  return [type, pixels](OIIO::ImageOutput& writer) { return writer.write_image(type, pixels); };
-}
-
-// Encodes the pixels that `writePixels` passes (in spec's layout) with the
-// writer for the destination's extension into `out`'s temporary file.
+// Encodes the pixels of `request` (its description, dataType and pixels or
+// bands) with the writer for the destination's extension into `out`'s
+// temporary file, through the image module.
 //
 // PNG is encoded into memory and the bytes written by StagedFile::write,
 // which checks every write(), fsync() and close(). OpenImageIO 2.4.7's PNG
@@ -119,44 +101,29 @@ PixelWriter wholeImage(OIIO::TypeDesc type, const void* pixels) {
 // The EXR and TIFF writers report such failures themselves; they write the
 // temporary directly (a float image can be 4 GiB, too large to double), and
 // StagedFile::sync then fsyncs it so that a write-back error counts too.
-void encodeInto(StagedFile& out, OIIO::ImageSpec spec, const PixelWriter& writePixels) {
+void encodeInto(StagedFile& out, codec::WriteRequest request) {
   // Reproducible bytes: an empty DateTime keeps OpenImageIO's TIFF and EXR
   // writers from stamping the current time (TIFF DateTime, EXR capDate).
-  spec.attribute("DateTime", "");
-  const std::string destination = out.destination().string();
-  auto fail = [&](const std::string& message) { throw ImageError(out.destination(), message); };
-  configureImageLibrary();
-  std::unique_ptr<OIIO::ImageOutput> writer = OIIO::ImageOutput::create(destination);
-  if (!writer) fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
-  const bool inMemory = imageFormatFor(out.destination()) == ImageFormat::Png;
-  std::vector<unsigned char> encoded;
-  // Room for the worst case (stored: the rows, a filter byte per row, zlib's
-  // 5 bytes per stored block of at most 64 KiB, the chunks), so the vector
-  // never grows: growing it copied the file and faulted in fresh pages each
-  // time (a stored 1080p PNG took 56-100 ms of CPU, 11-16 ms reserved, on the
-  // loaded machine). Pages never written are never touched: this costs
-  // address space, not memory.
-  if (inMemory) {
-    encoded.reserve(spec.image_bytes() + std::size_t(spec.height) + spec.image_bytes() / 8192 + 65536);
-  }
-  OIIO::Filesystem::IOVecOutput memory(encoded);
-  if (inMemory && !(writer->supports("ioproxy") && writer->set_ioproxy(&memory))) {
-    fail("OpenImageIO's PNG writer cannot write to memory");
-  }
-  const std::string target = inMemory ? destination : out.temporary().string();
-  if (!writer->open(target, spec)) fail("cannot open for writing: " + writer->geterror());
-  if (!writePixels(*writer)) {
-    const std::string error = writer->geterror();
-    writer->close();
-    fail("write failed: " + error);
-  }
-  if (!writer->close()) fail("write failed on close: " + writer->geterror());
-  writer.reset();
-  if (inMemory) {
-    out.write(encoded);
+  request.description.textAttributes.emplace_back("DateTime", "");
+  request.destination = out.destination().string();
+  request.toMemory = imageFormatFor(out.destination()) == ImageFormat::Png;
+  request.target = out.temporary().string();
+  const codec::WriteResult result = codecFor(out.destination()).write(request);
+  if (!result.error.empty()) throw ImageError(out.destination(), result.error);
+  if (request.toMemory) {
+    out.write(result.encoded);
   } else {
     out.sync();
   }
+}
+
+// A request for the whole buffer `pixels` of `type` in one call.
+codec::WriteRequest wholeImage(ImageDescription description, PixelType type, const void* pixels) {
+  codec::WriteRequest request;
+  request.description = std::move(description);
+  request.dataType = type;
+  request.pixels = pixels;
+  return request;
 }
 
 // Stages and commits one output on its own.
@@ -167,15 +134,10 @@ void writeAlone(const fs::path& file, Stage stage) {
   out.commit();
 }
 
-std::unique_ptr<OIIO::ImageInput> openForReading(const fs::path& file) {
-  // Without this hint OpenImageIO premultiplies colour by alpha when it reads
-  // a PNG (or a TIFF with unassociated alpha); tests want the stored values.
-  configureImageLibrary();
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(file.string(), &config);
-  if (!in) throw ImageError(file, "cannot read image: " + OIIO::geterror());
-  return in;
+codec::ReadResult readFile(const fs::path& file, bool idsAsUint32) {
+  codec::ReadResult result = codecFor(file).read(file.string(), idsAsUint32);
+  if (!result.error.empty()) throw ImageError(file, result.error);
+  return result;
 }
 
 void checkPrimitiveIdExtension(const fs::path& file) {
@@ -214,25 +176,26 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   const std::vector<glm::vec4>& colors = fb.colors();
   if (isEightBit(format)) {
     const bool srgb = encoding == ColorEncoding::Srgb;
-    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
+    ImageDescription d = codec::describe(w, h, 4, PixelType::UInt8);
     // Store colour as given: OpenImageIO would otherwise divide it by alpha,
     // assuming our buffer is premultiplied (it is not: nothing blends).
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    spec.attribute("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
+    d.intAttributes.emplace_back("oiio:UnassociatedAlpha", 1);
+    d.textAttributes.emplace_back("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
     const int level = std::clamp(pngCompression, 0, kMaxPngCompression);
-    spec.attribute("compression", pngStrategy(level));
-    spec.attribute("png:compressionLevel", level);
-    spec.attribute("png:filter", kPngFilterUp);
+    d.textAttributes.emplace_back("compression", pngStrategy(level));
+    d.intAttributes.emplace_back("png:compressionLevel", level);
+    d.intAttributes.emplace_back("png:filter", kPngFilterUp);
     std::vector<std::uint8_t> band(std::size_t(w) * 4 * kPngBandRows);
-    encodeInto(out, spec, [&](OIIO::ImageOutput& writer) {
-      for (int y0 = 0; y0 < h; y0 += kPngBandRows) {
-        const int y1 = std::min(h, y0 + kPngBandRows);
-        quantizeRgba8(colors.data() + std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w), srgb,
-                      band.data());
-        if (!writer.write_scanlines(y0, y1, 0, OIIO::TypeDesc::UINT8, band.data())) return false;
-      }
-      return true;
-    });
+    codec::WriteRequest request;
+    request.description = std::move(d);
+    request.dataType = PixelType::UInt8;
+    request.bandRows = kPngBandRows;
+    request.band = [&](int y0, int y1) -> const void* {
+      quantizeRgba8(colors.data() + std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w), srgb,
+                    band.data());
+      return band.data();
+    };
+    encodeInto(out, std::move(request));
     return;
   }
   // Float formats: the framebuffer's values, bit for bit (glm::vec4 is four
@@ -241,10 +204,10 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   // the float data on the way (Imath's float-to-half, round to nearest even).
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
   const bool half = format == ImageFormat::Exr && exrColor == ExrColor::Half;
-  OIIO::ImageSpec spec(w, h, 4, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-  spec.attribute("oiio:ColorSpace", "Linear");
-  if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
-  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::FLOAT, colors.data()));
+  ImageDescription d = codec::describe(w, h, 4, half ? PixelType::Half : PixelType::Float);
+  d.textAttributes.emplace_back("oiio:ColorSpace", "Linear");
+  if (format == ImageFormat::Exr) d.textAttributes.emplace_back("compression", "zip");
+  encodeInto(out, wholeImage(std::move(d), PixelType::Float, colors.data()));
 }
 
 void writePrimitiveIds(const raster::Framebuffer& fb, const fs::path& file) {
@@ -256,10 +219,10 @@ void stagePrimitiveIds(const raster::Framebuffer& fb, StagedFile& out) {
   const fs::path& file = out.destination();
   checkPrimitiveIdExtension(file);
   const std::string ext = lowerExtension(file);
-  OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::UINT32);
-  spec.channelnames = {"id"};
-  if (ext == ".exr") spec.attribute("compression", "zip");
-  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::UINT32, fb.primitiveIds().data()));
+  ImageDescription d = codec::describe(fb.width(), fb.height(), 1, PixelType::UInt32);
+  d.channelNames = {"id"};
+  if (ext == ".exr") d.textAttributes.emplace_back("compression", "zip");
+  encodeInto(out, wholeImage(std::move(d), PixelType::UInt32, fb.primitiveIds().data()));
 }
 
 void checkDepthExtension(const fs::path& file) {
@@ -272,10 +235,10 @@ void checkDepthExtension(const fs::path& file) {
 
 void stageDepth(const raster::Framebuffer& fb, StagedFile& out) {
   checkDepthExtension(out.destination());
-  OIIO::ImageSpec spec(fb.width(), fb.height(), 1, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = {"Z"};
-  if (lowerExtension(out.destination()) == ".exr") spec.attribute("compression", "zip");
-  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::FLOAT, fb.depths().data()));
+  ImageDescription d = codec::describe(fb.width(), fb.height(), 1, PixelType::Float);
+  d.channelNames = {"Z"};
+  if (lowerExtension(out.destination()) == ".exr") d.textAttributes.emplace_back("compression", "zip");
+  encodeInto(out, wholeImage(std::move(d), PixelType::Float, fb.depths().data()));
 }
 
 void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor color) {
@@ -288,57 +251,55 @@ void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor col
   // stores each channel in its own type; OpenImageIO writes such a buffer
   // as is when given TypeDesc::UNKNOWN, "the file's formats").
   const bool half = color == ExrColor::Half;
-  const OIIO::TypeDesc colorType = half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT;
+  const codec::Codec& codec = codecFor(file);
+  const PixelType colorType = half ? PixelType::Half : PixelType::Float;
   const std::size_t colorBytes = half ? 2 : 4;
   const std::size_t pixelBytes = 4 * colorBytes + sizeof(float) + sizeof(std::uint32_t);
   const std::size_t pixels = fb.colors().size();
   std::vector<unsigned char> data(pixels * pixelBytes);
   for (std::size_t i = 0; i < pixels; ++i) {
     unsigned char* p = data.data() + i * pixelBytes;
-    OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, &fb.colors()[i], colorType, p, 4);
+    if (half) {
+      std::uint16_t h[4];
+      codec.floatToHalf(&fb.colors()[i].r, h, 4);
+      std::memcpy(p, h, sizeof h);
+    } else {
+      std::memcpy(p, &fb.colors()[i], 4 * sizeof(float));
+    }
     std::memcpy(p + 4 * colorBytes, &fb.depths()[i], sizeof(float));
     std::memcpy(p + 4 * colorBytes + sizeof(float), &fb.primitiveIds()[i], sizeof(std::uint32_t));
   }
-  OIIO::ImageSpec spec(fb.width(), fb.height(), 6, OIIO::TypeDesc::FLOAT);
-  spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
-  spec.channelformats = {colorType, colorType, colorType, colorType, OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::UINT32};
-  spec.alpha_channel = 3;
-  spec.z_channel = 4;
-  spec.attribute("oiio:ColorSpace", "Linear");
-  spec.attribute("compression", "zip");
-  encodeInto(out, spec, wholeImage(OIIO::TypeDesc::UNKNOWN, data.data()));
+  ImageDescription d = codec::describe(fb.width(), fb.height(), 6, PixelType::Float);
+  d.channelNames = {"R", "G", "B", "A", "Z", "id"};
+  d.channelFormats = {colorType, colorType, colorType, colorType, PixelType::Float, PixelType::UInt32};
+  d.alphaChannel = 3;
+  d.zChannel = 4;
+  d.textAttributes.emplace_back("oiio:ColorSpace", "Linear");
+  d.textAttributes.emplace_back("compression", "zip");
+  encodeInto(out, wholeImage(std::move(d), PixelType::Unknown, data.data()));
 }
 
 Image readImage(const fs::path& file) {
-  std::unique_ptr<OIIO::ImageInput> in = openForReading(file);
-  const OIIO::ImageSpec& spec = in->spec();
+  codec::ReadResult r = readFile(file, false);
   Image image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channels = spec.nchannels;
-  image.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data())) {
-    throw ImageError(file, "cannot read pixels: " + in->geterror());
-  }
-  in->close();
+  image.width = r.description.width;
+  image.height = r.description.height;
+  image.channels = r.description.channels;
+  image.pixels = std::move(r.pixels);
   return image;
 }
 
 PrimitiveIdImage readPrimitiveIds(const fs::path& file) {
-  std::unique_ptr<OIIO::ImageInput> in = openForReading(file);
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels != 1 || spec.format != OIIO::TypeDesc::UINT32) {
+  codec::ReadResult r = readFile(file, true);
+  if (!r.isIds) {
     throw ImageError(file, "not a primitive-ID image (want one uint32 channel, found " +
-                               std::to_string(spec.nchannels) + " channel(s) of " + spec.format.c_str() + ")");
+                               std::to_string(r.description.channels) + " channel(s) of " + r.description.storedType +
+                               ")");
   }
   PrimitiveIdImage image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.ids.resize(std::size_t(spec.width) * std::size_t(spec.height));
-  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT32, image.ids.data())) {
-    throw ImageError(file, "cannot read pixels: " + in->geterror());
-  }
-  in->close();
+  image.width = r.description.width;
+  image.height = r.description.height;
+  image.ids = std::move(r.ids);
   return image;
 }
 

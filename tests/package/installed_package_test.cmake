@@ -6,7 +6,8 @@
 #      (the export's interface, and the link line of a consumer that asks
 #      for the raster and shading components only), and an unknown
 #      component is refused by name;
-#   3. examples/ configured with CMAKE_PREFIX_PATH=WORK_DIR/prefix, built, run;
+#   3. the installed `tessera` renders (it finds the installed image module);
+#      examples/ configured with CMAKE_PREFIX_PATH=WORK_DIR/prefix, built, run;
 #   4. CHECKER passes on the image it wrote.
 foreach(var BUILD_DIR EXAMPLE_DIR WORK_DIR GENERATOR CXX_COMPILER CHECKER)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
@@ -90,7 +91,19 @@ if(rc EQUAL 0 OR NOT out MATCHES "unknown component 'rastr'")
   message(FATAL_ERROR "find_package(Tessera COMPONENTS rastr): expected a refusal naming 'rastr', got (${rc}):\n${out}")
 endif()
 
-# 3. The example, as a user outside the source tree builds it.
+# The installed tool finds the image module in PREFIX/lib*/tessera/ (beside
+# its bin/: codec/image_codec.h), with the build tree out of the picture.
+file(GLOB module ${prefix}/lib*/tessera/libtessera_image_codec.so)
+if(NOT module)
+  message(FATAL_ERROR "no libtessera_image_codec.so under ${prefix}/lib*/tessera")
+endif()
+run("render with the installed tessera" ${prefix}/bin/tessera render -o ${WORK_DIR}/installed-tool.png --size 8x8)
+if(NOT EXISTS ${WORK_DIR}/installed-tool.png)
+  message(FATAL_ERROR "the installed tessera wrote no image")
+endif()
+
+# 3. The example, as a user outside the source tree builds it (it finds the
+# image module through the RUNPATH that Tessera::codec gives its link).
 run("configure examples/" ${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} ${launcher}
     -DCMAKE_PREFIX_PATH=${prefix})

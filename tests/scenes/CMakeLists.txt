@@ -7,6 +7,7 @@ target_link_libraries(tessera_scenes_tests PRIVATE
   GTest::gtest_main tessera_warnings)
 target_compile_definitions(tessera_scenes_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TESSERA_CLI="$<TARGET_FILE:tessera>")
+  TESSERA_CLI="$<TARGET_FILE:tessera>"
+  TESSERA_CODEC_MODULE="$<TARGET_FILE:tessera_image_codec>")
 add_dependencies(tessera_scenes_tests tessera)
 gtest_discover_tests(tessera_scenes_tests DISCOVERY_TIMEOUT 60)

@@ -150,7 +150,7 @@ TEST(ImportEstimate, BunnyPassesAtItsEstimateAndIsRefusedOneByteBelow) {
   }
   EXPECT_EQ(vertexLines, 34835u);
   EXPECT_EQ(corners, 3u * 69666u);
-  const std::uint64_t expected = 33554432u + vertexLines * 128u + corners * 256u;  // about 90 MiB
+  const std::uint64_t expected = 33554432u + vertexLines * 128u + corners * 256u;  // about 87 MiB
   std::ifstream in(bunny, std::ios::binary);
   EXPECT_EQ(estimateImport(in, fs::file_size(bunny), ".obj").bytes, expected);
 
