@@ -51,6 +51,7 @@ struct WriteRequest {
   std::string destination;  // the final name: its extension picks the writer
   std::string target;       // the file written (a temporary beside it); unused when toMemory
   bool toMemory = false;    // encode into WriteResult::encoded instead (writers with "ioproxy")
+  bool memoryIfSupported = false;  // in memory when the writer can, else to `target` (WriteResult::inMemory says which)
   ImageDescription description;
   PixelType dataType = PixelType::Float;  // of `pixels`, interleaved, rows top to bottom
   const void* pixels = nullptr;
@@ -64,6 +65,7 @@ struct WriteRequest {
 
 struct WriteResult {
   std::string error;                   // empty on success
+  bool inMemory = false;               // the bytes are in `encoded` (else the file `target` was written)
   std::vector<unsigned char> encoded;  // the file's bytes, when toMemory
 };
 

@@ -72,20 +72,22 @@ WriteResult write(const WriteRequest& request) {
     const OIIO::ImageSpec spec = toSpec(request.description);
     std::unique_ptr<OIIO::ImageOutput> writer = OIIO::ImageOutput::create(request.destination);
     if (!writer) return fail("no OpenImageIO writer for this extension: " + OIIO::geterror());
+    OIIO::Filesystem::IOVecOutput memory(result.encoded);
+    const bool canUseMemory = writer->supports("ioproxy");
+    result.inMemory = request.toMemory || (request.memoryIfSupported && canUseMemory);
     // Room for the worst case of a PNG (stored: the rows, a filter byte per
     // row, zlib's 5 bytes per stored block of at most 64 KiB, the chunks), so
     // the vector never grows: growing it copied the file and faulted in
     // fresh pages each time (a stored 1080p PNG took 56-100 ms of CPU, 11-16
     // ms reserved, on the loaded machine). Pages never written are never
     // touched: this costs address space, not memory.
-    if (request.toMemory) {
+    if (result.inMemory) {
       result.encoded.reserve(spec.image_bytes() + std::size_t(spec.height) + spec.image_bytes() / 8192 + 65536);
     }
-    OIIO::Filesystem::IOVecOutput memory(result.encoded);
-    if (request.toMemory && !(writer->supports("ioproxy") && writer->set_ioproxy(&memory))) {
+    if (result.inMemory && !(canUseMemory && writer->set_ioproxy(&memory))) {
       return fail("OpenImageIO's writer for this format cannot write to memory");
     }
-    const std::string target = request.toMemory ? request.destination : request.target;
+    const std::string target = result.inMemory ? request.destination : request.target;
     if (!writer->open(target, spec)) return fail("cannot open for writing: " + writer->geterror());
     const OIIO::TypeDesc dataType = toTypeDesc(request.dataType);
     auto writePixels = [&] {

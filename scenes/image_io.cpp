@@ -159,6 +159,8 @@ ImageFormat imageFormatFor(const fs::path& file) {
                              "' (use .png, .exr, .tif or .tiff)");
 }
 
+void loadImageModule(const fs::path& forFile) { codecFor(forFile); }
+
 bool isEightBit(ImageFormat format) { return format == ImageFormat::Png; }
 
 float srgbEncode(float c) { return float(srgbEncodeExact(c)); }

@@ -60,6 +60,13 @@ ImageFormat imageFormatFor(const std::filesystem::path& file);
 // True when the format stores 8-bit values (where ColorEncoding matters).
 bool isEightBit(ImageFormat format);
 
+// Loads the image module (codec/image_codec.h) now, which the first image
+// read or write would otherwise do: `tessera render` calls it once the
+// scene is valid and the outputs are staged, so that a missing module is
+// reported before the render and the output stage's time does not include
+// OpenImageIO's load. Throws ImageError naming `forFile` when it cannot.
+void loadImageModule(const std::filesystem::path& forFile);
+
 // IEC 61966-2-1 sRGB transfer function (linear -> encoded), for c in [0, 1]:
 //   12.92 c                      if c <= 0.0031308
 //   1.055 c^(1/2.4) - 0.055      otherwise

@@ -234,6 +234,10 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   if (args.exrLayers) layers.emplace(*args.exrLayers);
   std::optional<StagedFile> statsFile;
   if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
+  // OpenImageIO (the image module) is loaded here, once the scene and the
+  // outputs are known to be valid: not for a usage or input error, not
+  // inside the timed output stage.
+  loadImageModule(*args.output);
 
   raster::RenderOptions options{args.threads, args.tileSize};
   try {
