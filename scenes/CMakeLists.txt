@@ -5,6 +5,7 @@ add_library(tessera_scenes
   cli_args.cpp
   default_scene.cpp
   image_io.cpp
+  import_estimate.cpp
   input_file.cpp
   memory_budget.cpp
   mesh_loader.cpp
@@ -15,7 +16,7 @@ add_library(tessera_scenes
 )
 target_link_libraries(tessera_scenes
   PUBLIC tessera_shading tessera_cli
-  PRIVATE PkgConfig::OpenImageIO nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
+  PRIVATE tessera_codec nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
 target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 
 add_executable(tessera main.cpp)
