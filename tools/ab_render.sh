@@ -1,0 +1,33 @@
+#!/bin/bash
+# ab_render.sh — two tessera binaries side by side on one scene, alternated
+# (A, B, A, B, ...) so that both see the same machine state; prints, per
+# binary, the median over rounds of the frame median, the raster stage and
+# the front end (application + vertex + setup), and whether the two EXR
+# outputs are byte-identical.
+# usage: tools/ab_render.sh ROUNDS THREADS REPEAT SCENE BINARY_A BINARY_B
+#   SCENE: a name in bench/scenes/ (without .json)
+set -euo pipefail
+R=$1; T=$2; K=$3; S=$4; A=$5; B=$6
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+for i in $(seq "$R"); do
+  for b in A B; do
+    bin=$A; [ "$b" = B ] && bin=$B
+    "$bin" render "$root/bench/scenes/$S.json" -o "$work/$b.exr" --repeat "$K" --threads "$T" --stats - 2>/dev/null |
+      python3 -c '
+import json, sys
+d = json.load(sys.stdin); p = d["ms_per_stage"]
+print(sys.argv[1], d["ms_median"], p["raster"], p["setup"] + p["vertex"] + p["application"])' "$b"
+  done
+done | python3 -c '
+import statistics as st, sys
+rows = {}
+for line in sys.stdin:
+    b, *v = line.split()
+    rows.setdefault(b, []).append([float(x) for x in v])
+for b in sorted(rows):
+    cols = list(zip(*rows[b]))
+    print(b, "frame %.1f raster %.1f front %.1f" % tuple(st.median(c) for c in cols),
+          " (raster range %.1f-%.1f)" % (min(cols[1]), max(cols[1])))
+'
+cmp -s "$work/A.exr" "$work/B.exr" && echo "  same EXR bytes" || echo "  EXR bytes differ"
