@@ -50,8 +50,20 @@ int dispatch(std::string_view description, std::string_view version, std::span<c
       if (app->got_subcommand(command.name)) return command.run(args.subspan(end), out, err);
     }
     if (app->got_subcommand("help")) {
-      out << topHelp();
-      return 0;
+      // `tessera help COMMAND` is `tessera COMMAND --help`; alone, the top level's help.
+      const std::span<const std::string> rest = args.subspan(end);
+      if (rest.empty()) {
+        out << topHelp();
+        return 0;
+      }
+      if (rest.size() > 1) throw UsageError("help takes at most one command name (see tessera --help)");
+      for (const Subcommand& command : commands) {
+        if (command.name == rest[0] && command.help) {
+          out << command.help();
+          return 0;
+        }
+      }
+      throw UsageError("unknown command '" + rest[0] + "' (see tessera --help)");
     }
     if (app->got_subcommand("version")) {
       out << "tessera " << version << "\n";

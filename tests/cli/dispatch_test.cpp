@@ -80,6 +80,23 @@ TEST(Dispatch, HelpListsEveryCommandWithItsUsageLine) {
   }
 }
 
+// `tessera help NAME` prints that command's whole help, as `tessera NAME --help` would.
+TEST(Dispatch, HelpWithACommandNamePrintsThatCommandsHelp) {
+  const Outcome paint = run({"help", "paint"});
+  EXPECT_EQ(paint.status, 0);
+  EXPECT_EQ(paint.ran, "");
+  EXPECT_EQ(paint.out, "usage: tessera paint FILE [options]\n\nMore.\n");
+  const Outcome erase = run({"help", "erase"});
+  EXPECT_EQ(erase.out, "usage: tessera erase [options]\n\nMore.\n");
+  const Outcome unknown = run({"help", "draw"});
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_EQ(unknown.err, "tessera: unknown command 'draw' (see tessera --help)\n");
+  EXPECT_EQ(unknown.out, "");
+  const Outcome two = run({"help", "paint", "erase"});
+  EXPECT_EQ(two.status, 2);
+  EXPECT_EQ(two.err, "tessera: help takes at most one command name (see tessera --help)\n");
+}
+
 TEST(Dispatch, VersionPrintsTheVersion) {
   for (const char* word : {"--version", "version"}) {
     const Outcome o = run({word});
