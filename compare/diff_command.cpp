@@ -563,7 +563,9 @@ std::unique_ptr<CLI::App> diffApp(DiffWords& w, DiffOptions& o) {
 DiffOptions parseDiffArguments(std::span<const std::string> args) {
   DiffWords w;
   DiffOptions o;
-  cli::parse(*diffApp(w, o), args);
+  // The App stays alive to the end: w.maskIdsOption points into it.
+  const auto app = diffApp(w, o);
+  cli::parse(*app, args);
   auto& [files, test, thresholds, mask, json, diffImage, maskIds, maskIdsOption] = w;
 
   for (const auto& [option, value] : {std::pair{"--test", &test}, std::pair{"--threshold", &thresholds},
