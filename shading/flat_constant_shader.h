@@ -46,27 +46,21 @@ inline void buildFaceColors(std::span<const glm::vec3> positions, std::span<cons
                             bool flipNormal, std::size_t firstTriangle, std::size_t endTriangle, glm::vec4* colors) {
   // Centroid and normal per face in scalar float, lit in packets by the kernel.
   constexpr std::size_t kBatch = 256;
-  alignas(64) float px[kBatch], py[kBatch], pz[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
-  for (std::size_t batch = firstTriangle; batch < endTriangle; batch += kBatch) {
-    const std::size_t batchEnd = endTriangle - batch < kBatch ? endTriangle : batch + kBatch;
-    for (std::size_t t = batch; t < batchEnd; ++t) {
+  EyePointBatch<kBatch> batch;
+  for (std::size_t first = firstTriangle; first < endTriangle; first += kBatch) {
+    const std::size_t batchEnd = endTriangle - first < kBatch ? endTriangle : first + kBatch;
+    batch.count = 0;
+    for (std::size_t t = first; t < batchEnd; ++t) {
       const glm::vec3& p0 = positions[indices[3 * t]];
       const glm::vec3& p1 = positions[indices[3 * t + 1]];
       const glm::vec3& p2 = positions[indices[3 * t + 2]];
       const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[t];
       const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
       const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
-      const glm::vec3 c = glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f));
-      const std::size_t i = t - batch;
-      px[i] = c.x;
-      py[i] = c.y;
-      pz[i] = c.z;
-      nx[i] = n.x;
-      ny[i] = n.y;
-      nz[i] = n.z;
+      batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f)), n);
     }
-    const EyePoints points{px, py, pz, nx, ny, nz, batchEnd - batch};
-    light(lighting, material, flipNormal, points, reinterpret_cast<std::byte*>(colors + batch), sizeof(glm::vec4));
+    light(lighting, material, flipNormal, batch.points(), reinterpret_cast<std::byte*>(colors + first),
+          sizeof(glm::vec4));
   }
 }
 

@@ -62,31 +62,23 @@ void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std
   // position and the face's unit normal, into a batch of structure-of-arrays
   // that the kernel lights in packets of the target's width.
   constexpr std::size_t kBatchTriangles = 128;
-  alignas(64) float px[3 * kBatchTriangles], py[3 * kBatchTriangles], pz[3 * kBatchTriangles];
-  alignas(64) float nx[3 * kBatchTriangles], ny[3 * kBatchTriangles], nz[3 * kBatchTriangles];
-  for (std::size_t batch = firstTriangle; batch < endTriangle; batch += kBatchTriangles) {
-    const std::size_t batchEnd = endTriangle - batch < kBatchTriangles ? endTriangle : batch + kBatchTriangles;
-    std::size_t i = 0;
-    for (std::size_t tri = batch; tri < batchEnd; ++tri) {
+  EyePointBatch<3 * kBatchTriangles> batch;
+  for (std::size_t first = firstTriangle; first < endTriangle; first += kBatchTriangles) {
+    const std::size_t batchEnd = endTriangle - first < kBatchTriangles ? endTriangle : first + kBatchTriangles;
+    batch.count = 0;
+    for (std::size_t tri = first; tri < batchEnd; ++tri) {
       const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
       const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
-      for (std::size_t k = 0; k < 3; ++k, ++i) {
+      for (std::size_t k = 0; k < 3; ++k) {
         const glm::vec3& position = positions[indices[3 * tri + k]];
         out[3 * tri + k].position = position;
-        const glm::vec3 p = glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f));
-        px[i] = p.x;
-        py[i] = p.y;
-        pz[i] = p.z;
-        nx[i] = n.x;
-        ny[i] = n.y;
-        nz[i] = n.z;
+        batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f)), n);
       }
     }
-    const EyePoints points{px, py, pz, nx, ny, nz, i};
-    FlatVertexFor<kTwoSided>* first = out + 3 * batch;
-    light(lighting, lighting.front, false, points, reinterpret_cast<std::byte*>(&first->front), sizeof *first);
+    FlatVertexFor<kTwoSided>* v = out + 3 * first;
+    light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&v->front), sizeof *v);
     if constexpr (kTwoSided) {
-      light(lighting, *lighting.back, true, points, reinterpret_cast<std::byte*>(&first->back), sizeof *first);
+      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&v->back), sizeof *v);
     }
   }
 }

@@ -75,25 +75,19 @@ struct GouraudVertexShader {
       return;
     }
     constexpr std::size_t kBatch = 256;
-    alignas(64) float px[kBatch], py[kBatch], pz[kBatch], nx[kBatch], ny[kBatch], nz[kBatch];
+    EyePointBatch<kBatch> batch;
     for (std::size_t first = 0; first < in.size(); first += kBatch) {
       const std::size_t count = in.size() - first < kBatch ? in.size() - first : kBatch;
+      batch.count = 0;
       for (std::size_t i = 0; i < count; ++i) {
         const Vertex& vertex = in[first + i];
         const glm::vec4 position(vertex.position, 1.0f);
-        const glm::vec3 p = glm::vec3(transforms->eyeFromModel * position);
         const glm::vec3 nEye = transforms->normalMatrix * vertex.normal;
-        const LaneVec3<float> n = safeNormalize(LaneVec3<float>{nEye.x, nEye.y, nEye.z});
         const glm::vec4 posClip = transforms->clipFromModel * position;
         std::memcpy(out + (first + i) * kStride, &posClip, sizeof posClip);
-        px[i] = p.x;
-        py[i] = p.y;
-        pz[i] = p.z;
-        nx[i] = n.x;
-        ny[i] = n.y;
-        nz[i] = n.z;
+        batch.add(glm::vec3(transforms->eyeFromModel * position), safeNormalize(LaneVec3<float>{nEye.x, nEye.y, nEye.z}));
       }
-      const EyePoints points{px, py, pz, nx, ny, nz, count};
+      const EyePoints points = batch.points();
       // The colour varyings start at float 4; the back colour follows the front.
       std::byte* colours = reinterpret_cast<std::byte*>(out + first * kStride + 4);
       light(*lighting, lighting->front, false, points, colours, kStride * sizeof(float));

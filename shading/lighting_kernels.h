@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "raster/isa.h"
@@ -38,6 +39,25 @@ struct EyePoints {
   const float* ny;
   const float* nz;
   std::size_t count;
+};
+
+// A batch of up to kCapacity points filled one at a time by the caller (the
+// per-point transforms in scalar float), then lit by a kernel.
+template <std::size_t kCapacity>
+struct EyePointBatch {
+  alignas(64) float x[kCapacity], y[kCapacity], z[kCapacity], nx[kCapacity], ny[kCapacity], nz[kCapacity];
+  std::size_t count = 0;
+
+  void add(const glm::vec3& position, const LaneVec3<float>& normal) {
+    x[count] = position.x;
+    y[count] = position.y;
+    z[count] = position.z;
+    nx[count] = normal.x;
+    ny[count] = normal.y;
+    nz[count] = normal.z;
+    ++count;
+  }
+  EyePoints points() const { return {x, y, z, nx, ny, nz, count}; }
 };
 
 // Lights `points` with `material`, the normals negated when `negateNormals`
