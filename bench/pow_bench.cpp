@@ -126,6 +126,23 @@ BENCHMARK_TEMPLATE(BM_Pow_LanesPowFor, powAvx512, Isa::kAvx512)->Name("BM_Pow_La
   return p * half1 * half2;
 }
 
+// The lighting's pow with a per-draw whole exponent (shininess 64: six
+// squarings and one product in double, lanesPowUniformExponent), per ISA,
+// against the unit-base kernel it replaces for such exponents.
+#define TESSERA_UNIFORM_POW_FOR_ISA(name, isa, kernel)                                                        \
+  [[gnu::target(isa), gnu::noinline]] void name(const FloatLanes& b, const FloatLanes&, FloatLanes& r) {     \
+    r = kernel;                                                                                              \
+  }
+TESSERA_UNIFORM_POW_FOR_ISA(wholeAvx2, "avx2", tessera::raster::lanesPowUniformExponent(b, 64.0f))
+TESSERA_UNIFORM_POW_FOR_ISA(wholeAvx512, "avx512f,avx512vl,avx512dq", tessera::raster::lanesPowUniformExponent(b, 64.0f))
+TESSERA_UNIFORM_POW_FOR_ISA(unitBaseAvx2, "avx2", tessera::raster::lanesPowUnitBase(b, FloatLanes(64.0f)))
+TESSERA_UNIFORM_POW_FOR_ISA(unitBaseAvx512, "avx512f,avx512vl,avx512dq", tessera::raster::lanesPowUnitBase(b, FloatLanes(64.0f)))
+#undef TESSERA_UNIFORM_POW_FOR_ISA
+BENCHMARK_TEMPLATE(BM_Pow_LanesPowFor, wholeAvx2, Isa::kAvx2)->Name("BM_Pow_WholeExponent/e:64/avx2");
+BENCHMARK_TEMPLATE(BM_Pow_LanesPowFor, wholeAvx512, Isa::kAvx512)->Name("BM_Pow_WholeExponent/e:64/avx512");
+BENCHMARK_TEMPLATE(BM_Pow_LanesPowFor, unitBaseAvx2, Isa::kAvx2)->Name("BM_Pow_UnitBase/e:64/avx2");
+BENCHMARK_TEMPLATE(BM_Pow_LanesPowFor, unitBaseAvx512, Isa::kAvx512)->Name("BM_Pow_UnitBase/e:64/avx512");
+
 [[gnu::target("avx2"), gnu::noinline]] void floatOnlyAvx2(const FloatLanes& b, const FloatLanes& e, FloatLanes& r) {
   for (int i = 0; i < kLanes; ++i) r.v[i] = floatOnlyPow(b.v[i], e.v[i]);
 }

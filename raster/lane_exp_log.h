@@ -282,4 +282,53 @@ template <std::size_t N>
   return select(maskOf(e == 0.0f), 1.0f, select(positive, magnitude, 0.0f));
 }
 
+
+// pow(x, n) for a whole exponent n in [0, kMaxWholeExponent] (every
+// shininess and spot exponent a scene is likely to use: 64, 128, 1e5 ...),
+// x >= 0 finite: binary exponentiation in double, rounded to float once.
+// Its result is within 0.5 + 2^-10 ULP of exact, closer than powLane's 1.5:
+// each of the at most 2 * 17 multiplications rounds with relative error
+// 2^-53 and squaring doubles an error, so the double value carries at most
+// (n + popcount(n)) 2^-53 < 2^-35 relative, far below a float ULP (2^-24);
+// intermediate values below double's normal range only occur when the
+// result is below 2^-1021, which rounds to float 0 either way. It is also
+// about 5x cheaper per lane than powLane (lanes.h, lanesPowUniformExponent,
+// measured with bench/pow_bench.cpp): up to 34 double multiplications
+// instead of a double log2 with a division, two polynomials and the
+// reduction. The multiplications depend only on n, which is the same for
+// every lane of a draw, so the loop below is the same on every target and
+// the result the same bits.
+inline constexpr float kMaxWholeExponent = 131072.0f;  // 2^17
+
+// Whether e takes powWholeExponentLane: a whole number in [0, kMaxWholeExponent] (NaN: no).
+[[gnu::always_inline]] inline bool isWholeExponent(float e) {
+  return e >= 0.0f && e <= kMaxWholeExponent && float(std::uint32_t(e)) == e;
+}
+
+// x^n by squaring: result *= x^(2^i) for each set bit i of n, lowest first.
+// Generic over double and vectors of double (lanes.h), one sequence of
+// multiplications for both.
+template <class D>
+[[gnu::always_inline]] inline D powWholeDouble(D base, std::uint32_t n) {
+  D result = D{} + 1.0;  // 1 in every lane
+  while (n != 0) {
+    if (n & 1u) result = result * base;
+    n >>= 1;
+    if (n != 0) base = base * base;
+  }
+  return result;
+}
+
+[[gnu::always_inline]] inline float powWholeExponentLane(float x, std::uint32_t n) {
+  return float(powWholeDouble(double(x), n));
+}
+
+// The lighting's pow with a per-draw exponent e (shininess, spot exponent)
+// on its domain (x >= 0 finite, e >= 0 finite): the whole-exponent kernel
+// when e is a whole number up to kMaxWholeExponent, powUnitBaseLane
+// otherwise. pow(0, 0) = pow(x, 0) = 1, pow(0, e > 0) = 0, pow(1, e) = 1.
+[[gnu::always_inline]] inline float powUniformExponentLane(float x, float e) {
+  return isWholeExponent(e) ? powWholeExponentLane(x, std::uint32_t(e)) : powUnitBaseLane(x, e);
+}
+
 }  // namespace tessera::raster

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #include "raster/lane_exp_log.h"
 
@@ -52,11 +53,13 @@ template <>
 struct LaneVectorTypes<8> {
   typedef float Float __attribute__((vector_size(8 * sizeof(float))));
   typedef std::int32_t Mask __attribute__((vector_size(8 * sizeof(float))));
+  typedef double HalfDouble __attribute__((vector_size(4 * sizeof(double))));
 };
 template <>
 struct LaneVectorTypes<16> {
   typedef float Float __attribute__((vector_size(16 * sizeof(float))));
   typedef std::int32_t Mask __attribute__((vector_size(16 * sizeof(float))));
+  typedef double HalfDouble __attribute__((vector_size(8 * sizeof(double))));
 };
 template <int N>
 using BasicFloatVector = typename LaneVectorTypes<N>::Float;
@@ -131,6 +134,10 @@ inline double lanesPow(double a, double b) { return std::pow(a, b); }
 // powUnitBaseLane): the same bits as lanesPow there, fewer operations.
 inline float lanesPowUnitBase(float a, float b) { return powUnitBaseLane(a, b); }
 inline double lanesPowUnitBase(double a, double b) { return std::pow(a, b); }
+// pow with an exponent that is the same for every lane of a draw (shininess,
+// spot exponent), on the lighting's domain (powUniformExponentLane).
+inline float lanesPowUniformExponent(float a, float e) { return powUniformExponentLane(a, e); }
+inline double lanesPowUniformExponent(double a, double e) { return std::pow(a, e); }
 
 // Lane mask of a comparison: all ones (-1) where it holds, 0 elsewhere, one
 // 32-bit integer per float lane, so comparisons, && and selects are the
@@ -215,6 +222,43 @@ inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, const BasicFlo
 template <int N>
 inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
   return lanesApply(a, b, [](float x, float e) { return powUnitBaseLane(x, e); });
+}
+// A whole exponent runs powWholeDouble on vectors of double, the same
+// multiplications as the scalar kernel, in two halves of N / 2 doubles: one
+// zmm register each for the 16-lane packets of AVX-512, one ymm register for
+// the 8-lane packets of AVX2. A generic vector wider than the target's
+// registers (16 doubles in one vector) is kept in memory by GCC and every
+// operation on it goes through the stack: the loop then ran 5x slower.
+template <int N>
+inline BasicFloatLanes<N> lanesPowUniformExponent(const BasicFloatLanes<N>& a, float e) {
+  if (!isWholeExponent(e)) return lanesPowUnitBase(a, BasicFloatLanes<N>(e));
+  static_assert(N == 8 || N == 16);
+  using Half = typename LaneVectorTypes<N>::HalfDouble;
+  constexpr auto kLow = [] {
+    if constexpr (N == 8) return std::integer_sequence<int, 0, 1, 2, 3>{};
+    else return std::integer_sequence<int, 0, 1, 2, 3, 4, 5, 6, 7>{};
+  }();
+  return [&]<int... L>(std::integer_sequence<int, L...>) {
+    Half low = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, L...), Half);
+    Half high = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, (L + N / 2)...), Half);
+    Half lowPower = Half{} + 1.0, highPower = Half{} + 1.0;
+    // powWholeDouble on both halves at once (the same sequence per lane).
+    for (std::uint32_t n = std::uint32_t(e); n != 0;) {
+      if (n & 1u) {
+        lowPower = lowPower * low;
+        highPower = highPower * high;
+      }
+      n >>= 1;
+      if (n != 0) {
+        low = low * low;
+        high = high * high;
+      }
+    }
+    using HalfFloat = decltype(__builtin_shufflevector(a.v, a.v, L...));
+    const HalfFloat lowFloat = __builtin_convertvector(lowPower, HalfFloat);
+    const HalfFloat highFloat = __builtin_convertvector(highPower, HalfFloat);
+    return BasicFloatLanes<N>(__builtin_shufflevector(lowFloat, highFloat, L..., (L + N / 2)...));
+  }(kLow);
 }
 template <int N>
 inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {

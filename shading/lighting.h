@@ -122,7 +122,7 @@ template <LightingFeatures kF, class F, class T>
 LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
                              const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
   using raster::lanesMax;
-  using raster::lanesPowUnitBase;
+  using raster::lanesPowUniformExponent;
   using raster::lanesSelect;
   using raster::lanesSqrt;
 
@@ -175,8 +175,9 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
       if (light.hasSpot) {
         const F cosTheta = -dot(l, broadcast<F>(light.spotAxis));
         // Base in [0, 1] (never NaN: lanesMax(NaN, 0) = 0), exponent >= 0
-        // finite (prepareLighting checks it): lanesPowUnitBase's domain.
-        const F falloff = lanesPowUnitBase(lanesMax(cosTheta, F(0.0f)), F(light.spotExponent));
+        // finite (prepareLighting checks it) and the same for every lane:
+        // lanesPowUniformExponent's domain.
+        const F falloff = lanesPowUniformExponent(lanesMax(cosTheta, F(0.0f)), light.spotExponent);
         attenuation = attenuation * lanesSelect(cosTheta >= F(light.spotCosCutoff), falloff, F(0.0f));
       }
     }
@@ -202,7 +203,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
       // A light behind the face (l.n <= 0) gives no highlight either: r.v or
       // n.h can be positive there, but the light does not reach the surface.
       const F specular =
-          lanesSelect(lDotN > F(0.0f), lanesPowUnitBase(lanesMax(cosine, F(0.0f)), F(m.shininess)), F(0.0f));
+          lanesSelect(lDotN > F(0.0f), lanesPowUniformExponent(lanesMax(cosine, F(0.0f)), m.shininess), F(0.0f));
       const glm::vec<3, T>& ksLs = m.specularProducts[i];
       r = r + F(ksLs.r) * specular;
       g = g + F(ksLs.g) * specular;

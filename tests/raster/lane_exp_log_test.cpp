@@ -1,5 +1,6 @@
 // lane_exp_log_test.cpp — pins raster/lane_exp_log.h: the error bound of
-// powLane / exp2Lane / log2Lane against glibc's double-precision functions,
+// powLane / exp2Lane / log2Lane / powWholeExponentLane against glibc's
+// double-precision functions,
 // every special value against std::pow, no NaN or Inf over the lighting's
 // domain, and FloatLanes (and the kernel vectorized for SSE4.2, AVX2 and
 // AVX-512 where this CPU has them) bit-identical to the scalar call.
@@ -350,6 +351,124 @@ TEST(LaneExpLogPow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
   for (int i = 0; i < kLanes; ++i) {
     EXPECT_EQ(std::bit_cast<std::uint32_t>(ey[i]), std::bit_cast<std::uint32_t>(exp2Lane(y[i])));
     EXPECT_EQ(std::bit_cast<std::uint32_t>(lx[i]), std::bit_cast<std::uint32_t>(log2Lane(x[i])));
+  }
+}
+
+// The lighting's pow with a per-draw exponent: whole exponents up to
+// kMaxWholeExponent take binary exponentiation in double, whose bound
+// (lane_exp_log.h) is 0.5 + 2^-10 ULP from exact: tighter than powLane's.
+constexpr double kWholePowMaxUlpFromExact = 0.5 + 0x1p-10;
+
+std::vector<std::uint32_t> wholeExponents() {
+  std::vector<std::uint32_t> n;
+  for (std::uint32_t i = 0; i <= 200; ++i) n.push_back(i);
+  for (std::uint32_t i : {255u, 256u, 257u, 1000u, 1023u, 4096u, 10000u, 65535u, 65536u, 99999u, 100000u, 131071u, 131072u})
+    n.push_back(i);
+  return n;
+}
+
+TEST(LaneExpLogWholePow, WithinBoundOverTheLightingDomain) {
+  std::mt19937 rng(29);
+  std::vector<float> bases = sweepBases(rng);
+  bases.push_back(std::nextafter(1.0f, 2.0f));  // a cosine rounded above 1
+  ErrorStats stats;
+  for (float x : bases)
+    for (std::uint32_t n : wholeExponents()) {
+      const float e = float(n);
+      ASSERT_TRUE(isWholeExponent(e)) << e;
+      const float got = powWholeExponentLane(x, n);
+      ASSERT_TRUE(std::isfinite(got) && got >= 0.0f) << "pow(" << x << ", " << n << ") = " << got;
+      stats.add(got, std::pow(double(x), double(e)), x, e);
+    }
+  EXPECT_GT(stats.samples, 100000);
+  expectWithinBound(stats, kWholePowMaxUlpFromExact, 1);
+  // The special values of std::pow on this domain.
+  EXPECT_EQ(powWholeExponentLane(0.0f, 0), 1.0f);
+  EXPECT_EQ(powWholeExponentLane(0.0f, 64), 0.0f);
+  EXPECT_EQ(powWholeExponentLane(1.0f, 131072), 1.0f);
+  EXPECT_EQ(powWholeExponentLane(0.5f, 149), 0x1p-149f);  // the smallest denormal, exactly
+  EXPECT_EQ(powWholeExponentLane(0.5f, 151), 0.0f);       // 2^-151 rounds to 0
+}
+
+TEST(LaneExpLogWholePow, UniformExponentPicksTheKernelByTheExponent) {
+  // Whole exponents in range take the squaring kernel; fractional ones, and
+  // whole ones beyond 2^17, the general kernel (its bits exactly).
+  EXPECT_TRUE(isWholeExponent(0.0f));
+  EXPECT_TRUE(isWholeExponent(64.0f));
+  EXPECT_TRUE(isWholeExponent(kMaxWholeExponent));
+  EXPECT_FALSE(isWholeExponent(64.5f));
+  EXPECT_FALSE(isWholeExponent(0x1p-20f));
+  EXPECT_FALSE(isWholeExponent(std::nextafter(kMaxWholeExponent, kInf)));
+  EXPECT_FALSE(isWholeExponent(1e6f));
+  EXPECT_FALSE(isWholeExponent(kNaN));
+  EXPECT_FALSE(isWholeExponent(-1.0f));
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < 20000; ++i) {
+    const float x = unit(rng);
+    const float whole = float(int(200 * unit(rng)));
+    const float fractional = whole + 0.25f;
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(powUniformExponentLane(x, whole)),
+              std::bit_cast<std::uint32_t>(powWholeExponentLane(x, std::uint32_t(whole))));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(powUniformExponentLane(x, fractional)),
+              std::bit_cast<std::uint32_t>(powUnitBaseLane(x, fractional)));
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(powUniformExponentLane(x, 2e5f)),
+              std::bit_cast<std::uint32_t>(powUnitBaseLane(x, 2e5f)));
+  }
+}
+
+// Packets of 8 and 16 lanes, compiled for every instruction set this CPU
+// has, give the scalar kernel's bits lane for lane.
+template <int N>
+[[gnu::always_inline]] inline void uniformPowLoop(const float* x, float e, float* r) {
+  BasicFloatLanes<N> a;
+  std::memcpy(&a.v, x, sizeof a.v);
+  const BasicFloatLanes<N> p = lanesPowUniformExponent(a, e);
+  std::memcpy(r, &p.v, sizeof p.v);
+}
+using UniformPowFn = void (*)(const float*, float, float*);
+void uniformPowDefault(const float* x, float e, float* r) {
+  uniformPowLoop<kLanes>(x, e, r);
+  uniformPowLoop<kLanes>(x + kLanes, e, r + kLanes);
+}
+[[gnu::target("sse4.2")]] void uniformPowSse42(const float* x, float e, float* r) { uniformPowLoop<kWideLanes>(x, e, r); }
+[[gnu::target("avx2")]] void uniformPowAvx2(const float* x, float e, float* r) { uniformPowLoop<kWideLanes>(x, e, r); }
+[[gnu::target("avx512f,avx512vl,avx512dq")]] void uniformPowAvx512(const float* x, float e, float* r) {
+  uniformPowLoop<kWideLanes>(x, e, r);
+}
+
+TEST(LaneExpLogWholePow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
+  struct Variant {
+    const char* name;
+    UniformPowFn fn;
+    bool supported;
+  };
+  __builtin_cpu_init();
+  const Variant variants[] = {{"FloatLanes (default target)", uniformPowDefault, true},
+                              {"sse4.2", uniformPowSse42, __builtin_cpu_supports("sse4.2") != 0},
+                              {"avx2", uniformPowAvx2, __builtin_cpu_supports("avx2") != 0},
+                              {"avx512", uniformPowAvx512,
+                               __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                                   __builtin_cpu_supports("avx512dq")}};
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  const float exponents[] = {0.0f, 1.0f, 5.0f, 64.0f, 128.0f, 1000.0f, 100000.0f, 12.8f, 0.5f};
+  for (const Variant& v : variants) {
+    if (!v.supported) {
+      std::printf("  %s: not supported by this CPU, skipped\n", v.name);
+      continue;
+    }
+    for (int packet = 0; packet < 5000; ++packet) {
+      alignas(64) float x[kWideLanes], r[kWideLanes];
+      for (int i = 0; i < kWideLanes; ++i) x[i] = packet % 2 ? unit(rng) : 1.0f - 0x1p-24f * float(int(512 * unit(rng)));
+      x[0] = 0.0f;
+      const float e = exponents[packet % 9];
+      v.fn(x, e, r);
+      for (int i = 0; i < kWideLanes; ++i) {
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(r[i]), std::bit_cast<std::uint32_t>(powUniformExponentLane(x[i], e)))
+            << v.name << ": pow(" << x[i] << ", " << e << ")";
+      }
+    }
   }
 }
 
