@@ -54,6 +54,10 @@
 #include <type_traits>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <xmmintrin.h>
+#endif
+
 #include "raster/bin.h"
 #include "raster/framebuffer.h"
 #include "raster/raster_state.h"
@@ -132,18 +136,24 @@ inline constexpr DoubleVector kLaneIndices = {0, 1, 2, 3, 4, 5, 6, 7};
 // Lanes whose bit is set in `bits`.
 inline BoolLanes lanesFromBits(LaneMask bits) { return BoolLanes{(kLaneBits & std::int32_t(bits)) != 0}; }
 
-// The bits of the set lanes.
+// The bits of the set lanes (every lane is 0 or -1, so its sign bit is its
+// value). On x86 two SSE movemasks, which every target has: GCC does not turn
+// the lane loop into one, and in deferred pass 2 the loop took a tenth of the
+// time of a frame of small triangles (perf, the 261k-triangle sphere).
 inline LaneMask bitsFromLanes(const BoolLanes& on) {
+#if defined(__x86_64__) || defined(__i386__)
+  __m128 low, high;
+  std::memcpy(&low, &on.v, sizeof low);
+  std::memcpy(&high, reinterpret_cast<const char*>(&on.v) + sizeof low, sizeof high);
+  return LaneMask(_mm_movemask_ps(low)) | (LaneMask(_mm_movemask_ps(high)) << 4);
+#else
   LaneMask bits = 0;
   for (int l = 0; l < kLanes; ++l) bits |= LaneMask(on.v[l] & 1) << l;
   return bits;
+#endif
 }
 
-inline bool anyLane(const BoolLanes& on) {
-  std::int32_t any = 0;
-  for (int l = 0; l < kLanes; ++l) any |= on.v[l];
-  return any != 0;
-}
+inline bool anyLane(const BoolLanes& on) { return bitsFromLanes(on) != 0; }
 
 // depthPasses for 8 lanes without a branch: the function as the set of
 // orderings (less, equal, greater, unordered) it accepts. Unordered (a NaN
@@ -492,8 +502,14 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
     const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
 
-    // Whole owned block rows, kRuns per packet.
-    BasicFragmentContext<N> runs{t.primitiveId, t.frontFacing, 0, {}, {}};
+    // Whole owned block rows, kRuns per packet. The lane arrays of both
+    // contexts are left uninitialized: every lane is written before a packet
+    // is shaded (the flushes fill the unused ones), and zeroing 256 bytes per
+    // triangle and tile was a tenth of pass 2 for triangles of ~10 pixels.
+    BasicFragmentContext<N> runs;
+    runs.primitiveId = t.primitiveId;
+    runs.frontFacing = t.frontFacing;
+    runs.mask = 0;
     FloatLanes runWeights[3][kRuns];
     int runCount = 0;
     auto flushRuns = [&] {
@@ -512,7 +528,10 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     };
 
     // Pixels of partly owned block rows, gathered N at a time.
-    BasicFragmentContext<N> pending{t.primitiveId, t.frontFacing, 0, {}, {}};
+    BasicFragmentContext<N> pending;
+    pending.primitiveId = t.primitiveId;
+    pending.frontFacing = t.frontFacing;
+    pending.mask = 0;
     int pendingCount = 0;
     auto flushPending = [&] {
       for (int l = pendingCount; l < N; ++l) {  // unused lanes repeat the first pixel: finite, never written
@@ -551,8 +570,8 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
           if (++runCount == kRuns) flushRuns();
           continue;
         }
-        for (int l = 0; l < kLanes; ++l) {
-          if (!((bits >> l) & 1u)) continue;
+        for (LaneMask rest = bits; rest != 0; rest &= rest - 1) {
+          const int l = std::countr_zero(rest);
           pending.x[pendingCount] = xs + l;
           pending.y[pendingCount] = y;
           if (++pendingCount == N) flushPending();
