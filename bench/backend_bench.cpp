@@ -71,7 +71,9 @@ void coverScreen(benchmark::State& state, raster::Isa isa, double pixels, bool d
   for (auto _ : state) {
     fb.clear(glm::vec4(0.0f));
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
-      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, false};
+      // Both passes on every tile: a tile with one triangle would otherwise
+      // leave its coverage to pass 2 (rasterize.h coverDeferredBody).
+      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, false, /*fuseSingleTriangle=*/false};
       cover(job, fb, scratch);
     }
     benchmark::DoNotOptimize(scratch.owner.data());

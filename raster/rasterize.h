@@ -90,6 +90,10 @@ struct TileJob {
   std::span<const SetupChunk> chunks;
   DepthState depth;
   bool writePrimitiveIds;  // the framebuffer has an ID plane and the draw fills it
+  // A tile with one triangle is rasterized and shaded in one pass
+  // (coverDeferredBody); false runs both passes on it (benchmarks of pass 1,
+  // and the test that both give the same bytes).
+  bool fuseSingleTriangle = true;
 };
 
 // Per-task working memory of the deferred order, reused across tiles.
@@ -100,6 +104,9 @@ struct TileScratch {
   };
   std::vector<Slot> slots;           // the tile's triangles in submission order
   std::vector<std::uint32_t> owner;  // per tile pixel (rows of scratchStrideShift): slot of the last fragment written, or kNone
+  // Pass 1 left the tile's only triangle to pass 2 (slots holds it; owner
+  // and depth untouched): see coverDeferredBody.
+  bool singleTriangle = false;
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 };
 
@@ -328,12 +335,25 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
   const TileRect& rect = job.rect;
   const int stride = 1 << scratchStrideShift(rect);
   scratch.slots.clear();
+  scratch.singleTriangle = false;
   // A tile no triangle touches needs neither the owner array nor its depth
   // rows (pass 2 visits only slots): most tiles of a frame with little
   // geometry.
-  bool anyTriangle = false;
-  for (const SetupChunk& chunk : job.chunks) anyTriangle = anyTriangle || !chunk.bin(job.tile).empty();
-  if (!anyTriangle) return;
+  std::size_t triangles = 0;
+  for (const SetupChunk& chunk : job.chunks) triangles += chunk.bin(job.tile).size();
+  if (triangles == 0) return;
+  // A tile with one triangle has no hidden fragment to leave unshaded: pass 2
+  // rasterizes and shades it in one go (shadeSingleTriangle), which gives the
+  // same bits (every value of a pixel comes from its own exact edge values)
+  // without the owner array, its scan and the weights computed twice. Most
+  // tiles of large triangles, e.g. a full-screen layer, are such tiles.
+  if (triangles == 1 && job.fuseSingleTriangle) {
+    for (const SetupChunk& chunk : job.chunks) {
+      for (std::uint32_t triangle : chunk.bin(job.tile)) scratch.slots.push_back({&chunk, triangle});
+    }
+    scratch.singleTriangle = true;
+    return;
+  }
   scratch.owner.assign(std::size_t(stride) * std::size_t(rect.y1 - rect.y0), TileScratch::kNone);
   // The tile's depth rows are far apart in memory (one framebuffer row each)
   // and usually cold after the frame's clear: ask for all of them at once, so
@@ -473,6 +493,52 @@ void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> 
   }
 }
 
+// Deferred order, pass 2 of a tile with one triangle (coverDeferredBody):
+// coverage, depth test and write as pass 1 does them, and each depth-passing
+// block row shaded at once, kRuns rows (with their own masks) per packet.
+template <class FS, int N>
+std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& slot, const FS& fs, Framebuffer& fb) {
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  constexpr int kRuns = N / kLanes;
+  using L = BasicFloatLanes<N>;
+  const SetupChunk& chunk = *slot.chunk;
+  const SetupTriangle& t = chunk.triangles[slot.triangle];
+  const TriangleVaryings<kVaryings> interpolation(chunk, slot.triangle);
+  BasicFragmentContext<N> packet;  // lanes written before each shade
+  packet.primitiveId = t.primitiveId;
+  packet.frontFacing = t.frontFacing;
+  packet.mask = 0;
+  FloatLanes runWeights[3][kRuns];
+  int runCount = 0;
+  std::uint64_t shaded = 0;
+  auto flush = [&] {
+    for (int r = runCount; r < kRuns; ++r) {  // unused runs repeat the first: finite, never written
+      for (int l = 0; l < kLanes; ++l) {
+        packet.x[r * kLanes + l] = packet.x[l];
+        packet.y[r * kLanes + l] = packet.y[l];
+      }
+      for (int k = 0; k < 3; ++k) runWeights[k][r] = runWeights[k][0];
+    }
+    const L weights[3] = {concatLanes<N>(runWeights[0]), concatLanes<N>(runWeights[1]), concatLanes<N>(runWeights[2])};
+    shadePacket<N, kVaryings, FS>(interpolation, weights, packet, fs, fb, job.writePrimitiveIds);
+    packet.mask = 0;
+    runCount = 0;
+  };
+  coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&w)[3]) {
+    const LaneMask bits = bitsFromLanes(on);
+    for (int l = 0; l < kLanes; ++l) {
+      packet.x[runCount * kLanes + l] = xs + l;
+      packet.y[runCount * kLanes + l] = y;
+    }
+    for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];  // 1/3 in the lanes that are off
+    packet.mask |= bits << (runCount * kLanes);
+    shaded += std::uint64_t(std::popcount(bits));
+    if (++runCount == kRuns) flush();
+  });
+  if (runCount > 0) flush();
+  return shaded;
+}
+
 // Deferred order, pass 2: shades each visible pixel once, in packets of N
 // pixels of one triangle (N = 8, or 16 where the target has 16-lane
 // registers and the shader takes WideFloatLanes): per triangle, its box's
@@ -487,6 +553,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
   constexpr int kRuns = N / kLanes;
   using L = BasicFloatLanes<N>;
+  if (scratch.singleTriangle) return shadeSingleTriangle<FS, N>(job, scratch.slots.front(), fs, fb);
   const TileRect& rect = job.rect;
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;

@@ -6,13 +6,18 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 #include <gtest/gtest.h>
 
+#include "raster/bin.h"
+#include "raster/isa.h"
 #include "raster/pipeline.h"
+#include "raster/setup.h"
+#include "raster/tile_kernels.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/reference_interpolation.h"
 #include "tests/support/reference_raster.h"
@@ -222,6 +227,85 @@ TEST(ShadingOrder, DefaultOrderShadesEachVisiblePixelOnce) {
     EXPECT_GT(overdraw, 100u) << "the scene must overlap for this test to mean anything";
     EXPECT_EQ(deferred.primitiveIds(), immediate.primitiveIds());
     EXPECT_EQ(std::memcmp(deferred.colors().data(), immediate.colors().data(), deferred.colors().size() * sizeof(glm::vec4)), 0);
+  }
+}
+
+// A tile binned one triangle is rasterized and shaded in one pass
+// (rasterize.h shadeSingleTriangle); every other tile, and every tile with
+// fuseSingleTriangle off, takes the two deferred passes. Both must give the
+// same colour, depth and primitive-ID bytes on every instruction set, and
+// the colour of the immediate order (every fragment shaded), which is the
+// definition the deferred order reproduces.
+TEST(DeferredShading, OneTrianglePassGivesTheSameBytesAsTwoPasses) {
+  constexpr int kW = 203, kH = 121, kTile = 32;  // partial tiles at the right and bottom edges
+  const raster::Viewport viewport{kW, kH};
+  const raster::TileGrid grid(kW, kH, kTile);
+  raster::SetupChunk chunk;
+  chunk.reset(2);
+  // x, y in NDC, z, w, then the two varyings (attr[0], attr[1]).
+  auto vertex = [](float x, float y, float z, float w, float a, float b) {
+    return std::vector<float>{x * w, y * w, z * w, w, a, b};
+  };
+  std::uint32_t id = 0;
+  auto add = [&](const std::vector<float>& a, const std::vector<float>& b, const std::vector<float>& c) {
+    raster::setupTriangle(a.data(), b.data(), c.data(), 2, viewport, raster::CullMode::None, id++, chunk);
+  };
+  // A large perspective triangle alone in most of its tiles, a second one
+  // overlapping part of it in depth (in front in some pixels, behind in
+  // others), and small ones that share tiles with both.
+  add(vertex(-1.0f, -1.0f, 0.5f, 1.0f, 0.0f, 1.0f), vertex(1.0f, -1.0f, 0.2f, 3.0f, 1.0f, 0.0f),
+      vertex(-1.0f, 1.0f, 0.8f, 1.5f, 0.5f, 0.5f));
+  add(vertex(0.9f, 0.95f, 0.1f, 2.0f, 0.25f, 0.75f), vertex(-0.3f, 0.2f, 0.9f, 1.0f, 0.75f, 0.25f),
+      vertex(0.95f, -0.6f, 0.6f, 1.2f, 0.1f, 0.9f));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f);
+  for (int i = 0; i < 12; ++i) {
+    const float cx = unit(rng), cy = unit(rng);
+    add(vertex(cx, cy, depth01(rng), 1.0f, 0.3f, 0.6f), vertex(cx + 0.08f, cy + 0.02f, depth01(rng), 1.0f, 0.6f, 0.3f),
+        vertex(cx + 0.03f, cy + 0.1f, depth01(rng), 1.0f, 0.9f, 0.1f));
+  }
+  raster::binChunk(grid, chunk);
+  int single = 0, several = 0;
+  for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+    single += chunk.bin(tile).size() == 1;
+    several += chunk.bin(tile).size() > 1;
+  }
+  ASSERT_GT(single, 3);
+  ASSERT_GT(several, 3);
+
+  raster::DepthState depth;
+  depth.test = true;
+  depth.func = raster::DepthFunc::Less;
+  depth.write = true;
+  const IdColourFS<2> deferred{};
+  const IdColourFS<2, true> immediate{};
+  for (raster::Isa isa : raster::kAllIsas) {
+    if (!raster::cpuSupports(isa)) continue;
+    Framebuffer fused(kW, kH, raster::PrimitiveIdPlane::Yes), split(kW, kH, raster::PrimitiveIdPlane::Yes),
+        every(kW, kH, raster::PrimitiveIdPlane::Yes);
+    for (Framebuffer* fb : {&fused, &split, &every}) fb->clear(glm::vec4(0.0f));
+    raster::TileScratch scratch;
+    const raster::CoverDeferredFn cover = raster::coverDeferredKernel(isa);
+    const raster::ShadeDeferredFn shade = raster::shadeDeferredKernel<IdColourFS<2>>(isa);
+    std::uint64_t fusedFragments = 0, splitFragments = 0;
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      for (bool fuse : {true, false}) {
+        const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true, fuse};
+        Framebuffer& fb = fuse ? fused : split;
+        cover(job, fb, scratch);
+        (fuse ? fusedFragments : splitFragments) += shade(job, scratch, &deferred, fb);
+      }
+      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
+      raster::rasterizeImmediateBody(job, immediate, every);
+    }
+    const std::string name(raster::isaName(isa));
+    EXPECT_EQ(fusedFragments, splitFragments) << name;
+    EXPECT_GT(fusedFragments, std::uint64_t(kW * kH / 2)) << name;
+    EXPECT_EQ(std::memcmp(fused.colors().data(), split.colors().data(), sizeof(glm::vec4) * kW * kH), 0) << name;
+    EXPECT_EQ(std::memcmp(fused.depths().data(), split.depths().data(), sizeof(float) * kW * kH), 0) << name;
+    EXPECT_EQ(fused.primitiveIds(), split.primitiveIds()) << name;
+    EXPECT_EQ(std::memcmp(fused.colors().data(), every.colors().data(), sizeof(glm::vec4) * kW * kH), 0) << name;
+    EXPECT_EQ(fused.primitiveIds(), every.primitiveIds()) << name;
   }
 }
 
