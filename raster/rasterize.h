@@ -485,9 +485,13 @@ void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> 
       }
       continue;
     }
-    for (int l = 0; l < kLanes; ++l) {
-      if (!((mask >> l) & 1u)) continue;
-      fb.color(x[l], y[l]) = glm::vec4(run[0][l], run[1][l], run[2][l], run[3][l]);
+    // Scattered lanes: transposed once with the same shuffles, then one
+    // 16-byte copy per written pixel (instead of four lane extractions each).
+    glm::vec4 pixels[kLanes];
+    storeRgbaRun(run, pixels);
+    for (LaneMask rest = mask; rest != 0; rest &= rest - 1) {
+      const int l = std::countr_zero(rest);
+      fb.color(x[l], y[l]) = pixels[l];
       if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = t.primitiveId;
     }
   }

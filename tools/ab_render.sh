@@ -2,8 +2,10 @@
 # ab_render.sh — two tessera binaries side by side on one scene, alternated
 # (A, B, A, B, ...) so that both see the same machine state; prints, per
 # binary, the median over rounds of the frame median, the raster stage and
-# the front end (application + vertex + setup), and whether the two EXR
-# outputs are byte-identical.
+# the front end (application + vertex + setup), the smallest frame time and
+# the smallest per-round raster median (on this shared VM the minimums of
+# one-thread runs are stable to a few percent where two-thread medians move
+# by tens of percent), and whether the two EXR outputs are byte-identical.
 # usage: tools/ab_render.sh ROUNDS THREADS REPEAT SCENE BINARY_A BINARY_B
 #   SCENE: a name in bench/scenes/ (without .json)
 set -euo pipefail
@@ -17,7 +19,7 @@ for i in $(seq "$R"); do
       python3 -c '
 import json, sys
 d = json.load(sys.stdin); p = d["ms_per_stage"]
-print(sys.argv[1], d["ms_median"], p["raster"], p["setup"] + p["vertex"] + p["application"])' "$b"
+print(sys.argv[1], d["ms_median"], p["raster"], p["setup"] + p["vertex"] + p["application"], d["ms_min"])' "$b"
   done
 done | python3 -c '
 import statistics as st, sys
@@ -27,7 +29,7 @@ for line in sys.stdin:
     rows.setdefault(b, []).append([float(x) for x in v])
 for b in sorted(rows):
     cols = list(zip(*rows[b]))
-    print(b, "frame %.1f raster %.1f front %.1f" % tuple(st.median(c) for c in cols),
-          " (raster range %.1f-%.1f)" % (min(cols[1]), max(cols[1])))
+    print(b, "frame %.1f raster %.1f front %.1f" % tuple(st.median(c) for c in cols[:3]),
+          " (raster range %.1f-%.1f; frame min %.2f)" % (min(cols[1]), max(cols[1]), min(cols[3])))
 '
 cmp -s "$work/A.exr" "$work/B.exr" && echo "  same EXR bytes" || echo "  EXR bytes differ"
