@@ -20,7 +20,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <utility>
 
 #include "raster/lane_exp_log.h"
 
@@ -54,12 +53,14 @@ struct LaneVectorTypes<8> {
   typedef float Float __attribute__((vector_size(8 * sizeof(float))));
   typedef std::int32_t Mask __attribute__((vector_size(8 * sizeof(float))));
   typedef double HalfDouble __attribute__((vector_size(4 * sizeof(double))));
+  typedef float HalfFloat __attribute__((vector_size(4 * sizeof(float))));
 };
 template <>
 struct LaneVectorTypes<16> {
   typedef float Float __attribute__((vector_size(16 * sizeof(float))));
   typedef std::int32_t Mask __attribute__((vector_size(16 * sizeof(float))));
   typedef double HalfDouble __attribute__((vector_size(8 * sizeof(double))));
+  typedef float HalfFloat __attribute__((vector_size(8 * sizeof(float))));
 };
 template <int N>
 using BasicFloatVector = typename LaneVectorTypes<N>::Float;
@@ -220,7 +221,8 @@ inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, const BasicFlo
   return r;
 }
 template <int N>
-inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
+[[gnu::always_inline]] inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a,
+                                                                   const BasicFloatLanes<N>& b) {
   return lanesApply(a, b, [](float x, float e) { return powUnitBaseLane(x, e); });
 }
 // A whole exponent runs powWholeDouble on vectors of double, the same
@@ -229,36 +231,46 @@ inline BasicFloatLanes<N> lanesPowUnitBase(const BasicFloatLanes<N>& a, const Ba
 // the 8-lane packets of AVX2. A generic vector wider than the target's
 // registers (16 doubles in one vector) is kept in memory by GCC and every
 // operation on it goes through the stack: the loop then ran 5x slower.
+//
+// always_inline, and no helper lambda: a kernel entry compiled for AVX-512
+// that called an out-of-line copy (compiled for the baseline) returning a
+// 16-lane value would disagree with it on where the value is returned (GCC's
+// -Wpsabi note; the TSan build, which inlines less, crashed on it).
 template <int N>
-inline BasicFloatLanes<N> lanesPowUniformExponent(const BasicFloatLanes<N>& a, float e) {
+[[gnu::always_inline]] inline BasicFloatLanes<N> lanesPowUniformExponent(const BasicFloatLanes<N>& a, float e) {
   if (!isWholeExponent(e)) return lanesPowUnitBase(a, BasicFloatLanes<N>(e));
   static_assert(N == 8 || N == 16);
   using Half = typename LaneVectorTypes<N>::HalfDouble;
-  constexpr auto kLow = [] {
-    if constexpr (N == 8) return std::integer_sequence<int, 0, 1, 2, 3>{};
-    else return std::integer_sequence<int, 0, 1, 2, 3, 4, 5, 6, 7>{};
-  }();
-  return [&]<int... L>(std::integer_sequence<int, L...>) {
-    Half low = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, L...), Half);
-    Half high = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, (L + N / 2)...), Half);
-    Half lowPower = Half{} + 1.0, highPower = Half{} + 1.0;
-    // powWholeDouble on both halves at once (the same sequence per lane).
-    for (std::uint32_t n = std::uint32_t(e); n != 0;) {
-      if (n & 1u) {
-        lowPower = lowPower * low;
-        highPower = highPower * high;
-      }
-      n >>= 1;
-      if (n != 0) {
-        low = low * low;
-        high = high * high;
-      }
+  using HalfFloat = typename LaneVectorTypes<N>::HalfFloat;
+  Half low, high;
+  if constexpr (N == 8) {
+    low = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, 0, 1, 2, 3), Half);
+    high = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, 4, 5, 6, 7), Half);
+  } else {
+    low = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, 0, 1, 2, 3, 4, 5, 6, 7), Half);
+    high = __builtin_convertvector(__builtin_shufflevector(a.v, a.v, 8, 9, 10, 11, 12, 13, 14, 15), Half);
+  }
+  Half lowPower = Half{} + 1.0, highPower = Half{} + 1.0;
+  // powWholeDouble on both halves at once (the same sequence per lane).
+  for (std::uint32_t n = std::uint32_t(e); n != 0;) {
+    if (n & 1u) {
+      lowPower = lowPower * low;
+      highPower = highPower * high;
     }
-    using HalfFloat = decltype(__builtin_shufflevector(a.v, a.v, L...));
-    const HalfFloat lowFloat = __builtin_convertvector(lowPower, HalfFloat);
-    const HalfFloat highFloat = __builtin_convertvector(highPower, HalfFloat);
-    return BasicFloatLanes<N>(__builtin_shufflevector(lowFloat, highFloat, L..., (L + N / 2)...));
-  }(kLow);
+    n >>= 1;
+    if (n != 0) {
+      low = low * low;
+      high = high * high;
+    }
+  }
+  const HalfFloat lowFloat = __builtin_convertvector(lowPower, HalfFloat);
+  const HalfFloat highFloat = __builtin_convertvector(highPower, HalfFloat);
+  if constexpr (N == 8) {
+    return BasicFloatLanes<N>(__builtin_shufflevector(lowFloat, highFloat, 0, 1, 2, 3, 4, 5, 6, 7));
+  } else {
+    return BasicFloatLanes<N>(
+        __builtin_shufflevector(lowFloat, highFloat, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  }
 }
 template <int N>
 inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
