@@ -187,9 +187,11 @@ inline BasicFloatLanes<N> lanesMin(const BasicFloatLanes<N>& a, const BasicFloat
 }
 
 // Per-lane functions over a plain array, which the compiler vectorizes as a
-// loop (the kernels are branch-free; lane_exp_log.h).
+// loop (the kernels are branch-free; lane_exp_log.h). always_inline for the
+// reason given at lanesPowUniformExponent: an out-of-line copy returning 16
+// lanes to an AVX-512 caller disagrees with it on the return registers.
 template <int N, class Fn>
-inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, Fn fn) {
+[[gnu::always_inline]] inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, Fn fn) {
   float in[N], out[N];
   std::memcpy(in, &a.v, sizeof in);
   for (int i = 0; i < N; ++i) out[i] = fn(in[i]);
@@ -211,7 +213,7 @@ inline BasicFloatLanes<N> lanesLog2(const BasicFloatLanes<N>& a) {
 }
 // The same for two-argument per-lane functions.
 template <int N, class Fn>
-inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b, Fn fn) {
+[[gnu::always_inline]] inline BasicFloatLanes<N> lanesApply(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b, Fn fn) {
   float x[N], y[N], out[N];
   std::memcpy(x, &a.v, sizeof x);
   std::memcpy(y, &b.v, sizeof y);
