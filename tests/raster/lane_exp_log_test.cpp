@@ -6,6 +6,7 @@
 // AVX-512 where this CPU has them) bit-identical to the scalar call.
 #include "raster/lane_exp_log.h"
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -300,24 +301,32 @@ void powDefault(const float* x, const float* e, float* r) {
   powLoop<kLanes>(x, e, r);
 }
 
-TEST(LaneExpLogPow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
-  struct Variant {
-    const char* name;
-    PowLanesFn fn;
-    bool supported;
-  };
+// One function compiled for the default target and for SSE4.2, AVX2 and
+// AVX-512 ([[gnu::target]]), with whether this CPU can run each.
+template <class Fn>
+struct TargetVariant {
+  const char* name;
+  Fn fn;
+  bool supported;
+};
+template <class Fn>
+std::array<TargetVariant<Fn>, 4> targetVariants(Fn baseline, Fn sse42, Fn avx2, Fn avx512) {
   __builtin_cpu_init();
-  const Variant variants[] = {{"FloatLanes (default target)", powDefault, true},
-                              {"sse4.2", powSse42, __builtin_cpu_supports("sse4.2") != 0},
-                              {"avx2", powAvx2, __builtin_cpu_supports("avx2") != 0},
-                              {"avx512", powAvx512,
-                               __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                                   __builtin_cpu_supports("avx512dq")}};
+  return {{{"FloatLanes (default target)", baseline, true},
+           {"sse4.2", sse42, __builtin_cpu_supports("sse4.2") != 0},
+           {"avx2", avx2, __builtin_cpu_supports("avx2") != 0},
+           {"avx512", avx512,
+            __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                __builtin_cpu_supports("avx512dq")}}};
+}
+
+TEST(LaneExpLogPow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
+  const auto variants = targetVariants<PowLanesFn>(powDefault, powSse42, powAvx2, powAvx512);
   std::mt19937 rng(13);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   std::uniform_int_distribution<std::uint32_t> anyPattern;
   const float specials[] = {0.0f, -0.0f, 1.0f, -1.0f, kInf, -kInf, kNaN, kMinDenormal, 3.0f, -0.5f, 1e5f};
-  for (const Variant& v : variants) {
+  for (const auto& v : variants) {
     if (!v.supported) {
       std::printf("  %s: not supported by this CPU, skipped\n", v.name);
       continue;
@@ -438,22 +447,12 @@ void uniformPowDefault(const float* x, float e, float* r) {
 }
 
 TEST(LaneExpLogWholePow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
-  struct Variant {
-    const char* name;
-    UniformPowFn fn;
-    bool supported;
-  };
-  __builtin_cpu_init();
-  const Variant variants[] = {{"FloatLanes (default target)", uniformPowDefault, true},
-                              {"sse4.2", uniformPowSse42, __builtin_cpu_supports("sse4.2") != 0},
-                              {"avx2", uniformPowAvx2, __builtin_cpu_supports("avx2") != 0},
-                              {"avx512", uniformPowAvx512,
-                               __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                                   __builtin_cpu_supports("avx512dq")}};
+  const auto variants =
+      targetVariants<UniformPowFn>(uniformPowDefault, uniformPowSse42, uniformPowAvx2, uniformPowAvx512);
   std::mt19937 rng(37);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   const float exponents[] = {0.0f, 1.0f, 5.0f, 64.0f, 128.0f, 1000.0f, 100000.0f, 12.8f, 0.5f};
-  for (const Variant& v : variants) {
+  for (const auto& v : variants) {
     if (!v.supported) {
       std::printf("  %s: not supported by this CPU, skipped\n", v.name);
       continue;
