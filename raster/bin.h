@@ -27,6 +27,7 @@ class TileGrid {
 
   std::size_t tileCount() const { return std::size_t(tilesX_) * std::size_t(tilesY_); }
   int tilesX() const { return tilesX_; }
+  int tilesY() const { return tilesY_; }
   int tileSize() const { return tileSize_; }
   TileRect tileRect(std::size_t tile) const {
     const int tx = int(tile % std::size_t(tilesX_)), ty = int(tile / std::size_t(tilesX_));

@@ -1,6 +1,10 @@
 #include "raster/framebuffer.h"
 
 #include <algorithm>
+#include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <stdexcept>
 #include <string>
 
@@ -18,7 +22,10 @@ Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids) : width_(w
   clear(glm::vec4(0.0f));
 }
 
-void Framebuffer::clear(const glm::vec4& background, float depth) { clearRows(0, height_, background, depth); }
+void Framebuffer::clear(const glm::vec4& background, float depth) {
+  pendingClear_.reset();
+  clearRows(0, height_, background, depth);
+}
 
 void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float depth) {
   const std::size_t begin = index(0, y0), end = index(0, y1);
@@ -27,6 +34,55 @@ void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float d
   if (!primitiveId_.empty()) {
     std::fill(primitiveId_.begin() + std::ptrdiff_t(begin), primitiveId_.begin() + std::ptrdiff_t(end), kNoPrimitive);
   }
+}
+
+void Framebuffer::clearRect(int x0, int y0, int x1, int y1, const ClearValues& values) {
+  const std::ptrdiff_t n = x1 - x0;
+  for (int y = y0; y < y1; ++y) {
+    const std::ptrdiff_t row = std::ptrdiff_t(index(x0, y));
+    std::fill_n(color_.begin() + row, n, values.color);
+    std::fill_n(depth_.begin() + row, n, values.depth);
+    if (!primitiveId_.empty()) std::fill_n(primitiveId_.begin() + row, n, kNoPrimitive);
+  }
+}
+
+}  // namespace tessera::raster
+
+namespace tessera::raster {
+
+void Framebuffer::clearRectStreaming(int x0, int y0, int x1, int y1, const ClearValues& values) {
+#if defined(__SSE2__)
+  // glm::vec4 is 16 bytes and std::vector's storage comes from operator new
+  // (16-byte aligned on x86-64), so every colour pixel is one aligned 16-byte
+  // streaming store; the alignment is checked anyway (glm::vec4 itself only
+  // asks for 4), and a misaligned plane takes plain stores. Depth and IDs go
+  // 4 at a time from the first 16-byte boundary, the ends scalar.
+  if ((reinterpret_cast<std::uintptr_t>(color_.data()) & 15u) != 0) {
+    clearRect(x0, y0, x1, y1, values);
+    return;
+  }
+  const __m128 color = _mm_loadu_ps(&values.color.x);
+  const __m128 depth = _mm_set1_ps(values.depth);
+  const __m128i id = _mm_set1_epi32(int(kNoPrimitive));
+  auto fill4 = [&](auto* row, int n, auto value, auto scalar, auto store) {
+    int i = 0;
+    for (; i < n && (reinterpret_cast<std::uintptr_t>(row + i) & 15u) != 0; ++i) row[i] = scalar;
+    for (; i + 4 <= n; i += 4) store(row + i, value);
+    for (; i < n; ++i) row[i] = scalar;
+  };
+  for (int y = y0; y < y1; ++y) {
+    glm::vec4* c = &color_[index(x0, y)];
+    for (int x = 0; x < x1 - x0; ++x) _mm_stream_ps(&c[x].x, color);
+    fill4(&depth_[index(x0, y)], x1 - x0, depth, values.depth, [](float* p, __m128 v) { _mm_stream_ps(p, v); });
+    if (!primitiveId_.empty()) {
+      fill4(&primitiveId_[index(x0, y)], x1 - x0, id, kNoPrimitive,
+            [](std::uint32_t* p, __m128i v) { _mm_stream_si128(reinterpret_cast<__m128i*>(p), v); });
+    }
+  }
+  _mm_sfence();  // streaming stores are weakly ordered: complete them before the task ends
+#else
+  clearRect(x0, y0, x1, y1, values);
+#endif
 }
 
 }  // namespace tessera::raster

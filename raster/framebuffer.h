@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -22,6 +24,12 @@ inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
 // Which planes a framebuffer holds beyond colour and depth.
 enum class PrimitiveIdPlane { Yes, No };
 
+// What a clear writes: colour, depth, and kNoPrimitive as primitive ID.
+struct ClearValues {
+  glm::vec4 color;
+  float depth = 1.0f;
+};
+
 struct Framebuffer {
   // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
   // Without the primitive-ID plane, draws skip the ID write entirely (a frame
@@ -36,6 +44,22 @@ struct Framebuffer {
   void clear(const glm::vec4& background, float depth = 1.0f);
   // The same for rows [y0, y1) only (Renderer::clear runs it in parallel).
   void clearRows(int y0, int y1, const glm::vec4& background, float depth = 1.0f);
+  // The same for the rectangle [x0, x1) x [y0, y1) only (a deferred clear's tile).
+  void clearRect(int x0, int y0, int x1, int y1, const ClearValues& values);
+  // clearRect with non-temporal stores, for a rectangle nothing will draw
+  // into soon: no read for ownership, and the lines are not kept in cache.
+  void clearRectStreaming(int x0, int y0, int x1, int y1, const ClearValues& values);
+
+  // A deferred clear (Renderer::clearAtNextDraw): recorded here, applied by
+  // the next draw into this framebuffer tile by tile, each tile just before
+  // it is rasterized, so the tile is written once while it is in cache
+  // instead of streamed out by a clear pass and read back by the draw.
+  // While one is pending the planes hold stale values: the bulk readers
+  // below throw std::logic_error then (the per-pixel accessors, which the
+  // draw's kernels use, do not check).
+  void setPendingClear(const ClearValues& values) { pendingClear_ = values; }
+  const std::optional<ClearValues>& pendingClear() const { return pendingClear_; }
+  void dropPendingClear() { pendingClear_.reset(); }
 
   glm::vec4& color(int x, int y) { return color_[index(x, y)]; }
   const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }
@@ -44,17 +68,26 @@ struct Framebuffer {
   std::uint32_t& primitiveId(int x, int y) { return primitiveId_[index(x, y)]; }
   std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
 
-  const std::vector<glm::vec4>& colors() const { return color_; }
-  const std::vector<float>& depths() const { return depth_; }
-  const std::vector<std::uint32_t>& primitiveIds() const { return primitiveId_; }
+  const std::vector<glm::vec4>& colors() const { return checkedRead(color_); }
+  const std::vector<float>& depths() const { return checkedRead(depth_); }
+  const std::vector<std::uint32_t>& primitiveIds() const { return checkedRead(primitiveId_); }
 
  private:
   std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
+  template <class Plane>
+  const Plane& checkedRead(const Plane& plane) const {
+    if (pendingClear_) {
+      throw std::logic_error("framebuffer read while a deferred clear is pending (draw into it, or call "
+                             "Renderer::applyPendingClear first)");
+    }
+    return plane;
+  }
 
   int width_, height_;
   std::vector<glm::vec4> color_;
   std::vector<float> depth_;
   std::vector<std::uint32_t> primitiveId_;
+  std::optional<ClearValues> pendingClear_;
 };
 
 }  // namespace tessera::raster

@@ -19,7 +19,16 @@ void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) 
   arena_.parallelFor(std::size_t(fb.height()), 16, [&](std::size_t begin, std::size_t end) {
     fb.clearRows(int(begin), int(end), background, depth);
   });
+  fb.dropPendingClear();
   stats_.msClear += timer.lapMs();
+}
+
+void Renderer::clearAtNextDraw(Framebuffer& fb, const glm::vec4& background, float depth) {
+  fb.setPendingClear({background, depth});
+}
+
+void Renderer::applyPendingClear(Framebuffer& fb) {
+  if (const std::optional<ClearValues> pending = fb.pendingClear()) clear(fb, pending->color, pending->depth);
 }
 
 }  // namespace tessera::raster

@@ -56,7 +56,8 @@ struct FrameStats {
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
-  double msClear = 0;                     // Renderer::clear
+  double msClear = 0;                     // Renderer::clear and applyPendingClear (a deferred
+                                          // clear that a draw applies is in msRaster)
   double msApplication = 0;               // application-side work timed by the caller through addApplicationMs
                                           // (the flat paths' per-face lighting, vertex-array preparation)
 };
@@ -120,6 +121,15 @@ class Renderer {
   // pass over the rows, on the renderer's threads (timed as msClear).
   void clear(Framebuffer& fb, const glm::vec4& background, float depth = 1.0f);
 
+  // The same clear, deferred (Framebuffer::setPendingClear): the next draw
+  // into `fb` clears each tile just before rasterizing it, so every pixel is
+  // written once while its tile is in cache, instead of being streamed out
+  // by a clear pass and read back by the draw. The bytes are those of
+  // clear() followed by the draw. Call applyPendingClear(fb) before reading
+  // `fb` when no draw may have followed (it does nothing otherwise).
+  void clearAtNextDraw(Framebuffer& fb, const glm::vec4& background, float depth = 1.0f);
+  void applyPendingClear(Framebuffer& fb);
+
   // The renderer's threads for application-side work (the flat paths'
   // per-face lighting): body(begin, end) on disjoint sub-ranges.
   template <class Body>
@@ -151,6 +161,7 @@ class Renderer {
   std::vector<ClipScratch> clipScratch_;      // per worker
   std::vector<TileScratch> tileScratch_;      // per worker
   std::vector<std::uint64_t> fragmentsPerTile_;
+  std::vector<std::uint8_t> tileEmpty_;  // per tile: no triangle of the draw is binned to it
 };
 
 // ---------------------------------------------------------------------------
@@ -187,7 +198,11 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
 
   const std::size_t triangleCount = indices.size() / 3;
   stats_.trianglesIn += triangleCount;
-  if (triangleCount == 0) return;
+  if (triangleCount == 0) {
+    applyPendingClear(fb);  // no tile pass to fold it into
+    return;
+  }
+  const std::optional<ClearValues> pendingClear = fb.pendingClear();
 
   // 1. Vertex stage, into packed floats [x, y, z, w, varyings...] per vertex;
   // then each vertex inside the guard band (TrivialAccept) is snapped once
@@ -266,12 +281,48 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   std::uint64_t* const fragmentsPerTile = fragmentsPerTile_.data();
   if (tileScratch_.size() != workers) tileScratch_.resize(workers);
   const std::span<const SetupChunk> chunks(chunks_.data(), chunkCount);
+  // A deferred clear: the tiles no triangle touches first, in one pass over
+  // tile rows that clears each run of consecutive empty tiles as one
+  // rectangle (long contiguous row segments, whole rows where a tile row is
+  // empty), timed as msClear; every other tile is cleared by its own task
+  // just before it is drawn.
+  tileEmpty_.assign(grid.tileCount(), 1);
+  std::uint8_t* const tileEmpty = tileEmpty_.data();
+  if (pendingClear) {
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      for (const SetupChunk& c : chunks) {
+        if (!c.bin(tile).empty()) {
+          tileEmpty[tile] = 0;
+          break;
+        }
+      }
+    }
+    arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
+      const std::size_t tilesX = std::size_t(grid.tilesX());
+      for (std::size_t ty = begin; ty < end; ++ty) {
+        for (std::size_t tx = 0; tx < tilesX;) {
+          if (!tileEmpty[ty * tilesX + tx]) {
+            ++tx;
+            continue;
+          }
+          std::size_t last = tx;
+          while (last + 1 < tilesX && tileEmpty[ty * tilesX + last + 1]) ++last;
+          const TileRect first = grid.tileRect(ty * tilesX + tx), final = grid.tileRect(ty * tilesX + last);
+          fb.clearRectStreaming(first.x0, first.y0, final.x1, final.y1, *pendingClear);
+          tx = last + 1;
+        }
+      }
+    });
+    stats_.msClear += timer.lapMs();
+  }
   const CoverDeferredFn cover = coverDeferredKernel(isa_);
   const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
   arena_.parallelForWorkers(grid.tileCount(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
     TileScratch& scratch = tileScratch_[worker];
     for (std::size_t tile = begin; tile < end; ++tile) {
       const TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
+      // Every tile gets a task, so a deferred clear covers the whole framebuffer.
+      if (pendingClear && !tileEmpty[tile]) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
       if constexpr (kShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {
@@ -280,6 +331,7 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
       }
     }
   });
+  fb.dropPendingClear();
   for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) stats_.fragmentsShaded += fragmentsPerTile[tile];
   stats_.msRaster += timer.lapMs();
 }

@@ -44,7 +44,8 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
   }
   renderer.resetStats();
   const auto start = std::chrono::steady_clock::now();
-  renderer.clear(fb, scene.image.background, raster::clearDepth(scene.cameraSettings.depth));
+  // Deferred: the first draw clears each tile while it has it in cache.
+  renderer.clearAtNextDraw(fb, scene.image.background, raster::clearDepth(scene.cameraSettings.depth));
   std::uint32_t firstPrimitiveId = 0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
@@ -65,6 +66,7 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
     }
     firstPrimitiveId += std::uint32_t(object.mesh.indices.size() / 3);
   }
+  renderer.applyPendingClear(fb);  // a scene with no objects: no draw applied it
   RenderResult result;
   result.msFrame = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   result.stats = renderer.stats();

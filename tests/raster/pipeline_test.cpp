@@ -97,6 +97,96 @@ TEST(Determinism, BitIdenticalAcrossThreadsAndTileSizes) {
   EXPECT_GT(distinct, 1000);
 }
 
+// Renderer::clearAtNextDraw: the first draw clears each tile (empty tiles in
+// a pass of their own, drawn ones just before drawing them). Two draws after
+// it must give the bytes of clear() followed by the same draws, whatever the
+// threads, tile size and planes; the framebuffers start with other values so
+// that a tile left uncleared, or cleared again by the second draw, shows.
+TEST(DeferredClear, GivesTheBytesOfAnEagerClear) {
+  const int w = 203, h = 149;  // partial tiles; rows not a multiple of 4 floats (streaming stores' ends)
+  std::vector<AttrVertex<2>> vertices = randomScene(400, 5);
+  for (AttrVertex<2>& v : vertices) {  // squeezed into the upper left: whole and partial empty tile rows
+    v.posClip.x = 0.3f * v.posClip.x - 0.55f * v.posClip.w;
+    v.posClip.y = 0.3f * v.posClip.y + 0.5f * v.posClip.w;
+  }
+  const std::span<const AttrVertex<2>> all(vertices), first = all.first(600), second = all.subspan(600);
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const glm::vec4 background(0.1f, 0.2f, 0.3f, 1.0f);
+  const float clearDepth = 0.75f;
+  for (raster::PrimitiveIdPlane ids : {raster::PrimitiveIdPlane::Yes, raster::PrimitiveIdPlane::No}) {
+    for (int threads : {1, 2}) {
+      for (int tile : {16, 64}) {
+        const std::string label = "threads " + std::to_string(threads) + " tile " + std::to_string(tile) +
+                                  (ids == raster::PrimitiveIdPlane::Yes ? " ids" : " no ids");
+        Renderer renderer({.threads = threads, .tileSize = tile});
+        Framebuffer eager(w, h, ids), deferred(w, h, ids);
+        eager.clear(glm::vec4(7.0f), 0.25f);
+        deferred.clear(glm::vec4(9.0f), 0.5f);
+        renderer.clear(eager, background, clearDepth);
+        renderer.clearAtNextDraw(deferred, background, clearDepth);
+        EXPECT_THROW((void)deferred.colors(), std::logic_error) << label;
+        for (Framebuffer* fb : {&eager, &deferred}) {
+          drawList<2>(renderer, *fb, state, first, IdColourFS<2>{});
+          drawList<2>(renderer, *fb, state, second, IdColourFS<2>{}, 600 / 3);
+        }
+        ASSERT_FALSE(deferred.pendingClear()) << label;
+        EXPECT_EQ(std::memcmp(eager.colors().data(), deferred.colors().data(), sizeof(glm::vec4) * w * h), 0) << label;
+        EXPECT_EQ(std::memcmp(eager.depths().data(), deferred.depths().data(), sizeof(float) * w * h), 0) << label;
+        EXPECT_EQ(eager.primitiveIds(), deferred.primitiveIds()) << label;
+        // Independently of the eager path: a pixel is the clear values or
+        // was drawn (depth below the cleared 0.75 and a shaded ID colour),
+        // and both kinds are plentiful.
+        int cleared = 0;
+        for (int y = 0; y < h; ++y) {
+          for (int x = 0; x < w; ++x) {
+            if (deferred.depth(x, y) == clearDepth) {
+              ++cleared;
+              EXPECT_EQ(deferred.color(x, y), background) << label << " at " << x << "," << y;
+              if (ids == raster::PrimitiveIdPlane::Yes) EXPECT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive);
+            } else {
+              EXPECT_LT(deferred.depth(x, y), clearDepth) << label << " at " << x << "," << y;
+              EXPECT_LT(deferred.color(x, y).r, 1.0f) << label << " at " << x << "," << y;  // not the stale 9
+            }
+          }
+        }
+        EXPECT_GT(cleared, w * h / 3) << label;
+        EXPECT_LT(cleared, w * h * 9 / 10) << label;
+      }
+    }
+  }
+}
+
+// A deferred clear with no draw to carry it: an empty draw applies it, so
+// does applyPendingClear (and then nothing is pending); until then the bulk
+// readers refuse to show the stale planes.
+TEST(DeferredClear, EmptyDrawOrApplyPendingClearApplyIt) {
+  const glm::vec4 background(0.5f, 0.25f, 0.125f, 1.0f);
+  Renderer renderer({.threads = 2, .tileSize = 16});
+  for (bool emptyDraw : {true, false}) {
+    Framebuffer fb(37, 19);
+    fb.clear(glm::vec4(3.0f), 0.5f);
+    renderer.clearAtNextDraw(fb, background, 1.0f);
+    EXPECT_THROW((void)fb.colors(), std::logic_error);
+    EXPECT_THROW((void)fb.depths(), std::logic_error);
+    EXPECT_THROW((void)fb.primitiveIds(), std::logic_error);
+    if (emptyDraw) {
+      drawList<2>(renderer, fb, coverageState(), std::span<const AttrVertex<2>>(), IdColourFS<2>{});
+    } else {
+      renderer.applyPendingClear(fb);
+    }
+    EXPECT_FALSE(fb.pendingClear());
+    for (const glm::vec4& c : fb.colors()) ASSERT_EQ(c, background);
+    for (float d : fb.depths()) ASSERT_EQ(d, 1.0f);
+    for (std::uint32_t id : fb.primitiveIds()) ASSERT_EQ(id, raster::kNoPrimitive);
+    renderer.applyPendingClear(fb);  // nothing pending: leaves the planes alone
+    fb.color(3, 4) = glm::vec4(2.0f);
+    renderer.applyPendingClear(fb);
+    EXPECT_EQ(fb.color(3, 4), glm::vec4(2.0f));
+  }
+}
+
 TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {
   const int w = 32, h = 32;
   // A quad of two triangles sharing vertices through an index buffer; the
