@@ -72,10 +72,13 @@ Timing summarize(std::vector<double> ms) {
   return t;
 }
 
-// W warm-up frames, then the frame times of K frames, at `threads` threads.
+// W warm-up frames, then the frame times of K frames, at `threads` threads,
+// into RGBA8 colour as llvmpipe's timed frames are (its GL_RGBA8 target
+// below; `tessera render -o x.png` draws into the same plane).
 std::vector<double> tesseraFrames(const scenes::Scene& scene, int threads, int warmup, int frames) {
   raster::Renderer renderer({.threads = threads});
-  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No);
+  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No,
+                         raster::ColorPlane::Unorm8);
   for (int k = 0; k < warmup; ++k) scenes::renderScene(scene, renderer, fb);
   std::vector<double> ms;
   for (int k = 0; k < frames; ++k) ms.push_back(scenes::renderScene(scene, renderer, fb).msFrame);

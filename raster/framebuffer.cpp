@@ -10,13 +10,18 @@
 
 namespace tessera::raster {
 
-Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids) : width_(width), height_(height) {
+Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids, ColorPlane colorPlane)
+    : width_(width), height_(height), colorPlane_(colorPlane) {
   if (width < 1 || height < 1 || width > kMaxFramebufferDimension || height > kMaxFramebufferDimension) {
     throw std::invalid_argument("framebuffer size " + std::to_string(width) + "x" + std::to_string(height) +
                                 " outside 1.." + std::to_string(kMaxFramebufferDimension));
   }
   const std::size_t n = std::size_t(width) * std::size_t(height);
-  color_.resize(n);
+  if (colorPlane == ColorPlane::Float) {
+    color_.resize(n);
+  } else {
+    rgba8_.resize(n);
+  }
   depth_.resize(n);
   if (ids == PrimitiveIdPlane::Yes) primitiveId_.resize(n);
   clear(glm::vec4(0.0f));
@@ -29,7 +34,11 @@ void Framebuffer::clear(const glm::vec4& background, float depth) {
 
 void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float depth) {
   const std::size_t begin = index(0, y0), end = index(0, y1);
-  std::fill(color_.begin() + std::ptrdiff_t(begin), color_.begin() + std::ptrdiff_t(end), background);
+  if (colorPlane_ == ColorPlane::Float) {
+    std::fill(color_.begin() + std::ptrdiff_t(begin), color_.begin() + std::ptrdiff_t(end), background);
+  } else {
+    std::fill(rgba8_.begin() + std::ptrdiff_t(begin), rgba8_.begin() + std::ptrdiff_t(end), packUnorm8(background));
+  }
   std::fill(depth_.begin() + std::ptrdiff_t(begin), depth_.begin() + std::ptrdiff_t(end), depth);
   if (!primitiveId_.empty()) {
     std::fill(primitiveId_.begin() + std::ptrdiff_t(begin), primitiveId_.begin() + std::ptrdiff_t(end), kNoPrimitive);
@@ -38,9 +47,14 @@ void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float d
 
 void Framebuffer::clearRect(int x0, int y0, int x1, int y1, const ClearValues& values) {
   const std::ptrdiff_t n = x1 - x0;
+  const std::uint32_t packed = packUnorm8(values.color);
   for (int y = y0; y < y1; ++y) {
     const std::ptrdiff_t row = std::ptrdiff_t(index(x0, y));
-    std::fill_n(color_.begin() + row, n, values.color);
+    if (colorPlane_ == ColorPlane::Float) {
+      std::fill_n(color_.begin() + row, n, values.color);
+    } else {
+      std::fill_n(rgba8_.begin() + row, n, packed);
+    }
     std::fill_n(depth_.begin() + row, n, values.depth);
     if (!primitiveId_.empty()) std::fill_n(primitiveId_.begin() + row, n, kNoPrimitive);
   }
@@ -57,7 +71,7 @@ void Framebuffer::clearRectStreaming(int x0, int y0, int x1, int y1, const Clear
   // streaming store; the alignment is checked anyway (glm::vec4 itself only
   // asks for 4), and a misaligned plane takes plain stores. Depth and IDs go
   // 4 at a time from the first 16-byte boundary, the ends scalar.
-  if ((reinterpret_cast<std::uintptr_t>(color_.data()) & 15u) != 0) {
+  if (colorPlane_ == ColorPlane::Float && (reinterpret_cast<std::uintptr_t>(color_.data()) & 15u) != 0) {
     clearRect(x0, y0, x1, y1, values);
     return;
   }
@@ -70,13 +84,19 @@ void Framebuffer::clearRectStreaming(int x0, int y0, int x1, int y1, const Clear
     for (; i + 4 <= n; i += 4) store(row + i, value);
     for (; i < n; ++i) row[i] = scalar;
   };
+  const std::uint32_t packedScalar = packUnorm8(values.color);
+  const __m128i packed = _mm_set1_epi32(int(packedScalar));
+  auto streamInts = [](std::uint32_t* p, __m128i v) { _mm_stream_si128(reinterpret_cast<__m128i*>(p), v); };
   for (int y = y0; y < y1; ++y) {
-    glm::vec4* c = &color_[index(x0, y)];
-    for (int x = 0; x < x1 - x0; ++x) _mm_stream_ps(&c[x].x, color);
+    if (colorPlane_ == ColorPlane::Float) {
+      glm::vec4* c = &color_[index(x0, y)];
+      for (int x = 0; x < x1 - x0; ++x) _mm_stream_ps(&c[x].x, color);
+    } else {
+      fill4(&rgba8_[index(x0, y)], x1 - x0, packed, packedScalar, streamInts);
+    }
     fill4(&depth_[index(x0, y)], x1 - x0, depth, values.depth, [](float* p, __m128 v) { _mm_stream_ps(p, v); });
     if (!primitiveId_.empty()) {
-      fill4(&primitiveId_[index(x0, y)], x1 - x0, id, kNoPrimitive,
-            [](std::uint32_t* p, __m128i v) { _mm_stream_si128(reinterpret_cast<__m128i*>(p), v); });
+      fill4(&primitiveId_[index(x0, y)], x1 - x0, id, kNoPrimitive, streamInts);
     }
   }
   _mm_sfence();  // streaming stores are weakly ordered: complete them before the task ends

@@ -1,5 +1,7 @@
-// framebuffer.h — the render target: linear float RGBA, a 32-bit float depth
-// buffer with window depth in [0, 1], and the primitive-ID buffer.
+// framebuffer.h — the render target: linear float RGBA (or, for a frame
+// that is written as an 8-bit file, RGBA8 quantized as the file would be), a
+// 32-bit float depth buffer with window depth in [0, 1], and the
+// primitive-ID buffer.
 // Row 0 is the top row of the image (y-down window coordinates), so rows are
 // stored in the order image files store them.
 // Does not: encode or write files (scenes/image_io does that).
@@ -24,6 +26,31 @@ inline constexpr std::uint32_t kNoPrimitive = 0xFFFFFFFFu;
 // Which planes a framebuffer holds beyond colour and depth.
 enum class PrimitiveIdPlane { Yes, No };
 
+// How the colour plane stores a pixel. Float: linear RGBA, 16 bytes.
+// Unorm8: RGBA8, 4 bytes (byte 0 red ... byte 3 alpha), each channel
+// quantizeUnorm8 of the float the fragment shader produced, so the plane
+// holds exactly the bytes a linear 8-bit PNG of the Float plane would; a
+// frame written as such a file is stored in a quarter of the memory traffic
+// and needs no conversion pass at output.
+enum class ColorPlane { Float, Unorm8 };
+
+// round(clamp(c, 0, 1) * 255), halves up; NaN gives 0. Exactly
+// floor(255 c + 1/2): a float c in [0, 1] is m 2^-k with m < 2^24, so
+// x = 255 c has at most 32 significant bits and is exact in double; x + 0.5
+// spans at most 40 - e bits for x in [2^e, 2^(e+1)), exact for e >= -13,
+// and below that (x < 2^-12) it truncates to 0 however it rounds. The same
+// expression runs in every lane of the kernels' store (rasterize.h) and in
+// the PNG writer's linear quantization (scenes/image_io.cpp).
+inline std::uint8_t quantizeUnorm8(float c) {
+  const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
+  return std::uint8_t(int(double(clamped) * 255.0 + 0.5));
+}
+// The four channels packed as ColorPlane::Unorm8 stores them.
+inline std::uint32_t packUnorm8(const glm::vec4& c) {
+  return std::uint32_t(quantizeUnorm8(c.r)) | std::uint32_t(quantizeUnorm8(c.g)) << 8 |
+         std::uint32_t(quantizeUnorm8(c.b)) << 16 | std::uint32_t(quantizeUnorm8(c.a)) << 24;
+}
+
 // What a clear writes: colour, depth, and kNoPrimitive as primitive ID.
 struct ClearValues {
   glm::vec4 color;
@@ -34,11 +61,15 @@ struct Framebuffer {
   // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
   // Without the primitive-ID plane, draws skip the ID write entirely (a frame
   // that does not need IDs does not pay for them) and primitiveIds() is empty.
-  Framebuffer(int width, int height, PrimitiveIdPlane ids = PrimitiveIdPlane::Yes);
+  // With ColorPlane::Unorm8, colors() is empty and the colour is in
+  // rgba8Pixels() (color(x, y) must not be called).
+  Framebuffer(int width, int height, PrimitiveIdPlane ids = PrimitiveIdPlane::Yes,
+              ColorPlane colorPlane = ColorPlane::Float);
 
   int width() const { return width_; }
   int height() const { return height_; }
   bool hasPrimitiveIds() const { return !primitiveId_.empty(); }
+  ColorPlane colorPlane() const { return colorPlane_; }
 
   // Colour to `background`, depth to `depth`, primitive IDs to kNoPrimitive.
   void clear(const glm::vec4& background, float depth = 1.0f);
@@ -63,12 +94,15 @@ struct Framebuffer {
 
   glm::vec4& color(int x, int y) { return color_[index(x, y)]; }
   const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }
+  std::uint32_t& rgba8(int x, int y) { return rgba8_[index(x, y)]; }
+  std::uint32_t rgba8(int x, int y) const { return rgba8_[index(x, y)]; }
   float& depth(int x, int y) { return depth_[index(x, y)]; }
   float depth(int x, int y) const { return depth_[index(x, y)]; }
   std::uint32_t& primitiveId(int x, int y) { return primitiveId_[index(x, y)]; }
   std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
 
   const std::vector<glm::vec4>& colors() const { return checkedRead(color_); }
+  const std::vector<std::uint32_t>& rgba8Pixels() const { return checkedRead(rgba8_); }
   const std::vector<float>& depths() const { return checkedRead(depth_); }
   const std::vector<std::uint32_t>& primitiveIds() const { return checkedRead(primitiveId_); }
 
@@ -84,7 +118,9 @@ struct Framebuffer {
   }
 
   int width_, height_;
-  std::vector<glm::vec4> color_;
+  ColorPlane colorPlane_;
+  std::vector<glm::vec4> color_;    // ColorPlane::Float
+  std::vector<std::uint32_t> rgba8_;  // ColorPlane::Unorm8
   std::vector<float> depth_;
   std::vector<std::uint32_t> primitiveId_;
   std::optional<ClearValues> pendingClear_;

@@ -54,6 +54,8 @@ struct LaneVectorTypes<8> {
   typedef std::int32_t Mask __attribute__((vector_size(8 * sizeof(float))));
   typedef double HalfDouble __attribute__((vector_size(4 * sizeof(double))));
   typedef float HalfFloat __attribute__((vector_size(4 * sizeof(float))));
+  typedef std::int32_t HalfInt __attribute__((vector_size(4 * sizeof(std::int32_t))));
+  typedef std::uint32_t UInt __attribute__((vector_size(8 * sizeof(std::uint32_t))));
 };
 template <>
 struct LaneVectorTypes<16> {
@@ -61,6 +63,8 @@ struct LaneVectorTypes<16> {
   typedef std::int32_t Mask __attribute__((vector_size(16 * sizeof(float))));
   typedef double HalfDouble __attribute__((vector_size(8 * sizeof(double))));
   typedef float HalfFloat __attribute__((vector_size(8 * sizeof(float))));
+  typedef std::int32_t HalfInt __attribute__((vector_size(8 * sizeof(std::int32_t))));
+  typedef std::uint32_t UInt __attribute__((vector_size(16 * sizeof(std::uint32_t))));
 };
 template <int N>
 using BasicFloatVector = typename LaneVectorTypes<N>::Float;
@@ -274,6 +278,43 @@ template <int N>
         __builtin_shufflevector(lowFloat, highFloat, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
   }
 }
+// ColorPlane::Unorm8 pixels of a packet's colour (framebuffer.h): per lane
+// and channel quantizeUnorm8 (in double, by halves of N / 2 lanes, the
+// width a register holds on AVX-512, as lanesPowUniformExponent), packed
+// r | g << 8 | b << 16 | a << 24. The channels must already be in [0, 1]
+// (clampUnit), which is quantizeUnorm8's own clamp for such values.
+// always_inline for the reason given at lanesPowUniformExponent.
+template <int N>
+[[gnu::always_inline]] inline typename LaneVectorTypes<N>::UInt lanesPackUnorm8(const BasicFloatLanes<N> (&rgba)[4]) {
+  static_assert(N == 8 || N == 16);
+  using Half = typename LaneVectorTypes<N>::HalfDouble;
+  using HalfInt = typename LaneVectorTypes<N>::HalfInt;
+  using UInt = typename LaneVectorTypes<N>::UInt;
+  UInt packed = UInt{};
+  for (int c = 0; c < 4; ++c) {
+    const auto& v = rgba[c].v;
+    Half low, high;
+    if constexpr (N == 8) {
+      low = __builtin_convertvector(__builtin_shufflevector(v, v, 0, 1, 2, 3), Half);
+      high = __builtin_convertvector(__builtin_shufflevector(v, v, 4, 5, 6, 7), Half);
+    } else {
+      low = __builtin_convertvector(__builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7), Half);
+      high = __builtin_convertvector(__builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15), Half);
+    }
+    // int(x * 255.0 + 0.5): conversion truncates, as quantizeUnorm8's int().
+    const HalfInt lowByte = __builtin_convertvector(low * 255.0 + 0.5, HalfInt);
+    const HalfInt highByte = __builtin_convertvector(high * 255.0 + 0.5, HalfInt);
+    UInt channel;
+    if constexpr (N == 8) {
+      channel = UInt(__builtin_shufflevector(lowByte, highByte, 0, 1, 2, 3, 4, 5, 6, 7));
+    } else {
+      channel = UInt(__builtin_shufflevector(lowByte, highByte, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    }
+    packed |= channel << (8 * c);
+  }
+  return packed;
+}
+
 template <int N>
 inline BasicFloatLanes<N> lanesPow(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b) {
   return lanesApply(a, b, [](float x, float e) { return powLane(x, e); });

@@ -445,6 +445,34 @@ inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
   std::memcpy(destination + 6, &pixels67, sizeof pixels67);
 }
 
+// Writes the masked lanes of a packet of ColorPlane::Unorm8 pixels: a run
+// of 8 on one row with one 32-byte copy, scattered lanes one by one.
+template <int N>
+void storeUnorm8Packet(const typename LaneVectorTypes<N>::UInt& pixels, std::uint32_t primitiveId,
+                       const BasicFragmentContext<N>& ctx, Framebuffer& fb, bool writePrimitiveIds) {
+  std::uint32_t lanes[N];
+  std::memcpy(lanes, &pixels, sizeof lanes);
+  for (int s = 0; s < N / kLanes; ++s) {
+    const LaneMask mask = (ctx.mask >> (s * kLanes)) & kAllLanes;
+    if (mask == 0) continue;
+    const int* x = ctx.x + s * kLanes;
+    const int* y = ctx.y + s * kLanes;
+    if (mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1) {
+      std::memcpy(&fb.rgba8(x[0], y[0]), lanes + s * kLanes, kLanes * sizeof(std::uint32_t));
+      if (writePrimitiveIds) {
+        std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
+        for (int l = 0; l < kLanes; ++l) ids[l] = primitiveId;
+      }
+      continue;
+    }
+    for (LaneMask rest = mask; rest != 0; rest &= rest - 1) {
+      const int l = std::countr_zero(rest);
+      fb.rgba8(x[l], y[l]) = lanes[s * kLanes + l];
+      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = primitiveId;
+    }
+  }
+}
+
 // Interpolates the triangle's varyings at the packet's N lanes (screen
 // weights in `weights`), runs the fragment shader and writes the masked
 // lanes, run of 8 by run of 8.
@@ -468,6 +496,10 @@ void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> 
   }
   const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
   const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
+  if (fb.colorPlane() == ColorPlane::Unorm8) {
+    storeUnorm8Packet<N>(lanesPackUnorm8<N>(rgba), t.primitiveId, ctx, fb, writePrimitiveIds);
+    return;
+  }
   for (int s = 0; s < N / kLanes; ++s) {
     const LaneMask mask = (ctx.mask >> (s * kLanes)) & kAllLanes;
     if (mask == 0) continue;

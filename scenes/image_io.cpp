@@ -1,9 +1,11 @@
 #include "scenes/image_io.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -60,7 +62,9 @@ double clamp01(double c) { return c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0; }
 // equalling it; but x - (n - 1/2) = (510 m - (2n - 1) 2^k) 2^-(k+1), and
 // x >= 1/2 needs v >= 2^-9, so k <= 33 and a non-zero difference is at
 // least 2^-34. An exact tie gives x + 0.5 = n exactly: n, as lround.
-std::uint8_t quantizeLinear8(float c) { return std::uint8_t(int(clamp01(c) * 255.0 + 0.5)); }
+// It is raster::quantizeUnorm8 (clamp01 of a float is that float, clamped),
+// so a ColorPlane::Unorm8 framebuffer holds the bytes this gives.
+std::uint8_t quantizeLinear8(float c) { return raster::quantizeUnorm8(c); }
 
 // sRGB: the encoded value is a general double, so lround rounds it.
 std::uint8_t quantizeSrgb8(float c) { return std::uint8_t(std::lround(clamp01(srgbEncodeExact(clamp01(c))) * 255.0)); }
@@ -175,7 +179,9 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
                 ExrColor exrColor) {
   const ImageFormat format = imageFormatFor(out.destination());
   const int w = fb.width(), h = fb.height();
-  const std::vector<glm::vec4>& colors = fb.colors();
+  if (fb.colorPlane() == raster::ColorPlane::Unorm8 && (!isEightBit(format) || encoding != ColorEncoding::Linear)) {
+    throw std::logic_error("an RGBA8 framebuffer can only be written as a linear 8-bit image");
+  }
   if (isEightBit(format)) {
     const bool srgb = encoding == ColorEncoding::Srgb;
     ImageDescription d = codec::describe(w, h, 4, PixelType::UInt8);
@@ -193,8 +199,13 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
     request.dataType = PixelType::UInt8;
     request.bandRows = kPngBandRows;
     request.band = [&](int y0, int y1) -> const void* {
-      quantizeRgba8(colors.data() + std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w), srgb,
-                    band.data());
+      const std::size_t first = std::size_t(y0) * std::size_t(w), count = std::size_t(y1 - y0) * std::size_t(w);
+      if (fb.colorPlane() == raster::ColorPlane::Unorm8) {
+        // Already the file's bytes (r, g, b, a in memory order on a little-endian host).
+        static_assert(std::endian::native == std::endian::little);
+        return fb.rgba8Pixels().data() + first;
+      }
+      quantizeRgba8(fb.colors().data() + first, count, srgb, band.data());
       return band.data();
     };
     encodeInto(out, std::move(request));
@@ -209,7 +220,7 @@ void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding en
   ImageDescription d = codec::describe(w, h, 4, half ? PixelType::Half : PixelType::Float);
   d.textAttributes.emplace_back("oiio:ColorSpace", "Linear");
   if (format == ImageFormat::Exr) d.textAttributes.emplace_back("compression", "zip");
-  encodeInto(out, wholeImage(std::move(d), PixelType::Float, colors.data()));
+  encodeInto(out, wholeImage(std::move(d), PixelType::Float, fb.colors().data()));
 }
 
 void writePrimitiveIds(const raster::Framebuffer& fb, const fs::path& file) {
@@ -249,6 +260,7 @@ void stageExrLayers(const raster::Framebuffer& fb, StagedFile& out, ExrColor col
     throw ImageError(file, "unsupported extension '" + file.extension().string() + "' for all layers (use .exr)");
   }
   if (!fb.hasPrimitiveIds()) throw ImageError(file, "the framebuffer holds no primitive IDs");
+  if (fb.colorPlane() != raster::ColorPlane::Float) throw ImageError(file, "the framebuffer holds no float colour");
   // One interleaved pixel per entry in each channel's own format (OpenEXR
   // stores each channel in its own type; OpenImageIO writes such a buffer
   // as is when given TypeDesc::UNKNOWN, "the file's formats").

@@ -261,8 +261,14 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   try {
     // The primitive-ID plane only when it is written out: a frame without
     // --primitive-ids or --exr-layers does not pay for it.
+    // RGBA8 colour when the only colour written is a linear 8-bit file: the
+    // kernels store the file's bytes (raster::quantizeUnorm8, the writer's
+    // own quantization), a quarter of float RGBA's memory traffic, and the
+    // output needs no conversion pass. sRGB and float outputs keep floats.
+    const bool eightBitColor = isEightBit(imageFormatFor(*args.output)) && !args.srgb && !args.exrLayers;
     framebuffer.emplace(scene.image.width, scene.image.height,
-                        args.primitiveIds || args.exrLayers ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No);
+                        args.primitiveIds || args.exrLayers ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No,
+                        eightBitColor ? raster::ColorPlane::Unorm8 : raster::ColorPlane::Float);
     frames.reserve(std::size_t(args.repeat));
     for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, renderer, *framebuffer));
   } catch (const std::bad_alloc&) {

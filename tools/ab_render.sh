@@ -8,14 +8,19 @@
 # by tens of percent), and whether the two EXR outputs are byte-identical.
 # usage: tools/ab_render.sh ROUNDS THREADS REPEAT SCENE BINARY_A BINARY_B
 #   SCENE: a name in bench/scenes/ (without .json)
+# FORMAT=png|exr (default exr) picks the output file, and with it the colour
+# plane: a .png is rendered into RGBA8 (raster::ColorPlane::Unorm8), a .exr
+# into float RGBA; FORMAT_A / FORMAT_B set it per binary (the same binary
+# twice with FORMAT_A=exr FORMAT_B=png compares the two planes).
 set -euo pipefail
 R=$1; T=$2; K=$3; S=$4; A=$5; B=$6
+FA=${FORMAT_A:-${FORMAT:-exr}}; FB=${FORMAT_B:-${FORMAT:-exr}}
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 for i in $(seq "$R"); do
   for b in A B; do
-    bin=$A; [ "$b" = B ] && bin=$B
-    "$bin" render "$root/bench/scenes/$S.json" -o "$work/$b.exr" --repeat "$K" --threads "$T" --stats - 2>/dev/null |
+    bin=$A; ext=$FA; [ "$b" = B ] && bin=$B && ext=$FB
+    "$bin" render "$root/bench/scenes/$S.json" -o "$work/$b.$ext" --repeat "$K" --threads "$T" --stats - 2>/dev/null |
       python3 -c '
 import json, sys
 d = json.load(sys.stdin); p = d["ms_per_stage"]
@@ -32,4 +37,6 @@ for b in sorted(rows):
     print(b, "frame %.1f raster %.1f front %.1f" % tuple(st.median(c) for c in cols[:3]),
           " (raster range %.1f-%.1f; frame min %.2f)" % (min(cols[1]), max(cols[1]), min(cols[3])))
 '
-cmp -s "$work/A.exr" "$work/B.exr" && echo "  same EXR bytes" || echo "  EXR bytes differ"
+if [ "$FA" = "$FB" ]; then
+  cmp -s "$work/A.$FA" "$work/B.$FB" && echo "  same $FA bytes" || echo "  $FA bytes differ"
+fi

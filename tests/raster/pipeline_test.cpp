@@ -187,6 +187,54 @@ TEST(DeferredClear, EmptyDrawOrApplyPendingClearApplyIt) {
   }
 }
 
+// ColorPlane::Unorm8: a draw stores quantizeUnorm8 of what the float plane
+// would hold, pixel for pixel, on every instruction set, with depth and IDs
+// unchanged, after an eager or a deferred clear. Varyings in [-0.5, 1.5]
+// (the shader's blue and alpha) exercise the clamp at both ends.
+TEST(ColorPlaneUnorm8, HoldsTheQuantizedFloatPlaneOnEveryInstructionSet) {
+  const int w = 203, h = 149;
+  std::vector<AttrVertex<2>> vertices = randomScene(600, 17);
+  for (AttrVertex<2>& v : vertices) {
+    for (float& a : v.attr) a = 2.0f * a - 0.5f;
+  }
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const glm::vec4 background(0.1f, 0.5f, 0.9f, 1.0f);
+  for (raster::Isa isa : raster::kAllIsas) {
+    if (!raster::cpuSupports(isa)) continue;
+    for (bool deferred : {false, true}) {
+      const std::string label = std::string(raster::isaName(isa)) + (deferred ? " deferred clear" : " eager clear");
+      Renderer renderer({.threads = 2, .tileSize = 32, .isa = isa});
+      Framebuffer floats(w, h), bytes(w, h, raster::PrimitiveIdPlane::Yes, raster::ColorPlane::Unorm8);
+      ASSERT_TRUE(bytes.colors().empty());
+      for (Framebuffer* fb : {&floats, &bytes}) {
+        if (deferred) {
+          renderer.clearAtNextDraw(*fb, background, 1.0f);
+        } else {
+          renderer.clear(*fb, background, 1.0f);
+        }
+        drawList<2>(renderer, *fb, state, vertices, IdColourFS<2>{});
+      }
+      int clamped = 0, cleared = 0;
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const glm::vec4 c = floats.color(x, y);
+          ASSERT_EQ(bytes.rgba8(x, y), raster::packUnorm8(c)) << label << " at " << x << "," << y;
+          clamped += c.b == 0.0f || c.b == 1.0f;
+          cleared += floats.primitiveId(x, y) == raster::kNoPrimitive;
+        }
+      }
+      EXPECT_EQ(std::memcmp(floats.depths().data(), bytes.depths().data(), sizeof(float) * w * h), 0) << label;
+      EXPECT_EQ(floats.primitiveIds(), bytes.primitiveIds()) << label;
+      EXPECT_GT(clamped, w * h / 20) << label;
+      EXPECT_GT(cleared, 0) << label;
+      // alpha 255; blue 229 (0.9f is 0.89999998, 229.49999 rounds down); green 128 (127.5 up); red 26 (0.1f is 0.10000000149, 25.5000004 rounds up)
+      EXPECT_EQ(raster::packUnorm8(background), 0xFFE5801Au) << label;
+    }
+  }
+}
+
 TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {
   const int w = 32, h = 32;
   // A quad of two triangles sharing vertices through an index buffer; the

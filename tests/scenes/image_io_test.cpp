@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -17,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scenes/render.h"
+#include "scenes/scene_file.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::scenes {
@@ -114,6 +118,39 @@ TEST(ImageIo, PngLinearBytesMatchLroundAtEveryRoundingBoundary) {
           << "value " << std::hexfloat << v << " (pixel " << i << ", channel " << c << ")";
     }
   }
+}
+
+std::vector<char> fileBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The RGBA8 colour plane (what `tessera render -o x.png` draws into) gives
+// the PNG file of the float plane, byte for byte, on every shading path;
+// outputs that need floats or sRGB refuse such a framebuffer.
+TEST(ImageIo, PngFromTheRgba8PlaneEqualsPngFromTheFloatPlane) {
+  Scene scene = loadSceneFile(fs::path(TESSERA_SOURCE_DIR) / "scenes" / "multi-object.json");
+  setImageSize(scene, 157, 93);
+  TempDir dir("image_io_rgba8_plane");
+  for (shading::ShadingPath path : {shading::ShadingPath::FlatConstant, shading::ShadingPath::Flat,
+                                    shading::ShadingPath::Gouraud, shading::ShadingPath::Phong}) {
+    for (SceneObject& object : scene.objects) object.surface.path = path;
+    raster::Renderer renderer(raster::RenderOptions{.threads = 2, .tileSize = 16});
+    raster::Framebuffer floats(157, 93, raster::PrimitiveIdPlane::No);
+    raster::Framebuffer bytes(157, 93, raster::PrimitiveIdPlane::No, raster::ColorPlane::Unorm8);
+    renderScene(scene, renderer, floats);
+    renderScene(scene, renderer, bytes);
+    writeImage(floats, dir.path() / "floats.png", ColorEncoding::Linear);
+    writeImage(bytes, dir.path() / "bytes.png", ColorEncoding::Linear);
+    const std::vector<char> expected = fileBytes(dir.path() / "floats.png");
+    EXPECT_GT(expected.size(), 1000u);
+    EXPECT_EQ(fileBytes(dir.path() / "bytes.png"), expected) << int(path);
+  }
+  raster::Framebuffer bytes(8, 8, raster::PrimitiveIdPlane::Yes, raster::ColorPlane::Unorm8);
+  EXPECT_THROW(writeImage(bytes, dir.path() / "x.exr"), std::logic_error);
+  EXPECT_THROW(writeImage(bytes, dir.path() / "x.png", ColorEncoding::Srgb), std::logic_error);
+  EXPECT_FALSE(fs::exists(dir.path() / "x.exr"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x.png"));
 }
 
 TEST(ImageIo, PngSrgbFollowsIec61966TransferFunction) {
