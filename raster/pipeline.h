@@ -117,6 +117,21 @@ class Renderer {
   void draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
             const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId = 0);
 
+  // Draws triangles whose varyings are given per corner instead of per
+  // vertex: corner k (0..2, in index order) of triangle t has FS's n =
+  // kVaryingFloats varyings at cornerVaryings[(3t + k) n, (3t + k + 1) n).
+  // The vertex shader computes positions only (its Varyings hold no
+  // floats), once per shared vertex. The lecture's flat path draws this
+  // way: the mesh's positions, and a colour per corner of each face lit in
+  // the application. A triangle's pixels are those of draw() given the same
+  // values as per-vertex varyings of unshared vertices. Throws
+  // std::invalid_argument unless cornerVaryings.size() == indices.size() * n.
+  template <VertexShader VS, FragmentShader FS>
+    requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
+  void drawWithCornerVaryings(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                              const ValidatedIndices& indices, std::span<const float> cornerVaryings, const VS& vs,
+                              const FS& fs, std::uint32_t firstPrimitiveId = 0);
+
   // Colour, depth and primitive IDs to their clear values in one streaming
   // pass over the rows, on the renderer's threads (timed as msClear).
   void clear(Framebuffer& fb, const glm::vec4& background, float depth = 1.0f);
@@ -146,10 +161,12 @@ class Renderer {
   int tileSize_;
   Isa isa_;
   FrameStats stats_;
+  // cornerVaryings: null for per-vertex varyings (VS's, the same as FS's),
+  // else drawWithCornerVaryings' array (VS has none).
   template <VertexShader VS, FragmentShader FS>
   void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                      std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
-                     std::uint32_t firstPrimitiveId);
+                     std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
 
   // Reused across draws and frames: no allocation per frame once warm
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
@@ -190,11 +207,31 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
 }
 
 template <VertexShader VS, FragmentShader FS>
+  requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
+void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
+                                      std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
+                                      std::span<const float> cornerVaryings, const VS& vs, const FS& fs,
+                                      std::uint32_t firstPrimitiveId) {
+  constexpr std::size_t kVaryings = std::size_t(kVaryingFloats<typename FS::template Varyings<float>>);
+  indices.checkVertexCount(vertices.size());
+  if (cornerVaryings.size() != indices.indices().size() * kVaryings) {
+    throw std::invalid_argument(std::to_string(cornerVaryings.size()) + " corner varyings for " +
+                                std::to_string(indices.indices().size()) + " corners of " + std::to_string(kVaryings) +
+                                " floats each");
+  }
+  drawValidated(fb, state, vertices, indices.indices(), vs, fs, firstPrimitiveId, cornerVaryings.data());
+}
+
+template <VertexShader VS, FragmentShader FS>
 void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                              std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
-                             std::uint32_t firstPrimitiveId) {
+                             std::uint32_t firstPrimitiveId, const float* cornerVaryings) {
   using Varyings = typename VS::template Varyings<float>;
-  constexpr int kVaryings = kVaryingFloats<Varyings>;
+  // The vertex stage writes the vertex shader's varyings (none for a draw
+  // with corner varyings); setup and shading use the fragment shader's.
+  constexpr int kVertexVaryings = kVaryingFloats<Varyings>;
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  static_assert(kVertexVaryings == kVaryings || kVertexVaryings == 0);
 
   const std::size_t triangleCount = indices.size() / 3;
   stats_.trianglesIn += triangleCount;
@@ -209,7 +246,7 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   // (snapVertex depends on the vertex alone, so this equals snapping it in
   // every triangle that uses it).
   StageTimer timer;
-  constexpr std::size_t kStride = 4 + std::size_t(kVaryings);
+  constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
   vertexOutputs_.resize(vertices.size() * kStride);
   snappedVertices_.resize(vertices.size());
   insideGuardBand_.resize(vertices.size());
@@ -229,7 +266,9 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         out[1] = v.posClip.y;
         out[2] = v.posClip.z;
         out[3] = v.posClip.w;
-        if constexpr (kVaryings > 0) std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVaryings));
+        if constexpr (kVertexVaryings > 0) {
+          std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVertexVaryings));
+        }
       }
     }
     for (std::size_t i = begin; i < end; ++i) {
@@ -245,7 +284,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   const std::size_t chunkCount = (triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   if (chunks_.size() < chunkCount) chunks_.resize(chunkCount);
   const std::size_t workers = std::size_t(arena_.threads());
-  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kStride)) {
+  constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
+  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kClipStride)) {
     clipScratch_.assign(workers, ClipScratch(kVaryings));
   }
   arena_.parallelForWorkers(chunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
@@ -259,16 +299,32 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         const std::uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
         const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
         const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
+        const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
         if (inside[i0] & inside[i1] & inside[i2]) {
           // Trivially accepted: the clipper would return the corners unchanged.
           const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
-          const float* const varyings[3] = {corners[0] + 4, corners[1] + 4, corners[2] + 4};
+          const float* const varyings[3] = {
+              cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
+              cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
           setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
           continue;
         }
-        clipTriangle(corners, viewport, scratch, [&](const float* a, const float* b, const float* d) {
+        auto setup = [&](const float* a, const float* b, const float* d) {
           setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
-        });
+        };
+        if (cornerOwn) {
+          // The clipper takes [x, y, z, w, varyings...] per corner: assembled
+          // from the shared position and the corner's own varyings.
+          float assembled[3][kClipStride];
+          const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
+          for (int k = 0; k < 3; ++k) {
+            std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
+            std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings, sizeof(float) * std::size_t(kVaryings));
+          }
+          clipTriangle(assembledCorners, viewport, scratch, setup);
+        } else {
+          clipTriangle(corners, viewport, scratch, setup);
+        }
       }
       binChunk(grid, chunk);
     }

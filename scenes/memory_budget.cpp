@@ -64,17 +64,16 @@ std::uint64_t meshBytes(const MeshCounts& mesh) {
 std::uint64_t preparedBytes(const MeshCounts& mesh) {
   std::uint64_t bytes = mesh.vertices * sizeof(shading::LitVertex);
   if (isFlat(mesh.path)) {
-    // Per triangle: its face normal, three lit corners (two-sided, the larger),
-    // the sequential index list over the corners, front and back colour per corner.
-    bytes += mesh.triangles * (sizeof(glm::vec3) + 3 * sizeof(shading::FlatTwoSidedVertex) + 3 * kIndexBytes +
-                               3 * 2 * sizeof(glm::vec4));
+    // Per triangle: its face normal, three lit corners' colours (flat;
+    // two-sided, the larger), a front and a back colour (flat_constant).
+    bytes += mesh.triangles * (sizeof(glm::vec3) + 3 * sizeof(shading::TwoSidedColorVaryings<float>) +
+                               2 * sizeof(glm::vec4));
   }
   return bytes;
 }
 
 std::uint64_t drawBytes(const MeshCounts& mesh, const FrameCounts& frame) {
-  // The flat paths draw three unshared corners per triangle.
-  const std::uint64_t drawnVertices = isFlat(mesh.path) ? 3 * mesh.triangles : mesh.vertices;
+  const std::uint64_t drawnVertices = mesh.vertices;  // every path draws the shared vertices
   const std::uint64_t tileSize = std::uint64_t(std::max(frame.tileSize, 1));
   const std::uint64_t tiles = ((std::uint64_t(frame.width) + tileSize - 1) / tileSize) *
                               ((std::uint64_t(frame.height) + tileSize - 1) / tileSize);

@@ -2,8 +2,11 @@
 // per triangle, the face normal; a colour per vertex of the face from the
 // same lighting equation (so a point light still varies across the face);
 // the colours are then interpolated like any vertex colour.
-// Inputs: positions + indices + face normals (model frame) -> 3 unique
-// FlatVertex per triangle (buildFlatVertices); FlatVertex -> clip position + colour(s).
+// Inputs: positions + indices + face normals (model frame) -> a colour (or
+// front and back colours) per corner of each triangle (buildFlatCornerColors),
+// drawn with the shared positions (Renderer::drawWithCornerVaryings,
+// FlatConstantVertexShader). The double-precision path (double_shaders.h)
+// expands 3 FlatVertex per triangle instead; FlatVertexShader draws those.
 // Fragment stage: ColorFragmentShader (color_varyings.h).
 // Does not: use the mesh's vertex normals (face normals only).
 #pragma once
@@ -26,7 +29,8 @@
 
 namespace tessera::shading {
 
-// One vertex of the expanded mesh, with the colour(s) lit on the CPU.
+// One vertex of the expanded mesh, with the colour(s) lit on the CPU (the
+// double-precision path's flat draw).
 struct FlatVertex {
   glm::vec3 position;  // model frame
   glm::vec4 front;
@@ -43,21 +47,23 @@ using FlatVertexFor = std::conditional_t<kTwoSided, FlatTwoSidedVertex, FlatVert
 inline LaneVec4<float> toLanes(const glm::vec4& c) { return {c.r, c.g, c.b, c.a}; }
 inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
 
-// The application side: expands the indexed mesh to 3 vertices per triangle
-// (the lecture's vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2])
-// and lights each with the triangle's face normal, for triangles
-// [firstTriangle, endTriangle) into out[3 * firstTriangle ...]. Vertex 3t+k is
-// corner k of triangle t, so the draw's index list is 0, 1, 2, ... and
-// primitive IDs are unchanged. faceNormals[t] = faceNormal() of triangle t
-// in the model frame (PreparedMesh). Each triangle depends on its own inputs
-// only, so disjoint ranges may run in parallel with identical results.
-// `light` is lightPointsKernel(lighting.features or a superset, target).
-// Indices must be valid (PreparedMesh checks them).
+// The application side: lights each corner of triangles [firstTriangle,
+// endTriangle) with the triangle's face normal (the lecture's
+// vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2]) into
+// out[3 * firstTriangle ...]: corner k of triangle t at out[3t + k], the
+// per-corner varyings of Renderer::drawWithCornerVaryings, which draws the
+// mesh's shared positions with them (no vertex array of 3 copies per
+// triangle, and each position transformed once). faceNormals[t] =
+// faceNormal() of triangle t in the model frame (PreparedMesh). Each
+// triangle depends on its own inputs only, so disjoint ranges may run in
+// parallel with identical results. `light` is
+// lightPointsKernel(lighting.features or a superset, target). Indices must
+// be valid (PreparedMesh checks them).
 template <bool kTwoSided>
-void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
-                       std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
-                       const PreparedLighting& lighting, LightPointsFn light, std::size_t firstTriangle,
-                       std::size_t endTriangle, FlatVertexFor<kTwoSided>* out) {
+void buildFlatCornerColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
+                           std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
+                           const PreparedLighting& lighting, LightPointsFn light, std::size_t firstTriangle,
+                           std::size_t endTriangle, ColorVaryingsFor<kTwoSided, float>* out) {
   // Per corner, in scalar float as the per-vertex shaders do: the eye-space
   // position and the face's unit normal, into a batch of structure-of-arrays
   // that the kernel lights in packets of the target's width.
@@ -71,14 +77,15 @@ void buildFlatVertices(std::span<const glm::vec3> positions, std::span<const std
       const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
       for (std::size_t k = 0; k < 3; ++k) {
         const glm::vec3& position = positions[indices[3 * tri + k]];
-        out[3 * tri + k].position = position;
         batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f)), n);
       }
     }
-    FlatVertexFor<kTwoSided>* v = out + 3 * first;
-    light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&v->front), sizeof *v);
+    ColorVaryingsFor<kTwoSided, float>* c = out + 3 * first;
     if constexpr (kTwoSided) {
-      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&v->back), sizeof *v);
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&c->front), sizeof *c);
+      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&c->back), sizeof *c);
+    } else {
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&c->color), sizeof *c);
     }
   }
 }

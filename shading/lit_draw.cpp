@@ -28,11 +28,9 @@ namespace tessera::shading {
 
 // The flat paths' per-frame outputs, reused across frames (grown, never shrunk).
 struct FlatFrameOutputs {
-  std::vector<FlatVertex> vertices;
-  std::vector<FlatTwoSidedVertex> twoSidedVertices;
-  std::vector<std::uint32_t> sequential;  // 0, 1, 2, ...: the flat path's index list, built on first use
-  raster::ValidatedIndices sequentialChecked;  // over `sequential`, checked once when built
-  std::vector<glm::vec4> frontColors, backColors;
+  std::vector<ColorVaryings<float>> cornerColors;                  // flat, one-sided: per corner
+  std::vector<TwoSidedColorVaryings<float>> twoSidedCornerColors;  // flat, two-sided: per corner
+  std::vector<glm::vec4> frontColors, backColors;                  // flat_constant: per triangle
 };
 
 namespace {
@@ -136,26 +134,26 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
     dispatchTwoSided(prepared.back.has_value(), [&]<bool kTwoSided>(std::bool_constant<kTwoSided>) {
       switch (surface.path) {
         case ShadingPath::Flat: {
-          auto& vertices = [&]() -> std::vector<FlatVertexFor<kTwoSided>>& {
+          auto& corners = [&]() -> std::vector<ColorVaryingsFor<kTwoSided, float>>& {
             if constexpr (kTwoSided) {
-              return flat.twoSidedVertices;
+              return flat.twoSidedCornerColors;
             } else {
-              return flat.vertices;
+              return flat.cornerColors;
             }
           }();
-          vertices.resize(3 * triangles);
-          if (flat.sequential.size() != 3 * triangles) {
-            flat.sequential.resize(3 * triangles);
-            std::iota(flat.sequential.begin(), flat.sequential.end(), 0u);
-            flat.sequentialChecked = raster::ValidatedIndices(flat.sequential, 3 * triangles);
-          }
+          corners.resize(3 * triangles);
           renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
-            buildFlatVertices<kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, light, begin,
-                                         end, vertices.data());
+            buildFlatCornerColors<kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, light,
+                                             begin, end, corners.data());
           });
           renderer.addApplicationMs(timer.lapMs());
-          renderer.draw(fb, state, std::span<const FlatVertexFor<kTwoSided>>(vertices), flat.sequentialChecked,
-                        FlatVertexShader<kTwoSided>{&transforms}, ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
+          using Corner = ColorVaryingsFor<kTwoSided, float>;
+          static_assert(sizeof(Corner) == sizeof(float) * raster::kVaryingFloats<Corner>);
+          renderer.drawWithCornerVaryings(
+              fb, state, positions, indices,
+              std::span<const float>(reinterpret_cast<const float*>(corners.data()),
+                                     corners.size() * std::size_t(raster::kVaryingFloats<Corner>)),
+              FlatConstantVertexShader{&transforms}, ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
         case ShadingPath::FlatConstant: {

@@ -235,6 +235,58 @@ TEST(ColorPlaneUnorm8, HoldsTheQuantizedFloatPlaneOnEveryInstructionSet) {
   }
 }
 
+// Renderer::drawWithCornerVaryings (the flat path's draw: shared positions,
+// varyings per corner) gives the bytes of draw() over unshared vertices that
+// carry the same values, including triangles the clipper cuts (corners
+// assembled from the shared position and the corner's own varyings) and
+// vertices shared by triangles with different values at them.
+TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
+  const int w = 203, h = 149;
+  const std::vector<AttrVertex<2>> scene = randomScene(400, 23);  // some cross the near plane or the screen edge
+  std::vector<AttrVertex<0>> shared;
+  for (const AttrVertex<2>& v : scene) shared.push_back({v.posClip, {}});
+  std::vector<std::uint32_t> indices;
+  for (std::uint32_t t = 0; t < 400; ++t) indices.insert(indices.end(), {3 * t, 3 * t + 1, 3 * t + 2});
+  for (std::uint32_t t = 0; t + 1 < 400; t += 2) indices.insert(indices.end(), {3 * t, 3 * t + 2, 3 * t + 3});
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> attr(0.0f, 1.0f);
+  std::vector<float> corners;
+  std::vector<AttrVertex<2>> expanded;
+  for (std::uint32_t index : indices) {
+    const float a = attr(rng), b = attr(rng);
+    corners.insert(corners.end(), {a, b});
+    expanded.push_back({shared[index].posClip, {a, b}});
+  }
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const raster::ValidatedIndices checked(indices, shared.size());
+  for (int threads : {1, 2}) {
+    Renderer renderer({.threads = threads, .tileSize = 32});
+    Framebuffer byCorner(w, h), byVertex(w, h);
+    for (Framebuffer* fb : {&byCorner, &byVertex}) renderer.clear(*fb, glm::vec4(0.0f));
+    renderer.resetStats();
+    renderer.drawWithCornerVaryings(byCorner, state, std::span<const AttrVertex<0>>(shared), checked, corners,
+                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
+    const raster::FrameStats cornerStats = renderer.stats();
+    renderer.resetStats();
+    drawList<2>(renderer, byVertex, state, expanded, IdColourFS<2>{}, 7);
+    EXPECT_EQ(std::memcmp(byCorner.colors().data(), byVertex.colors().data(), sizeof(glm::vec4) * w * h), 0);
+    EXPECT_EQ(std::memcmp(byCorner.depths().data(), byVertex.depths().data(), sizeof(float) * w * h), 0);
+    EXPECT_EQ(byCorner.primitiveIds(), byVertex.primitiveIds());
+    EXPECT_EQ(cornerStats.trianglesRasterized, renderer.stats().trianglesRasterized);
+    // The clipper ran: clipping made more triangles than went in, or dropped some.
+    EXPECT_NE(cornerStats.trianglesRasterized, cornerStats.trianglesIn);
+    EXPECT_GT(cornerStats.fragmentsShaded, std::uint64_t(w * h / 4));
+  }
+  Renderer renderer({.threads = 1});
+  Framebuffer fb(8, 8);
+  corners.pop_back();
+  EXPECT_THROW(renderer.drawWithCornerVaryings(fb, state, std::span<const AttrVertex<0>>(shared), checked, corners,
+                                               PassThroughVS<0>{}, IdColourFS<2>{}),
+               std::invalid_argument);
+}
+
 TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {
   const int w = 32, h = 32;
   // A quad of two triangles sharing vertices through an index buffer; the

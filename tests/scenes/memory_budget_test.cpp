@@ -41,10 +41,10 @@ TEST(MemoryBudget, FlatPathsAndIdsAndFloatOutputAddTheirArrays) {
   const MeshCounts mesh{10, 4, shading::ShadingPath::Flat};
   const FrameCounts frame{100, 100, 2, 32, true, true};
   const MemoryEstimate e = estimateMemory(std::vector<MeshCounts>{mesh}, frame);
-  // Per triangle: face normal 12, three two-sided corners of 44, 12 of indices, 6 colours of 16.
-  EXPECT_EQ(e.prepared, 10u * 24 + 4u * (12 + 3 * 44 + 12 + 96));
-  // Three unshared corners per triangle go through the vertex stage; 4 x 4 tiles of 32.
-  EXPECT_EQ(e.frontEnd, 12u * 48 + 4u * (sizeof(raster::SetupTriangle) + 104) + 2 * 17 * 8);
+  // Per triangle: face normal 12, three two-sided corner colours of 32, a front and a back colour of 16.
+  EXPECT_EQ(e.prepared, 10u * 24 + 4u * (12 + 3 * 32 + 2 * 16));
+  // The 10 shared vertices go through the vertex stage (corner colours join at setup); 4 x 4 tiles of 32.
+  EXPECT_EQ(e.frontEnd, 10u * 48 + 4u * (sizeof(raster::SetupTriangle) + 104) + 2 * 17 * 8);
   EXPECT_EQ(e.framebuffer, 10000u * 24);               // + uint32 IDs
   EXPECT_EQ(e.scratch, 2u * 32 * 32 * 20);             // two workers
   EXPECT_EQ(e.output, 10000u * 16 + 10000u * 4);       // float RGBA copy + IDs
