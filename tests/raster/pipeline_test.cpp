@@ -229,10 +229,12 @@ TEST(ColorPlaneUnorm8, HoldsTheQuantizedFloatPlaneOnEveryInstructionSet) {
       EXPECT_EQ(floats.primitiveIds(), bytes.primitiveIds()) << label;
       EXPECT_GT(clamped, w * h / 20) << label;
       EXPECT_GT(cleared, 0) << label;
-      // alpha 255; blue 229 (0.9f is 0.89999998, 229.49999 rounds down); green 128 (127.5 up); red 26 (0.1f is 0.10000000149, 25.5000004 rounds up)
-      EXPECT_EQ(raster::packUnorm8(background), 0xFFE5801Au) << label;
     }
   }
+  // The cleared pixels' bytes, by hand: alpha 255; blue 229 (0.9f is
+  // 0.89999998, 229.49999 rounds down); green 128 (127.5, the one exact tie,
+  // up); red 26 (0.1f is 0.10000000149, 25.5000004 rounds up).
+  EXPECT_EQ(raster::packUnorm8(background), 0xFFE5801Au);
 }
 
 // Renderer::drawWithCornerVaryings (the flat path's draw: shared positions,
