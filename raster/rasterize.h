@@ -143,6 +143,23 @@ inline constexpr DoubleVector kLaneIndices = {0, 1, 2, 3, 4, 5, 6, 7};
 // Lanes whose bit is set in `bits`.
 inline BoolLanes lanesFromBits(LaneMask bits) { return BoolLanes{(kLaneBits & std::int32_t(bits)) != 0}; }
 
+// For each 8-bit lane mask, the indices of its set lanes in increasing
+// order, one per byte (the rest 0): pass 2 appends a partly owned block
+// row's pixels with 8 unconditional stores and a popcount instead of a loop
+// over the set bits, whose exit is a data-dependent branch per row.
+struct SetLaneOrder {
+  std::uint64_t lanes[256];
+  constexpr SetLaneOrder() : lanes{} {
+    for (unsigned mask = 0; mask < 256; ++mask) {
+      int k = 0;
+      for (unsigned l = 0; l < 8; ++l) {
+        if ((mask >> l) & 1u) lanes[mask] |= std::uint64_t(l) << (8 * k++);
+      }
+    }
+  }
+};
+inline constexpr SetLaneOrder kSetLaneOrder{};
+
 // The bits of the set lanes (every lane is 0 or -1, so its sign bit is its
 // value). On x86 two SSE movemasks, which every target has: GCC does not turn
 // the lane loop into one, and in deferred pass 2 the loop took a tenth of the
@@ -630,7 +647,10 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       runCount = 0;
     };
 
-    // Pixels of partly owned block rows, gathered N at a time.
+    // Pixels of partly owned block rows, gathered N at a time (gatherX/Y
+    // hold up to N - 1 + 8: a row's 8 candidates land past the count).
+    int gatherX[N + kLanes], gatherY[N + kLanes];
+    int gathered = 0;
     BasicFragmentContext<N> pending;
     pending.primitiveId = t.primitiveId;
     pending.frontFacing = t.frontFacing;
@@ -673,16 +693,35 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
           if (++runCount == kRuns) flushRuns();
           continue;
         }
-        for (LaneMask rest = bits; rest != 0; rest &= rest - 1) {
-          const int l = std::countr_zero(rest);
-          pending.x[pendingCount] = xs + l;
-          pending.y[pendingCount] = y;
-          if (++pendingCount == N) flushPending();
+        // All 8 candidates written, the count advanced by the set ones
+        // (kSetLaneOrder): the same pixels in the same order as a loop over
+        // the set bits, so the packets are the same.
+        const std::uint64_t order = kSetLaneOrder.lanes[bits];
+        for (int k = 0; k < kLanes; ++k) {
+          gatherX[gathered + k] = xs + int((order >> (8 * k)) & 0xFFu);
+          gatherY[gathered + k] = y;
+        }
+        gathered += std::popcount(bits);
+        if (gathered >= N) {
+          std::memcpy(pending.x, gatherX, sizeof pending.x);
+          std::memcpy(pending.y, gatherY, sizeof pending.y);
+          pendingCount = N;
+          flushPending();
+          gathered -= N;
+          for (int k = 0; k < gathered; ++k) {
+            gatherX[k] = gatherX[N + k];
+            gatherY[k] = gatherY[N + k];
+          }
         }
       }
     }
     if (runCount > 0) flushRuns();
-    if (pendingCount > 0) flushPending();
+    if (gathered > 0) {
+      std::memcpy(pending.x, gatherX, sizeof(int) * std::size_t(gathered));
+      std::memcpy(pending.y, gatherY, sizeof(int) * std::size_t(gathered));
+      pendingCount = gathered;
+      flushPending();
+    }
   }
   return shaded;
 }
