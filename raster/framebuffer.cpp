@@ -60,10 +60,6 @@ void Framebuffer::clearRect(int x0, int y0, int x1, int y1, const ClearValues& v
   }
 }
 
-}  // namespace tessera::raster
-
-namespace tessera::raster {
-
 void Framebuffer::clearRectStreaming(int x0, int y0, int x1, int y1, const ClearValues& values) {
 #if defined(__SSE2__)
   // glm::vec4 is 16 bytes and std::vector's storage comes from operator new

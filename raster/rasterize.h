@@ -462,20 +462,37 @@ inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
   std::memcpy(destination + 6, &pixels67, sizeof pixels67);
 }
 
-// Writes the masked lanes of a packet of ColorPlane::Unorm8 pixels: a run
-// of 8 on one row with one 32-byte copy, scattered lanes one by one.
+// Writes the masked lanes of a shaded packet (channels clamped to [0, 1])
+// in the framebuffer's colour plane, run of 8 by run of 8: 8 lanes on one
+// row spanning 8 columns (lanes are filled in scan order, x increasing
+// within a row) are one contiguous store, other lanes are written one by one.
 template <int N>
-void storeUnorm8Packet(const typename LaneVectorTypes<N>::UInt& pixels, std::uint32_t primitiveId,
-                       const BasicFragmentContext<N>& ctx, Framebuffer& fb, bool writePrimitiveIds) {
-  std::uint32_t lanes[N];
-  std::memcpy(lanes, &pixels, sizeof lanes);
+void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId, const BasicFragmentContext<N>& ctx,
+                 Framebuffer& fb, bool writePrimitiveIds) {
+  const bool unorm8 = fb.colorPlane() == ColorPlane::Unorm8;
+  std::uint32_t packed[N];  // ColorPlane::Unorm8 pixels
+  if (unorm8) {
+    const auto lanes = lanesPackUnorm8<N>(rgba);
+    std::memcpy(packed, &lanes, sizeof packed);
+  }
   for (int s = 0; s < N / kLanes; ++s) {
     const LaneMask mask = (ctx.mask >> (s * kLanes)) & kAllLanes;
     if (mask == 0) continue;
     const int* x = ctx.x + s * kLanes;
     const int* y = ctx.y + s * kLanes;
-    if (mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1) {
-      std::memcpy(&fb.rgba8(x[0], y[0]), lanes + s * kLanes, kLanes * sizeof(std::uint32_t));
+    const std::uint32_t* bytes = packed + s * kLanes;
+    const bool wholeRun = mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1;
+    // Float: transposed once with shuffles, straight to the framebuffer for
+    // a run; otherwise into `pixels`, then one 16-byte copy per written pixel
+    // (instead of four lane extractions each).
+    glm::vec4 pixels[kLanes];
+    if (!unorm8) {
+      const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
+                                 segmentLanes(rgba[3], s)};
+      storeRgbaRun(run, wholeRun ? &fb.color(x[0], y[0]) : pixels);
+    }
+    if (wholeRun) {
+      if (unorm8) std::memcpy(&fb.rgba8(x[0], y[0]), bytes, kLanes * sizeof(std::uint32_t));
       if (writePrimitiveIds) {
         std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
         for (int l = 0; l < kLanes; ++l) ids[l] = primitiveId;
@@ -484,7 +501,11 @@ void storeUnorm8Packet(const typename LaneVectorTypes<N>::UInt& pixels, std::uin
     }
     for (LaneMask rest = mask; rest != 0; rest &= rest - 1) {
       const int l = std::countr_zero(rest);
-      fb.rgba8(x[l], y[l]) = lanes[s * kLanes + l];
+      if (unorm8) {
+        fb.rgba8(x[l], y[l]) = bytes[l];
+      } else {
+        fb.color(x[l], y[l]) = pixels[l];
+      }
       if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = primitiveId;
     }
   }
@@ -513,37 +534,7 @@ void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> 
   }
   const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
   const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
-  if (fb.colorPlane() == ColorPlane::Unorm8) {
-    storeUnorm8Packet<N>(lanesPackUnorm8<N>(rgba), t.primitiveId, ctx, fb, writePrimitiveIds);
-    return;
-  }
-  for (int s = 0; s < N / kLanes; ++s) {
-    const LaneMask mask = (ctx.mask >> (s * kLanes)) & kAllLanes;
-    if (mask == 0) continue;
-    const int* x = ctx.x + s * kLanes;
-    const int* y = ctx.y + s * kLanes;
-    const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
-                               segmentLanes(rgba[3], s)};
-    // Lanes are filled in scan order (x increasing within a row), so 8 lanes
-    // on one row spanning 8 columns are one whole run.
-    if (mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1) {
-      storeRgbaRun(run, &fb.color(x[0], y[0]));
-      if (writePrimitiveIds) {
-        std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
-        for (int l = 0; l < kLanes; ++l) ids[l] = t.primitiveId;
-      }
-      continue;
-    }
-    // Scattered lanes: transposed once with the same shuffles, then one
-    // 16-byte copy per written pixel (instead of four lane extractions each).
-    glm::vec4 pixels[kLanes];
-    storeRgbaRun(run, pixels);
-    for (LaneMask rest = mask; rest != 0; rest &= rest - 1) {
-      const int l = std::countr_zero(rest);
-      fb.color(x[l], y[l]) = pixels[l];
-      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = t.primitiveId;
-    }
-  }
+  storePacket<N>(rgba, t.primitiveId, ctx, fb, writePrimitiveIds);
 }
 
 // Deferred order, pass 2 of a tile with one triangle (coverDeferredBody):
@@ -673,6 +664,13 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       shaded += std::uint64_t(pendingCount);
       pendingCount = 0;
     };
+    // The first `count` gathered pixels as the pending packet.
+    auto flushGathered = [&](int count) {
+      std::memcpy(pending.x, gatherX, sizeof(int) * std::size_t(count));
+      std::memcpy(pending.y, gatherY, sizeof(int) * std::size_t(count));
+      pendingCount = count;
+      flushPending();
+    };
 
     for (int y = y0; y <= y1; ++y) {
       const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
@@ -703,10 +701,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         }
         gathered += std::popcount(bits);
         if (gathered >= N) {
-          std::memcpy(pending.x, gatherX, sizeof pending.x);
-          std::memcpy(pending.y, gatherY, sizeof pending.y);
-          pendingCount = N;
-          flushPending();
+          flushGathered(N);
           gathered -= N;
           for (int k = 0; k < gathered; ++k) {
             gatherX[k] = gatherX[N + k];
@@ -716,12 +711,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       }
     }
     if (runCount > 0) flushRuns();
-    if (gathered > 0) {
-      std::memcpy(pending.x, gatherX, sizeof(int) * std::size_t(gathered));
-      std::memcpy(pending.y, gatherY, sizeof(int) * std::size_t(gathered));
-      pendingCount = gathered;
-      flushPending();
-    }
+    if (gathered > 0) flushGathered(gathered);
   }
   return shaded;
 }
