@@ -26,8 +26,9 @@ struct Viewport {
   ClipDepthRange depthRange = ClipDepthRange::NegativeOneToOne;  // the near plane and the window depth mapping
 };
 
-// Per-thread working memory of the clipper (no allocation per triangle).
-class ClipScratch {
+// Per-thread working memory of the clipper (no allocation per triangle),
+// one cache line each (alignas: the workers' scratches share a vector).
+class alignas(64) ClipScratch {
  public:
   explicit ClipScratch(int varyingFloats);
 

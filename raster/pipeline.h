@@ -2,11 +2,14 @@
 // assembly, culling, clipping and triangle setup -> binning into screen tiles
 // -> per-tile rasterization, depth test and fragment shading.
 //
+// Memory: the draw runs in batches of chunks (RenderOptions::chunksPerBatch),
+// each shaded, set up, binned and rasterized before the next, so the front
+// end's memory is bounded by a batch, not by the mesh.
 // Determinism: the front end splits the triangle list into fixed-size chunks
 // whose results are concatenated in chunk order; each tile is rasterized by
 // exactly one task, walking chunks and their triangles in submission order;
 // every pixel's value is a function of exact integer edge values only. So the
-// framebuffer is bit-identical for any thread count and any tile size.
+// framebuffer is bit-identical for any thread count, tile size and batch size.
 // Ownership: the pipeline never keeps the vertices, indices or shaders passed
 // to draw() beyond the call.
 // Does not: blend, stencil, or draw lines and points.
@@ -40,16 +43,28 @@ namespace tessera::raster {
 
 // Default tile edge in pixels; chosen by measurement (see README, "Performance").
 inline constexpr int kDefaultTileSize = 64;
+// 32 chunks: 131,072 triangles per batch, at most ~26 MB of setup records,
+// varyings and bins (README, "Memory"); chosen by measurement (README).
+inline constexpr int kDefaultChunksPerBatch = 32;
+inline constexpr int kMaxChunksPerBatch = 1 << 20;
 
 struct RenderOptions {
   int threads = 0;                   // 0 = all hardware threads
   int tileSize = kDefaultTileSize;   // a multiple of kLanes, 8..1024
   std::optional<Isa> isa = std::nullopt;  // back-end target; unset = defaultIsa() (TESSERA_ISA or the best)
+  // Chunks of kTrianglesPerChunk triangles per front-end batch, 1..kMaxChunksPerBatch:
+  // a draw shades the vertices of, sets up, bins and rasterizes one batch
+  // before the next, so its memory does not grow with the mesh. Any value
+  // gives the same bytes (drawValidated); smaller batches hold less memory
+  // and synchronize the threads more often.
+  int chunksPerBatch = kDefaultChunksPerBatch;
 };
 
 // Counters and per-stage wall times, accumulated over draws until reset.
 struct FrameStats {
   std::uint64_t trianglesIn = 0;          // triangles submitted
+  std::uint64_t verticesShaded = 0;       // vertex-shader runs: each batch's vertex range (a vertex in two
+                                          // batches' ranges runs twice), or every vertex once
   std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several) and snapping
   std::uint64_t fragmentsShaded = 0;      // fragment-shader lanes run on real pixels: the visible pixels
                                           // (deferred order), or every depth-passing fragment (immediate)
@@ -96,6 +111,7 @@ class Renderer {
 
   int threads() const { return arena_.threads(); }
   int tileSize() const { return tileSize_; }
+  int chunksPerBatch() const { return chunksPerBatch_; }
   Isa isa() const { return isa_; }
 
   // Draws indexed triangles (three indices each) into `fb`. Primitive IDs
@@ -159,34 +175,46 @@ class Renderer {
  private:
   TaskArena arena_;
   int tileSize_;
+  int chunksPerBatch_;
   Isa isa_;
   FrameStats stats_;
-  // cornerVaryings: null for per-vertex varyings (VS's, the same as FS's),
-  // else drawWithCornerVaryings' array (VS has none).
+  // chunkRanges: the vertices each chunk of kTrianglesPerChunk triangles
+  // indexes (validateTriangleIndices). cornerVaryings: null for per-vertex
+  // varyings (VS's, the same as FS's), else drawWithCornerVaryings' array
+  // (VS has none).
   template <VertexShader VS, FragmentShader FS>
   void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
-                     std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
-                     std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
+                     std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges, const VS& vs,
+                     const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
+  // The vertex stage of vertices [first, last), into the vertex arrays at
+  // index i - first; then each vertex inside the guard band is snapped.
+  template <VertexShader VS>
+  void shadeVertexRange(std::span<const typename VS::Vertex> vertices, std::size_t first, std::size_t last,
+                        const VS& vs, const Viewport& viewport);
+  // Rasterizes binned chunks into every tile, applying a pending clear;
+  // laps `timer` into msClear and msRaster.
+  template <FragmentShader FS>
+  void rasterizeChunks(Framebuffer& fb, const RasterState& state, const FS& fs, const TileGrid& grid,
+                       std::span<const SetupChunk> chunks, StageTimer& timer);
 
   // Reused across draws and frames: no allocation per frame once warm
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
   // indexed by TaskArena::parallelForWorkers' worker index.
+  std::vector<IndexRange> chunkRanges_;  // draw()'s, from its validation
+  std::vector<IndexRange> batchRanges_;  // per batch: the vertices it indexes
   std::vector<float> vertexOutputs_;
   std::vector<SnappedVertex> snappedVertices_;  // per vertex, valid where insideGuardBand_
   std::vector<std::uint8_t> insideGuardBand_;   // per vertex: TrivialAccept::inside
-  std::vector<SetupChunk> chunks_;
+  std::vector<SetupChunk> chunks_;  // one batch's
   std::vector<ClipScratch> clipScratch_;      // per worker
   std::vector<TileScratch> tileScratch_;      // per worker
   std::vector<std::uint64_t> fragmentsPerTile_;
-  std::vector<std::uint8_t> tileEmpty_;  // per tile: no triangle of the draw is binned to it
+  std::vector<std::uint8_t> tileEmpty_;  // per tile: no triangle of the batch is binned to it
+  std::vector<std::uint32_t> busyTiles_;  // the others, in increasing order
 };
 
 // ---------------------------------------------------------------------------
 // Implementation of the draw template.
-
-// Triangles per front-end task. Fixed (never derived from the thread count)
-// so the chunk boundaries, and with them the output, do not depend on it.
-inline constexpr std::size_t kTrianglesPerChunk = 4096;
 
 template <VertexShader VS, FragmentShader FS>
   requires ShaderPair<VS, FS>
@@ -194,8 +222,8 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
                     std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
                     std::uint32_t firstPrimitiveId) {
   // Validate at the API boundary; nothing below checks again.
-  validateTriangleIndices(indices, vertices.size());
-  drawValidated(fb, state, vertices, indices, vs, fs, firstPrimitiveId);
+  validateTriangleIndices(indices, vertices.size(), chunkRanges_);
+  drawValidated(fb, state, vertices, indices, chunkRanges_, vs, fs, firstPrimitiveId);
 }
 
 template <VertexShader VS, FragmentShader FS>
@@ -203,7 +231,7 @@ template <VertexShader VS, FragmentShader FS>
 void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                     const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId) {
   indices.checkVertexCount(vertices.size());
-  drawValidated(fb, state, vertices, indices.indices(), vs, fs, firstPrimitiveId);
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId);
 }
 
 template <VertexShader VS, FragmentShader FS>
@@ -219,17 +247,17 @@ void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
                                 std::to_string(indices.indices().size()) + " corners of " + std::to_string(kVaryings) +
                                 " floats each");
   }
-  drawValidated(fb, state, vertices, indices.indices(), vs, fs, firstPrimitiveId, cornerVaryings.data());
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId,
+                cornerVaryings.data());
 }
 
 template <VertexShader VS, FragmentShader FS>
 void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
-                             std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
-                             std::uint32_t firstPrimitiveId, const float* cornerVaryings) {
-  using Varyings = typename VS::template Varyings<float>;
+                             std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges,
+                             const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings) {
   // The vertex stage writes the vertex shader's varyings (none for a draw
   // with corner varyings); setup and shading use the fragment shader's.
-  constexpr int kVertexVaryings = kVaryingFloats<Varyings>;
+  constexpr int kVertexVaryings = kVaryingFloats<typename VS::template Varyings<float>>;
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
   static_assert(kVertexVaryings == kVaryings || kVertexVaryings == 0);
 
@@ -239,28 +267,138 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     applyPendingClear(fb);  // no tile pass to fold it into
     return;
   }
-  const std::optional<ClearValues> pendingClear = fb.pendingClear();
 
-  // 1. Vertex stage, into packed floats [x, y, z, w, varyings...] per vertex;
-  // then each vertex inside the guard band (TrivialAccept) is snapped once
-  // (snapVertex depends on the vertex alone, so this equals snapping it in
-  // every triangle that uses it).
+  // Batches of chunksPerBatch_ chunks: each batch's vertices are shaded, its
+  // triangles set up and binned, and it is rasterized before the next batch
+  // starts, so the front end holds one batch's triangles, not the mesh's.
+  // The bytes do not depend on the batching: a batch draws over the earlier
+  // ones through the depth (and ID) planes exactly as its triangles would in
+  // one pass, each pixel keeping the values of the last fragment that passed
+  // the test in submission order (the deferred order shades that fragment,
+  // rasterize.h); and a vertex shaded in two batches gets the same values
+  // twice (shading and snapping depend on the vertex alone).
+  const std::size_t chunkCount = chunkRanges.size();  // ceil(triangleCount / kTrianglesPerChunk)
+  const std::size_t batchChunks = std::size_t(chunksPerBatch_);
+  const std::size_t batchCount = (chunkCount + batchChunks - 1) / batchChunks;
+  batchRanges_.resize(batchCount);
+  std::size_t rangeTotal = 0, rangeLargest = 0;
+  for (std::size_t b = 0; b < batchCount; ++b) {
+    IndexRange range = chunkRanges[b * batchChunks];
+    for (std::size_t c = b * batchChunks + 1; c < std::min(chunkCount, (b + 1) * batchChunks); ++c) {
+      range.begin = std::min(range.begin, chunkRanges[c].begin);
+      range.end = std::max(range.end, chunkRanges[c].end);
+    }
+    batchRanges_[b] = range;
+    rangeTotal += range.end - range.begin;
+    rangeLargest = std::max(rangeLargest, range.end - range.begin);
+  }
+  // 1. Vertex stage, per batch over the vertices it indexes (a mesh's
+  // batches index mostly their own vertices), unless the batches' ranges
+  // overlap so much (an index order without locality) that this would shade
+  // the vertices more than 1.25 times over: then once over all of them.
+  const bool vertexStagePerBatch = rangeTotal <= vertices.size() + vertices.size() / 4;
   StageTimer timer;
   constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
-  vertexOutputs_.resize(vertices.size() * kStride);
-  snappedVertices_.resize(vertices.size());
-  insideGuardBand_.resize(vertices.size());
+  const std::size_t stageVertices = vertexStagePerBatch ? rangeLargest : vertices.size();
+  vertexOutputs_.resize(stageVertices * kStride);
+  snappedVertices_.resize(stageVertices);
+  insideGuardBand_.resize(stageVertices);
+  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
+  if (!vertexStagePerBatch) {
+    shadeVertexRange(vertices, 0, vertices.size(), vs, viewport);
+    stats_.msVertex += timer.lapMs();
+  }
+
+  const TileGrid grid(fb.width(), fb.height(), tileSize_);
+  const std::size_t workers = std::size_t(arena_.threads());
+  if (chunks_.size() < std::min(batchChunks, chunkCount)) chunks_.resize(std::min(batchChunks, chunkCount));
+  constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
+  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kClipStride)) {
+    clipScratch_.assign(workers, ClipScratch(kVaryings));
+  }
+  for (std::size_t b = 0; b < batchCount; ++b) {
+    const std::size_t firstChunk = b * batchChunks, batchChunkCount = std::min(chunkCount - firstChunk, batchChunks);
+    const std::size_t base = vertexStagePerBatch ? batchRanges_[b].begin : 0;  // vertex i is at i - base
+    if (vertexStagePerBatch) {
+      shadeVertexRange(vertices, batchRanges_[b].begin, batchRanges_[b].end, vs, viewport);
+      stats_.msVertex += timer.lapMs();
+    }
+    const float* const outputs = vertexOutputs_.data();
+    const SnappedVertex* const snapped = snappedVertices_.data();
+    const std::uint8_t* const inside = insideGuardBand_.data();
+
+    // 2. Assembly, clipping, setup and binning, per chunk of triangles.
+    arena_.parallelForWorkers(batchChunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+      ClipScratch& scratch = clipScratch_[worker];
+      for (std::size_t c = begin; c < end; ++c) {
+        SetupChunk& chunk = chunks_[c];
+        chunk.reset(kVaryings);
+        const std::size_t t0 = (firstChunk + c) * kTrianglesPerChunk;
+        const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
+        for (std::size_t t = t0; t < t1; ++t) {
+          const std::size_t i0 = indices[3 * t] - base, i1 = indices[3 * t + 1] - base, i2 = indices[3 * t + 2] - base;
+          const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
+          const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
+          const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
+          if (inside[i0] & inside[i1] & inside[i2]) {
+            // Trivially accepted: the clipper would return the corners unchanged.
+            const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
+            const float* const varyings[3] = {
+                cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
+                cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
+            setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
+            continue;
+          }
+          auto setup = [&](const float* a, const float* b, const float* d) {
+            setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
+          };
+          if (cornerOwn) {
+            // The clipper takes [x, y, z, w, varyings...] per corner: assembled
+            // from the shared position and the corner's own varyings.
+            float assembled[3][kClipStride];
+            const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
+            for (int k = 0; k < 3; ++k) {
+              std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
+              std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings,
+                          sizeof(float) * std::size_t(kVaryings));
+            }
+            clipTriangle(assembledCorners, viewport, scratch, setup);
+          } else {
+            clipTriangle(corners, viewport, scratch, setup);
+          }
+        }
+        binChunk(grid, chunk);
+      }
+    });
+    for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
+    stats_.msSetup += timer.lapMs();
+
+    // 3. Rasterization and shading of the batch.
+    rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), timer);
+  }
+}
+
+template <VertexShader VS>
+void Renderer::shadeVertexRange(std::span<const typename VS::Vertex> vertices, std::size_t first, std::size_t last,
+                                const VS& vs, const Viewport& viewport) {
+  using Varyings = typename VS::template Varyings<float>;
+  constexpr int kVertexVaryings = kVaryingFloats<Varyings>;
+  constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
   float* const outputs = vertexOutputs_.data();
   SnappedVertex* const snapped = snappedVertices_.data();
   std::uint8_t* const inside = insideGuardBand_.data();
-  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
   const TrivialAccept triviallyInside(viewport);
-  arena_.parallelFor(vertices.size(), 1024, [&](std::size_t begin, std::size_t end) {
+  stats_.verticesShaded += last - first;
+  // Into packed floats [x, y, z, w, varyings...] per vertex; then each vertex
+  // inside the guard band (TrivialAccept) is snapped once (snapVertex depends
+  // on the vertex alone, so this equals snapping it in every triangle that
+  // uses it).
+  arena_.parallelFor(last - first, 1024, [&](std::size_t begin, std::size_t end) {
     if constexpr (BatchVertexShader<VS>) {
-      vs.shadeVertices(vertices.subspan(begin, end - begin), outputs + begin * kStride);
+      vs.shadeVertices(vertices.subspan(first + begin, end - begin), outputs + begin * kStride);
     } else {
       for (std::size_t i = begin; i < end; ++i) {
-        const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[i]);
+        const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[first + i]);
         float* out = outputs + i * kStride;
         out[0] = v.posClip.x;
         out[1] = v.posClip.y;
@@ -277,82 +415,34 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
       if (inside[i]) snapped[i] = snapVertex(out, viewport);
     }
   });
-  stats_.msVertex += timer.lapMs();
+}
 
-  // 2. Assembly, clipping, setup and binning, per chunk of triangles.
-  const TileGrid grid(fb.width(), fb.height(), tileSize_);
-  const std::size_t chunkCount = (triangleCount + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-  if (chunks_.size() < chunkCount) chunks_.resize(chunkCount);
+template <FragmentShader FS>
+void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const FS& fs, const TileGrid& grid,
+                               std::span<const SetupChunk> chunks, StageTimer& timer) {
   const std::size_t workers = std::size_t(arena_.threads());
-  constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
-  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kClipStride)) {
-    clipScratch_.assign(workers, ClipScratch(kVaryings));
-  }
-  arena_.parallelForWorkers(chunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
-    ClipScratch& scratch = clipScratch_[worker];
-    for (std::size_t c = begin; c < end; ++c) {
-      SetupChunk& chunk = chunks_[c];
-      chunk.reset(kVaryings);
-      const std::size_t t0 = c * kTrianglesPerChunk;
-      const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
-      for (std::size_t t = t0; t < t1; ++t) {
-        const std::uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
-        const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
-        const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
-        const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
-        if (inside[i0] & inside[i1] & inside[i2]) {
-          // Trivially accepted: the clipper would return the corners unchanged.
-          const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
-          const float* const varyings[3] = {
-              cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
-              cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
-          setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
-          continue;
-        }
-        auto setup = [&](const float* a, const float* b, const float* d) {
-          setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
-        };
-        if (cornerOwn) {
-          // The clipper takes [x, y, z, w, varyings...] per corner: assembled
-          // from the shared position and the corner's own varyings.
-          float assembled[3][kClipStride];
-          const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
-          for (int k = 0; k < 3; ++k) {
-            std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
-            std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings, sizeof(float) * std::size_t(kVaryings));
-          }
-          clipTriangle(assembledCorners, viewport, scratch, setup);
-        } else {
-          clipTriangle(corners, viewport, scratch, setup);
-        }
-      }
-      binChunk(grid, chunk);
-    }
-  });
-  for (std::size_t c = 0; c < chunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
-  stats_.msSetup += timer.lapMs();
-
-  // 3. Rasterization and shading, one task per tile, on the chosen target.
   fragmentsPerTile_.assign(grid.tileCount(), 0);  // within capacity once warm
   std::uint64_t* const fragmentsPerTile = fragmentsPerTile_.data();
   if (tileScratch_.size() != workers) tileScratch_.resize(workers);
-  const std::span<const SetupChunk> chunks(chunks_.data(), chunkCount);
-  // A deferred clear: the tiles no triangle touches first, in one pass over
-  // tile rows that clears each run of consecutive empty tiles as one
-  // rectangle (long contiguous row segments, whole rows where a tile row is
-  // empty), timed as msClear; every other tile is cleared by its own task
-  // just before it is drawn.
+  // A deferred clear (applied by the first batch of the draw after it): the
+  // tiles no triangle touches first, in one pass over tile rows that clears
+  // each run of consecutive empty tiles as one rectangle (long contiguous row
+  // segments, whole rows where a tile row is empty), timed as msClear; every
+  // other tile is cleared by its own task just before it is drawn.
+  const std::optional<ClearValues> pendingClear = fb.pendingClear();
   tileEmpty_.assign(grid.tileCount(), 1);
   std::uint8_t* const tileEmpty = tileEmpty_.data();
-  if (pendingClear) {
-    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
-      for (const SetupChunk& c : chunks) {
-        if (!c.bin(tile).empty()) {
-          tileEmpty[tile] = 0;
-          break;
-        }
+  busyTiles_.clear();
+  for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+    for (const SetupChunk& c : chunks) {
+      if (!c.bin(tile).empty()) {
+        tileEmpty[tile] = 0;
+        busyTiles_.push_back(std::uint32_t(tile));
+        break;
       }
     }
+  }
+  if (pendingClear) {
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
       const std::size_t tilesX = std::size_t(grid.tilesX());
       for (std::size_t ty = begin; ty < end; ++ty) {
@@ -371,14 +461,19 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     });
     stats_.msClear += timer.lapMs();
   }
+  // One task per tile that some triangle of the chunks touches: the only
+  // ones with work (a batch of a large mesh touches a band of the screen;
+  // tasks over every tile would leave the work of the band to whichever
+  // thread's share of the range it fell in).
   const CoverDeferredFn cover = coverDeferredKernel(isa_);
   const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
-  arena_.parallelForWorkers(grid.tileCount(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+  const std::uint32_t* const busy = busyTiles_.data();
+  arena_.parallelForWorkers(busyTiles_.size(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
     TileScratch& scratch = tileScratch_[worker];
-    for (std::size_t tile = begin; tile < end; ++tile) {
+    for (std::size_t b = begin; b < end; ++b) {
+      const std::size_t tile = busy[b];
       const TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
-      // Every tile gets a task, so a deferred clear covers the whole framebuffer.
-      if (pendingClear && !tileEmpty[tile]) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
+      if (pendingClear) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
       if constexpr (kShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {

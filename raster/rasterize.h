@@ -96,8 +96,13 @@ struct TileJob {
   bool fuseSingleTriangle = true;
 };
 
-// Per-task working memory of the deferred order, reused across tiles.
-struct TileScratch {
+// Per-task working memory of the deferred order, reused across tiles. One
+// cache line each (alignas): the workers' scratches lie side by side in one
+// vector, and every triangle's slots.push_back writes the vector's end
+// pointer; sharing a line, two workers' writes made it bounce between the
+// cores and doubled the raster time of a batch of the 4.2M-triangle sphere
+// at 2 threads (55 -> 110 ms of work per thread).
+struct alignas(64) TileScratch {
   struct Slot {
     const SetupChunk* chunk;
     std::uint32_t triangle;

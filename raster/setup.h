@@ -82,7 +82,10 @@ inline constexpr std::int64_t kBlockEdgeLimit32 = std::int64_t(1) << 19;
 
 // The front end's output for one fixed range of input triangles: setup
 // triangles in submission order, their vertices' varyings, and their bins.
-struct SetupChunk {
+// One cache line at least each (alignas): chunks lie side by side in one
+// vector and are set up by different threads, each push_back writing its
+// vector's end pointer (TileScratch in rasterize.h says what sharing cost).
+struct alignas(64) SetupChunk {
   std::vector<SetupTriangle> triangles;
   std::vector<float> varyings;  // 3 * varyingFloats per triangle, vertex order as in edge[]
   int varyingFloats = 0;

@@ -18,6 +18,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/bin.h"
+#include "raster/pipeline.h"
 #include "raster/setup.h"
 #include "scenes/scene.h"
 #include "shading/draw_transforms.h"
@@ -31,15 +32,20 @@ constexpr std::uint64_t kIndexBytes = sizeof(std::uint32_t);
 // (front and back RGBA) is 8, Phong's eye position and normal 6, one-sided
 // colour 4. The estimate takes the largest for every path.
 constexpr std::uint64_t kMaxVaryingFloats = 8;
-// raster::Renderer's vertex outputs: clip position (4 floats) plus the varyings.
-constexpr std::uint64_t kVertexOutputBytes = sizeof(float) * (4 + kMaxVaryingFloats);
+// raster::Renderer's vertex outputs: clip position (4 floats) plus the
+// varyings, the snapped vertex and the guard-band flag. A draw holds those of
+// one batch's vertex range, or of every vertex when the ranges overlap too
+// much (pipeline.h): the estimate takes every vertex.
+constexpr std::uint64_t kVertexOutputBytes = sizeof(float) * (4 + kMaxVaryingFloats) + sizeof(raster::SnappedVertex) + 1;
 // A bin entry (a uint32 triangle index) per tile a triangle touches. Most
 // triangles of a dense mesh touch one tile; 2 per triangle on average leaves
 // room for those that straddle tile edges.
 constexpr std::uint64_t kBinEntriesPerTriangle = 2;
-// raster::setupChunks' fixed chunk size (pipeline.h): each chunk holds a
-// binStart and a binCursor array of (tiles + 1) size_t.
-constexpr std::uint64_t kTrianglesPerChunk = 4096;
+// The pipeline's fixed chunk size: each chunk holds a binStart and a
+// binCursor array of (tiles + 1) size_t; a draw holds one batch of chunks
+// (tessera render uses the default batch).
+constexpr std::uint64_t kTrianglesPerChunk = raster::kTrianglesPerChunk;
+constexpr std::uint64_t kTrianglesPerBatch = std::uint64_t(raster::kDefaultChunksPerBatch) * kTrianglesPerChunk;
 // TileScratch per worker: the owner plane (uint32 per tile pixel, rows
 // rounded up to a power of two) plus the deferred pass's per-pixel state;
 // about 20 B per tile pixel in all (README, "Memory").
@@ -62,7 +68,9 @@ std::uint64_t meshBytes(const MeshCounts& mesh) {
 }
 
 std::uint64_t preparedBytes(const MeshCounts& mesh) {
-  std::uint64_t bytes = mesh.vertices * sizeof(shading::LitVertex);
+  // The interleaved vertices and the validated indices' range per chunk.
+  std::uint64_t bytes = mesh.vertices * sizeof(shading::LitVertex) +
+                        (mesh.triangles + kTrianglesPerChunk - 1) / kTrianglesPerChunk * sizeof(raster::IndexRange);
   if (isFlat(mesh.path)) {
     // Per triangle: its face normal, three lit corners' colours (flat;
     // two-sided, the larger), a front and a back colour (flat_constant).
@@ -77,12 +85,13 @@ std::uint64_t drawBytes(const MeshCounts& mesh, const FrameCounts& frame) {
   const std::uint64_t tileSize = std::uint64_t(std::max(frame.tileSize, 1));
   const std::uint64_t tiles = ((std::uint64_t(frame.width) + tileSize - 1) / tileSize) *
                               ((std::uint64_t(frame.height) + tileSize - 1) / tileSize);
-  const std::uint64_t chunks = (mesh.triangles + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-  // Every submitted triangle counted as rasterized: culling is not known
-  // before the draw, and a clipped triangle may become several.
+  // One batch's triangles, every one counted as rasterized: culling is not
+  // known before the draw, and a clipped triangle may become several.
+  const std::uint64_t batchTriangles = std::min(mesh.triangles, kTrianglesPerBatch);
+  const std::uint64_t chunks = (batchTriangles + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   const std::uint64_t perTriangle =
       sizeof(raster::SetupTriangle) + 3 * kMaxVaryingFloats * sizeof(float) + kBinEntriesPerTriangle * kIndexBytes;
-  return drawnVertices * kVertexOutputBytes + mesh.triangles * perTriangle + chunks * 2 * (tiles + 1) * sizeof(std::size_t);
+  return drawnVertices * kVertexOutputBytes + batchTriangles * perTriangle + chunks * 2 * (tiles + 1) * sizeof(std::size_t);
 }
 
 MemoryEstimate estimateMemory(std::span<const MeshCounts> meshes, const FrameCounts& frame) {

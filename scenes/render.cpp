@@ -150,6 +150,7 @@ std::string statsJson(const StatsReport& report) {
   j["isa"] = report.isa;
   j["frames"] = report.frames.frames;
   j["triangles_in"] = s.trianglesIn;
+  j["vertices_shaded"] = s.verticesShaded;
   j["triangles_rasterized"] = s.trianglesRasterized;
   j["fragments_shaded"] = s.fragmentsShaded;
   j["ms_median"] = report.frames.msMedian;

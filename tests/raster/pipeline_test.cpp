@@ -1,5 +1,6 @@
 // Renderer as a whole: bit-identical output for any thread count and tile
 // size, primitive IDs and counters, and validation at the API boundary.
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -144,7 +145,9 @@ TEST(DeferredClear, GivesTheBytesOfAnEagerClear) {
             if (deferred.depth(x, y) == clearDepth) {
               ++cleared;
               EXPECT_EQ(deferred.color(x, y), background) << label << " at " << x << "," << y;
-              if (ids == raster::PrimitiveIdPlane::Yes) EXPECT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive);
+              if (ids == raster::PrimitiveIdPlane::Yes) {
+                EXPECT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive);
+              }
             } else {
               EXPECT_LT(deferred.depth(x, y), clearDepth) << label << " at " << x << "," << y;
               EXPECT_LT(deferred.color(x, y).r, 1.0f) << label << " at " << x << "," << y;  // not the stale 9
@@ -289,6 +292,129 @@ TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
                std::invalid_argument);
 }
 
+// An indexed mesh of randomScene's triangles in which consecutive triangles
+// share a vertex (triangle t > 0 uses t - 1's last vertex instead of its
+// own first), so the index ranges of consecutive chunks overlap by one
+// vertex, as a real mesh's do; `shuffled` permutes the vertex array, so
+// every chunk's range spans nearly all vertices.
+struct IndexedScene {
+  std::vector<AttrVertex<2>> vertices;
+  std::vector<std::uint32_t> indices;
+};
+IndexedScene indexedScene(std::size_t triangles, unsigned seed, bool shuffled) {
+  IndexedScene scene;
+  scene.vertices = randomScene(triangles, seed);
+  for (std::uint32_t t = 0; t < triangles; ++t) {
+    scene.indices.insert(scene.indices.end(), {t > 0 ? 3 * t - 1 : 0, 3 * t + 1, 3 * t + 2});
+  }
+  if (shuffled) {
+    std::vector<std::uint32_t> where(scene.vertices.size());
+    for (std::uint32_t i = 0; i < where.size(); ++i) where[i] = i;
+    std::shuffle(where.begin(), where.end(), std::mt19937(seed + 1));
+    std::vector<AttrVertex<2>> permuted(scene.vertices.size());
+    for (std::size_t i = 0; i < where.size(); ++i) permuted[where[i]] = scene.vertices[i];
+    scene.vertices = permuted;
+    for (std::uint32_t& index : scene.indices) index = where[index];
+  }
+  return scene;
+}
+
+// A draw in batches of chunks (RenderOptions::chunksPerBatch) gives the bytes
+// of one batch: the same colour, depth, IDs and rasterized triangles for any
+// batch size, both shading orders and a deferred clear; the vertex stage runs
+// per batch over its vertex range when the ranges are compact, and once over
+// all vertices when they are not (shuffled vertices).
+TEST(Batches, GiveTheBytesOfOneBatchForAnyBatchSize) {
+  const int w = 203, h = 149;
+  const std::size_t triangles = 5 * raster::kTrianglesPerChunk + 700;  // 6 chunks, the last partial
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::LEqual, .write = true};
+  for (bool shuffled : {false, true}) {
+    const IndexedScene scene = indexedScene(triangles, shuffled ? 41 : 43, shuffled);
+    const raster::ValidatedIndices checked(scene.indices, scene.vertices.size());
+    auto render = [&](int chunksPerBatch, int threads, bool immediate, raster::FrameStats& stats) {
+      Renderer renderer({.threads = threads, .tileSize = 32, .chunksPerBatch = chunksPerBatch});
+      Framebuffer fb(w, h);
+      fb.clear(glm::vec4(0.7f), 0.25f);  // overwritten by the deferred clear
+      renderer.clearAtNextDraw(fb, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+      const std::span<const AttrVertex<2>> vertices(scene.vertices);
+      if (immediate) {
+        renderer.draw(fb, state, vertices, checked, PassThroughVS<2>{}, IdColourFS<2, true>{}, 5);
+      } else {
+        renderer.draw(fb, state, vertices, checked, PassThroughVS<2>{}, IdColourFS<2, false>{}, 5);
+      }
+      stats = renderer.stats();
+      return fb;
+    };
+    for (bool immediate : {false, true}) {
+      raster::FrameStats oneStats;
+      const Framebuffer one = render(raster::kMaxChunksPerBatch, 1, immediate, oneStats);
+      std::size_t covered = 0;
+      for (std::uint32_t id : one.primitiveIds()) covered += id != raster::kNoPrimitive;
+      EXPECT_GT(covered, std::size_t(w * h / 2));
+      for (int chunksPerBatch : {1, 2, 4}) {
+        for (int threads : {1, 2}) {
+          raster::FrameStats stats;
+          const Framebuffer fb = render(chunksPerBatch, threads, immediate, stats);
+          const std::string label = std::string(shuffled ? "shuffled" : "in order") + (immediate ? " immediate" : " deferred") +
+                                    ", chunks per batch " + std::to_string(chunksPerBatch) + ", threads " +
+                                    std::to_string(threads);
+          EXPECT_EQ(std::memcmp(fb.colors().data(), one.colors().data(), sizeof(glm::vec4) * w * h), 0) << label;
+          EXPECT_EQ(std::memcmp(fb.depths().data(), one.depths().data(), sizeof(float) * w * h), 0) << label;
+          EXPECT_EQ(fb.primitiveIds(), one.primitiveIds()) << label;
+          EXPECT_EQ(stats.trianglesRasterized, oneStats.trianglesRasterized) << label;
+          // Shuffled: every batch's range spans nearly all vertices, so the
+          // vertex stage runs once over all of them. In order: per batch,
+          // each batch boundary shading the one shared vertex twice.
+          const std::size_t batches = (6 + std::size_t(chunksPerBatch) - 1) / std::size_t(chunksPerBatch);
+          EXPECT_EQ(stats.verticesShaded, shuffled ? scene.vertices.size() : scene.vertices.size() + batches - 1)
+              << label;
+        }
+      }
+    }
+  }
+}
+
+TEST(IndexValidation, ChunkRangesHoldEveryIndexOfTheirChunk) {
+  std::mt19937 rng(3);
+  const std::size_t vertexCount = 50000;
+  std::uniform_int_distribution<std::uint32_t> pick(0, vertexCount - 1);
+  std::vector<std::uint32_t> indices(3 * (2 * raster::kTrianglesPerChunk + 5));
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    // Chunk c draws from [c * 10000, c * 10000 + 20000): overlapping ranges.
+    const std::size_t chunk = i / (3 * raster::kTrianglesPerChunk);
+    indices[i] = std::uint32_t(chunk * 10000 + pick(rng) % 20000);
+  }
+  std::vector<raster::IndexRange> ranges;
+  raster::validateTriangleIndices(indices, vertexCount, ranges);
+  ASSERT_EQ(ranges.size(), 3u);
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::uint32_t lowest = 0xFFFFFFFFu, highest = 0;
+    for (std::size_t i = c * 3 * raster::kTrianglesPerChunk;
+         i < std::min(indices.size(), (c + 1) * 3 * raster::kTrianglesPerChunk); ++i) {
+      lowest = std::min(lowest, indices[i]);
+      highest = std::max(highest, indices[i]);
+    }
+    EXPECT_EQ(ranges[c].begin, lowest) << c;
+    EXPECT_EQ(ranges[c].end, std::size_t(highest) + 1) << c;
+    EXPECT_GE(ranges[c].begin, c * 10000) << c;  // the ranges are not just [0, vertexCount)
+    EXPECT_LT(ranges[c].end, c * 10000 + 20001) << c;
+  }
+  // The first offending index is named, whichever chunk it is in.
+  indices[3 * raster::kTrianglesPerChunk + 7] = std::uint32_t(vertexCount);
+  indices[3 * raster::kTrianglesPerChunk + 9] = std::uint32_t(vertexCount + 5);
+  try {
+    raster::validateTriangleIndices(indices, vertexCount, ranges);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "index " + std::to_string(3 * raster::kTrianglesPerChunk + 7) + " = 50000 out of range (50000 vertices)");
+  }
+  std::vector<std::uint32_t> empty;
+  raster::validateTriangleIndices(empty, 0, ranges);
+  EXPECT_TRUE(ranges.empty());
+}
+
 TEST(Renderer, PrimitiveIdsCountFromFirstPrimitiveIdThroughIndices) {
   const int w = 32, h = 32;
   // A quad of two triangles sharing vertices through an index buffer; the
@@ -341,6 +467,9 @@ TEST(Renderer, RejectsBadOptions) {
   EXPECT_THROW(Renderer({.threads = 1, .tileSize = 12}), std::invalid_argument);  // not a multiple of 8
   EXPECT_THROW(Renderer({.threads = 1, .tileSize = 2048}), std::invalid_argument);
   EXPECT_NO_THROW(Renderer({.threads = 1, .tileSize = 8}));
+  EXPECT_THROW(Renderer({.threads = 1, .chunksPerBatch = 0}), std::invalid_argument);
+  EXPECT_THROW(Renderer({.threads = 1, .chunksPerBatch = raster::kMaxChunksPerBatch + 1}), std::invalid_argument);
+  EXPECT_EQ(Renderer({.threads = 1, .chunksPerBatch = 3}).chunksPerBatch(), 3);
   EXPECT_GE(Renderer({.threads = 0}).threads(), 1);
 }
 

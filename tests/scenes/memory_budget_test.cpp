@@ -24,12 +24,13 @@ TEST(MemoryBudget, EstimateOfOnePhongMeshIsTheHandSum) {
   const MemoryEstimate e = estimateMemory(std::vector<MeshCounts>{mesh}, frame);
   // Positions + normals 24 B per vertex, indices 12 B per triangle.
   EXPECT_EQ(e.meshes, 1000u * 24 + 2000u * 12);
-  // Interleaved position + normal.
-  EXPECT_EQ(e.prepared, 1000u * 24);
-  // Vertex outputs (4 + 8) floats per vertex; per triangle the setup record,
-  // 3 corners of 8 varying floats and 2 bin entries of 4 B; one chunk with
-  // binStart and binCursor over (1 tile + 1) size_t each.
-  EXPECT_EQ(e.frontEnd, 1000u * 48 + 2000u * (sizeof(raster::SetupTriangle) + 96 + 8) + 2 * 2 * 8);
+  // Interleaved position + normal; one chunk's index range of two size_t.
+  EXPECT_EQ(e.prepared, 1000u * 24 + 16);
+  // Per vertex (4 + 8) output floats, the 16-byte snapped vertex and its
+  // guard-band byte; per triangle the setup record, 3 corners of 8 varying
+  // floats and 2 bin entries of 4 B; one chunk with binStart and binCursor
+  // over (1 tile + 1) size_t each.
+  EXPECT_EQ(e.frontEnd, 1000u * 65 + 2000u * (sizeof(raster::SetupTriangle) + 96 + 8) + 2 * 2 * 8);
   EXPECT_EQ(e.framebuffer, 64u * 32 * 20);  // RGBA float + float depth
   EXPECT_EQ(e.scratch, 64u * 64 * 20);      // one worker, 20 B per tile pixel
   EXPECT_EQ(e.output, 64u * 32 * 8);        // PNG: RGBA bytes + the encoded file
@@ -42,9 +43,9 @@ TEST(MemoryBudget, FlatPathsAndIdsAndFloatOutputAddTheirArrays) {
   const FrameCounts frame{100, 100, 2, 32, true, true};
   const MemoryEstimate e = estimateMemory(std::vector<MeshCounts>{mesh}, frame);
   // Per triangle: face normal 12, three two-sided corner colours of 32, a front and a back colour of 16.
-  EXPECT_EQ(e.prepared, 10u * 24 + 4u * (12 + 3 * 32 + 2 * 16));
+  EXPECT_EQ(e.prepared, 10u * 24 + 16 + 4u * (12 + 3 * 32 + 2 * 16));
   // The 10 shared vertices go through the vertex stage (corner colours join at setup); 4 x 4 tiles of 32.
-  EXPECT_EQ(e.frontEnd, 10u * 48 + 4u * (sizeof(raster::SetupTriangle) + 104) + 2 * 17 * 8);
+  EXPECT_EQ(e.frontEnd, 10u * 65 + 4u * (sizeof(raster::SetupTriangle) + 104) + 2 * 17 * 8);
   EXPECT_EQ(e.framebuffer, 10000u * 24);               // + uint32 IDs
   EXPECT_EQ(e.scratch, 2u * 32 * 32 * 20);             // two workers
   EXPECT_EQ(e.output, 10000u * 16 + 10000u * 4);       // float RGBA copy + IDs
@@ -58,6 +59,19 @@ TEST(MemoryBudget, TheLargestDrawCountsOnceAndMeshesAddUp) {
   EXPECT_EQ(both.meshes, meshBytes(small) + meshBytes(large));
   EXPECT_EQ(both.frontEnd, drawBytes(large, frame));  // the renderer reuses its buffers across draws
   EXPECT_GT(drawBytes(large, frame), drawBytes(small, frame));
+}
+
+// A draw sets up one batch of 32 chunks (131,072 triangles) at a time, so a
+// mesh's front end stops growing with its triangles past one batch; its
+// vertices and prepared arrays do not.
+TEST(MemoryBudget, TheFrontEndHoldsOneBatchOfTriangles) {
+  const FrameCounts frame{64, 64, 1, 64, false, false};
+  const MeshCounts batch{1000, 32 * 4096, shading::ShadingPath::Gouraud};
+  const MeshCounts larger{1000, 10 * 32 * 4096, shading::ShadingPath::Gouraud};
+  EXPECT_EQ(drawBytes(larger, frame), drawBytes(batch, frame));
+  EXPECT_EQ(drawBytes(batch, frame), 1000u * 65 + 32u * 4096 * (sizeof(raster::SetupTriangle) + 104) + 32u * 2 * 2 * 8);
+  EXPECT_EQ(preparedBytes(larger) - preparedBytes(batch), 9u * 32 * 16);  // the chunk ranges
+  EXPECT_GT(meshBytes(larger), meshBytes(batch));
 }
 
 TEST(MemoryBudget, ShapeCountsAreWhatTheShapesBuild) {
@@ -106,7 +120,8 @@ constexpr const char* kSphereScene = R"({
   "camera": {"type": "orthographic"},
   "objects": [{"mesh": {"sphere": {"stacks": 64, "slices": 128}}}]
 })";
-constexpr std::uint64_t kSphereObjectBytes = 8066u * (24 + 24) + 16128u * 12;  // mesh + prepared
+// Mesh + prepared, with the index ranges of its 4 chunks of up to 4096 triangles.
+constexpr std::uint64_t kSphereObjectBytes = 8066u * (24 + 24) + 16128u * 12 + 4u * 16;
 
 TEST(MemoryBudget, ShapeIsRefusedBeforeItIsBuiltJustOverTheLimit) {
   const std::uint64_t need = 160 * kMiB + kSphereObjectBytes;
@@ -137,7 +152,7 @@ TEST(MemoryBudget, MeshFileCountsWithTheObjectsBeforeIt) {
   };
   const std::string scene = R"({"camera": {"type": "orthographic"},
     "objects": [{"mesh": {"cube": {}}}, {"mesh": "served.obj"}]})";
-  const std::uint64_t need = 160 * kMiB + (24u * 48 + 12u * 12) + (1000u * 48 + 500u * 12);
+  const std::uint64_t need = 160 * kMiB + (24u * 48 + 12u * 12 + 16) + (1000u * 48 + 500u * 12 + 16);
   EXPECT_EQ(parseScene(scene, "m.json", serve, need).objects.size(), 2u);
   try {
     parseScene(scene, "m.json", serve, need - 1);

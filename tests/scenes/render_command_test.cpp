@@ -286,6 +286,7 @@ TEST(RenderCommand, StatsJsonReportsTheFrame) {
   EXPECT_EQ(j.at("objects"), 2);
   EXPECT_TRUE(contains(j.at("scene").get<std::string>(), "quads.json"));
   EXPECT_EQ(j.at("triangles_in"), 4);
+  EXPECT_EQ(j.at("vertices_shaded"), 8);  // the 4 corners of each quad, once per frame
   EXPECT_EQ(j.at("triangles_rasterized"), 4);  // nothing culled (cull none) or clipped
   // One fragment per covered pixel: the quads' areas, 5x4 + 12x9.
   EXPECT_EQ(j.at("fragments_shaded"), 5 * 4 + 12 * 9);
