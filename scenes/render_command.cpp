@@ -7,9 +7,14 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cli/command_line.h"
 #include "raster/framebuffer.h"
@@ -203,6 +208,19 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   return r;
 }
 
+namespace {
+
+// Hands the pages of freed heap blocks back to the kernel: glibc keeps
+// blocks below its mmap threshold (which grows to 32 MiB once a large block
+// is freed) in the heap, resident, until malloc_trim.
+void returnFreedMemoryToTheSystem() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
+}  // namespace
+
 int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream& err) {
   const auto runStart = std::chrono::steady_clock::now();
   Scene scene = args.scene ? loadSceneFile(*args.scene, args.maxMemory) : defaultScene();
@@ -236,18 +254,13 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   if (args.exrLayers) layers.emplace(*args.exrLayers);
   std::optional<StagedFile> statsFile;
   if (args.stats && *args.stats != "-") statsFile.emplace(fs::path(*args.stats));
-  // OpenImageIO (the image module) is loaded here, once the scene and the
-  // outputs are known to be valid: not for a usage or input error, not
-  // inside the timed output stage.
-  loadImageModule(*args.output);
-
   raster::RenderOptions options{args.threads, args.tileSize};
   try {
     options.isa = args.isa ? raster::resolveIsa(*args.isa, "--isa") : raster::defaultIsa();
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  raster::Renderer renderer(options);
+  std::optional<raster::Renderer> renderer(std::in_place, options);
   // Out of memory for the framebuffer or the render is reported with the
   // scene and the image size, not as a bare std::bad_alloc.
   auto outOfMemory = [&] {
@@ -270,11 +283,25 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
                         args.primitiveIds || args.exrLayers ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No,
                         eightBitColor ? raster::ColorPlane::Unorm8 : raster::ColorPlane::Float);
     frames.reserve(std::size_t(args.repeat));
-    for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, renderer, *framebuffer));
+    for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, *renderer, *framebuffer));
   } catch (const std::bad_alloc&) {
     throw outOfMemory();
   }
   const raster::Framebuffer& fb = *framebuffer;
+  const int threads = renderer->threads(), tileSize = renderer->tileSize();
+  const std::string isa(raster::isaName(renderer->isa()));
+  const std::size_t objectCount = scene.objects.size();
+  // Only the framebuffer is needed from here on: the meshes, their prepared
+  // arrays and the renderer's buffers are released before OpenImageIO is
+  // loaded, so the ~130 MB its ~260 libraries take resident (relocations,
+  // docs/robustness.md) are not added to the scene's memory at the peak.
+  std::vector<SceneObject>().swap(scene.objects);
+  renderer.reset();
+  returnFreedMemoryToTheSystem();
+  // OpenImageIO (the image module) is loaded here, once the scene and the
+  // outputs are known to be valid and the frames are rendered: not for a
+  // usage or input error, not inside the timed output stage.
+  loadImageModule(*args.output);
 
   const auto outputStart = std::chrono::steady_clock::now();
   const ExrColor exrColor = args.halfFloat ? ExrColor::Half : ExrColor::Float;
@@ -294,12 +321,12 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
 
   StatsReport report;
   report.sceneFile = scene.file;
-  report.objects = scene.objects.size();
+  report.objects = objectCount;
   report.width = fb.width();
   report.height = fb.height();
-  report.threads = renderer.threads();
-  report.tileSize = renderer.tileSize();
-  report.isa = std::string(raster::isaName(renderer.isa()));
+  report.threads = threads;
+  report.tileSize = tileSize;
+  report.isa = isa;
   report.frames = summarizeFrames(frames);
   report.msOutput = msOutput;
   report.output = *args.output;
@@ -320,7 +347,7 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   const raster::FrameStats& s = report.frames.stats;
   printTo(err, "tessera: %s: %dx%d, %llu triangles (%llu rasterized), %d thread(s), %s, %.2f ms/frame",
                args.output->string().c_str(), fb.width(), fb.height(), (unsigned long long)s.trianglesIn,
-               (unsigned long long)s.trianglesRasterized, renderer.threads(), report.isa.c_str(),
+               (unsigned long long)s.trianglesRasterized, threads, report.isa.c_str(),
                report.frames.msMedian);
   if (args.repeat > 1) {
     printTo(err, " (median of %d, min %.2f ms)", args.repeat, report.frames.msMin);
