@@ -63,8 +63,8 @@ struct RenderOptions {
 // Counters and per-stage wall times, accumulated over draws until reset.
 struct FrameStats {
   std::uint64_t trianglesIn = 0;          // triangles submitted
-  std::uint64_t verticesShaded = 0;       // vertex-shader runs: each batch's vertex range (a vertex in two
-                                          // batches' ranges runs twice), or every vertex once
+  std::uint64_t verticesShaded = 0;       // vertex-shader runs: each chunk's vertex range (a vertex in two
+                                          // chunks' ranges runs twice), or every vertex once
   std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several) and snapping
   std::uint64_t fragmentsShaded = 0;      // fragment-shader lanes run on real pixels: the visible pixels
                                           // (deferred order), or every depth-passing fragment (immediate)
@@ -186,11 +186,25 @@ class Renderer {
   void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                      std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges, const VS& vs,
                      const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
-  // The vertex stage of vertices [first, last), into the vertex arrays at
-  // index i - first; then each vertex inside the guard band is snapped.
+  // The vertex stage's output for a range of vertices: vertex i at index
+  // i - first of each array.
+  struct alignas(64) VertexStageBuffers {  // one cache line per worker's (TileScratch, rasterize.h)
+    std::vector<float> outputs;  // [x, y, z, w, varyings...] per vertex
+    std::vector<SnappedVertex> snapped;  // valid where inside
+    std::vector<std::uint8_t> inside;    // TrivialAccept::inside
+    void resize(std::size_t vertices, std::size_t stride) {
+      outputs.resize(vertices * stride);
+      snapped.resize(vertices);
+      inside.resize(vertices);
+    }
+  };
+  // The vertex stage of vertices [first, last) on the calling thread, vertex
+  // i at index i - first of the three arrays; then each vertex inside the
+  // guard band is snapped.
   template <VertexShader VS>
-  void shadeVertexRange(std::span<const typename VS::Vertex> vertices, std::size_t first, std::size_t last,
-                        const VS& vs, const Viewport& viewport);
+  static void shadeVertexRangeAt(std::span<const typename VS::Vertex> vertices, std::size_t first, std::size_t last,
+                                 const VS& vs, const Viewport& viewport, float* outputs, SnappedVertex* snapped,
+                                 std::uint8_t* inside);
   // Rasterizes binned chunks into every tile, applying a pending clear;
   // laps `timer` into msClear and msRaster.
   template <FragmentShader FS>
@@ -201,10 +215,9 @@ class Renderer {
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
   // indexed by TaskArena::parallelForWorkers' worker index.
   std::vector<IndexRange> chunkRanges_;  // draw()'s, from its validation
-  std::vector<IndexRange> batchRanges_;  // per batch: the vertices it indexes
-  std::vector<float> vertexOutputs_;
-  std::vector<SnappedVertex> snappedVertices_;  // per vertex, valid where insideGuardBand_
-  std::vector<std::uint8_t> insideGuardBand_;   // per vertex: TrivialAccept::inside
+  VertexStageBuffers allVertices_;                 // every vertex, when chunks do not shade their own
+  std::vector<VertexStageBuffers> chunkVertices_;  // per worker: the chunk it is setting up
+  std::vector<double> vertexTaskMs_, setupTaskMs_;  // per worker, summed over a section's tasks
   std::vector<SetupChunk> chunks_;  // one batch's
   std::vector<ClipScratch> clipScratch_;      // per worker
   std::vector<TileScratch> tileScratch_;      // per worker
@@ -268,49 +281,50 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     return;
   }
 
-  // Batches of chunksPerBatch_ chunks: each batch's vertices are shaded, its
-  // triangles set up and binned, and it is rasterized before the next batch
-  // starts, so the front end holds one batch's triangles, not the mesh's.
-  // The bytes do not depend on the batching: a batch draws over the earlier
-  // ones through the depth (and ID) planes exactly as its triangles would in
-  // one pass, each pixel keeping the values of the last fragment that passed
-  // the test in submission order (the deferred order shades that fragment,
-  // rasterize.h); and a vertex shaded in two batches gets the same values
-  // twice (shading and snapping depend on the vertex alone).
+  // Batches of chunksPerBatch_ chunks: each batch's triangles are set up and
+  // binned, and the batch is rasterized before the next batch starts, so the
+  // front end holds one batch's triangles, not the mesh's. The bytes do not
+  // depend on the batching: a batch draws over the earlier ones through the
+  // depth (and ID) planes exactly as its triangles would in one pass, each
+  // pixel keeping the values of the last fragment that passed the test in
+  // submission order (the deferred order shades that fragment, rasterize.h).
   const std::size_t chunkCount = chunkRanges.size();  // ceil(triangleCount / kTrianglesPerChunk)
   const std::size_t batchChunks = std::size_t(chunksPerBatch_);
   const std::size_t batchCount = (chunkCount + batchChunks - 1) / batchChunks;
-  batchRanges_.resize(batchCount);
+  // 1. Vertex stage. Each chunk's task shades the vertices its triangles
+  // index, just before setting them up: the outputs stay in that core's
+  // cache (written by one core and read by another, they cost the setup of a
+  // 69k-triangle mesh 1.6x its one-thread time at 2 threads), and a draw
+  // holds one chunk's per worker. A vertex in two chunks' ranges is shaded
+  // twice, to the same values (shading and snapping depend on the vertex
+  // alone). When the ranges overlap so much (an index order without
+  // locality) that this would shade the vertices more than 1.25 times over,
+  // every vertex is shaded once, before the first batch, on all threads.
   std::size_t rangeTotal = 0, rangeLargest = 0;
-  for (std::size_t b = 0; b < batchCount; ++b) {
-    IndexRange range = chunkRanges[b * batchChunks];
-    for (std::size_t c = b * batchChunks + 1; c < std::min(chunkCount, (b + 1) * batchChunks); ++c) {
-      range.begin = std::min(range.begin, chunkRanges[c].begin);
-      range.end = std::max(range.end, chunkRanges[c].end);
-    }
-    batchRanges_[b] = range;
+  for (const IndexRange& range : chunkRanges) {
     rangeTotal += range.end - range.begin;
     rangeLargest = std::max(rangeLargest, range.end - range.begin);
   }
-  // 1. Vertex stage, per batch over the vertices it indexes (a mesh's
-  // batches index mostly their own vertices), unless the batches' ranges
-  // overlap so much (an index order without locality) that this would shade
-  // the vertices more than 1.25 times over: then once over all of them.
-  const bool vertexStagePerBatch = rangeTotal <= vertices.size() + vertices.size() / 4;
+  const bool vertexStagePerChunk = rangeTotal <= vertices.size() + vertices.size() / 4;
   StageTimer timer;
   constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
-  const std::size_t stageVertices = vertexStagePerBatch ? rangeLargest : vertices.size();
-  vertexOutputs_.resize(stageVertices * kStride);
-  snappedVertices_.resize(stageVertices);
-  insideGuardBand_.resize(stageVertices);
   const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
-  if (!vertexStagePerBatch) {
-    shadeVertexRange(vertices, 0, vertices.size(), vs, viewport);
+  const std::size_t workers = std::size_t(arena_.threads());
+  if (vertexStagePerChunk) {
+    if (chunkVertices_.size() != workers) chunkVertices_.resize(workers);
+    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(rangeLargest, kStride);
+    stats_.verticesShaded += rangeTotal;
+  } else {
+    allVertices_.resize(vertices.size(), kStride);
+    arena_.parallelFor(vertices.size(), 1024, [&](std::size_t begin, std::size_t end) {
+      shadeVertexRangeAt(vertices, begin, end, vs, viewport, allVertices_.outputs.data() + begin * kStride,
+                         allVertices_.snapped.data() + begin, allVertices_.inside.data() + begin);
+    });
+    stats_.verticesShaded += vertices.size();
     stats_.msVertex += timer.lapMs();
   }
 
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
-  const std::size_t workers = std::size_t(arena_.threads());
   if (chunks_.size() < std::min(batchChunks, chunkCount)) chunks_.resize(std::min(batchChunks, chunkCount));
   constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
   if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kClipStride)) {
@@ -318,21 +332,37 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   }
   for (std::size_t b = 0; b < batchCount; ++b) {
     const std::size_t firstChunk = b * batchChunks, batchChunkCount = std::min(chunkCount - firstChunk, batchChunks);
-    const std::size_t base = vertexStagePerBatch ? batchRanges_[b].begin : 0;  // vertex i is at i - base
-    if (vertexStagePerBatch) {
-      shadeVertexRange(vertices, batchRanges_[b].begin, batchRanges_[b].end, vs, viewport);
-      stats_.msVertex += timer.lapMs();
-    }
-    const float* const outputs = vertexOutputs_.data();
-    const SnappedVertex* const snapped = snappedVertices_.data();
-    const std::uint8_t* const inside = insideGuardBand_.data();
 
-    // 2. Assembly, clipping, setup and binning, per chunk of triangles.
+    // 2. Assembly, clipping, setup and binning, per chunk of triangles (with
+    // the chunk's vertex stage first when it has its own). The section's
+    // wall time is split between msVertex and msSetup in the ratio of the
+    // two parts' summed task times.
+    std::vector<double>& vertexMs = vertexTaskMs_;
+    std::vector<double>& setupMs = setupTaskMs_;
+    vertexMs.assign(workers, 0.0);
+    setupMs.assign(workers, 0.0);
     arena_.parallelForWorkers(batchChunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
       ClipScratch& scratch = clipScratch_[worker];
+      double rangeVertexMs = 0, rangeSetupMs = 0;  // added to the per-worker sums once, at the end
       for (std::size_t c = begin; c < end; ++c) {
         SetupChunk& chunk = chunks_[c];
         chunk.reset(kVaryings);
+        StageTimer taskTimer;
+        const float* outputs = allVertices_.outputs.data();
+        const SnappedVertex* snapped = allVertices_.snapped.data();
+        const std::uint8_t* inside = allVertices_.inside.data();
+        std::size_t base = 0;  // vertex i is at i - base
+        if (vertexStagePerChunk) {
+          const IndexRange range = chunkRanges[firstChunk + c];
+          VertexStageBuffers& own = chunkVertices_[worker];
+          shadeVertexRangeAt(vertices, range.begin, range.end, vs, viewport, own.outputs.data(), own.snapped.data(),
+                             own.inside.data());
+          outputs = own.outputs.data();
+          snapped = own.snapped.data();
+          inside = own.inside.data();
+          base = range.begin;
+          rangeVertexMs += taskTimer.lapMs();
+        }
         const std::size_t t0 = (firstChunk + c) * kTrianglesPerChunk;
         const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
         for (std::size_t t = t0; t < t1; ++t) {
@@ -368,10 +398,21 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
           }
         }
         binChunk(grid, chunk);
+        rangeSetupMs += taskTimer.lapMs();
       }
+      vertexMs[worker] += rangeVertexMs;
+      setupMs[worker] += rangeSetupMs;
     });
     for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
-    stats_.msSetup += timer.lapMs();
+    const double sectionMs = timer.lapMs();
+    double vertexSum = 0, setupSum = 0;
+    for (std::size_t w = 0; w < workers; ++w) {
+      vertexSum += vertexMs[w];
+      setupSum += setupMs[w];
+    }
+    const double vertexShare = vertexSum + setupSum > 0 ? vertexSum / (vertexSum + setupSum) : 0.0;
+    stats_.msVertex += sectionMs * vertexShare;
+    stats_.msSetup += sectionMs * (1.0 - vertexShare);
 
     // 3. Rasterization and shading of the batch.
     rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), timer);
@@ -379,42 +420,38 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
 }
 
 template <VertexShader VS>
-void Renderer::shadeVertexRange(std::span<const typename VS::Vertex> vertices, std::size_t first, std::size_t last,
-                                const VS& vs, const Viewport& viewport) {
+void Renderer::shadeVertexRangeAt(std::span<const typename VS::Vertex> vertices, std::size_t first,
+                                  std::size_t last, const VS& vs, const Viewport& viewport, float* outputs,
+                                  SnappedVertex* snapped, std::uint8_t* inside) {
   using Varyings = typename VS::template Varyings<float>;
   constexpr int kVertexVaryings = kVaryingFloats<Varyings>;
   constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
-  float* const outputs = vertexOutputs_.data();
-  SnappedVertex* const snapped = snappedVertices_.data();
-  std::uint8_t* const inside = insideGuardBand_.data();
-  const TrivialAccept triviallyInside(viewport);
-  stats_.verticesShaded += last - first;
   // Into packed floats [x, y, z, w, varyings...] per vertex; then each vertex
   // inside the guard band (TrivialAccept) is snapped once (snapVertex depends
   // on the vertex alone, so this equals snapping it in every triangle that
   // uses it).
-  arena_.parallelFor(last - first, 1024, [&](std::size_t begin, std::size_t end) {
-    if constexpr (BatchVertexShader<VS>) {
-      vs.shadeVertices(vertices.subspan(first + begin, end - begin), outputs + begin * kStride);
-    } else {
-      for (std::size_t i = begin; i < end; ++i) {
-        const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[first + i]);
-        float* out = outputs + i * kStride;
-        out[0] = v.posClip.x;
-        out[1] = v.posClip.y;
-        out[2] = v.posClip.z;
-        out[3] = v.posClip.w;
-        if constexpr (kVertexVaryings > 0) {
-          std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVertexVaryings));
-        }
+  const std::size_t count = last - first;
+  if constexpr (BatchVertexShader<VS>) {
+    vs.shadeVertices(vertices.subspan(first, count), outputs);
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {
+      const ShadedVertex<Varyings> v = vs.shadeVertex(vertices[first + i]);
+      float* out = outputs + i * kStride;
+      out[0] = v.posClip.x;
+      out[1] = v.posClip.y;
+      out[2] = v.posClip.z;
+      out[3] = v.posClip.w;
+      if constexpr (kVertexVaryings > 0) {
+        std::memcpy(out + 4, &v.varyings, sizeof(float) * std::size_t(kVertexVaryings));
       }
     }
-    for (std::size_t i = begin; i < end; ++i) {
-      const float* out = outputs + i * kStride;
-      inside[i] = triviallyInside.inside(out);
-      if (inside[i]) snapped[i] = snapVertex(out, viewport);
-    }
-  });
+  }
+  const TrivialAccept triviallyInside(viewport);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* out = outputs + i * kStride;
+    inside[i] = triviallyInside.inside(out);
+    if (inside[i]) snapped[i] = snapVertex(out, viewport);
+  }
 }
 
 template <FragmentShader FS>

@@ -34,8 +34,8 @@ constexpr std::uint64_t kIndexBytes = sizeof(std::uint32_t);
 constexpr std::uint64_t kMaxVaryingFloats = 8;
 // raster::Renderer's vertex outputs: clip position (4 floats) plus the
 // varyings, the snapped vertex and the guard-band flag. A draw holds those of
-// one batch's vertex range, or of every vertex when the ranges overlap too
-// much (pipeline.h): the estimate takes every vertex.
+// one chunk's vertex range per worker, or of every vertex when the ranges
+// overlap too much (pipeline.h): the estimate takes every vertex.
 constexpr std::uint64_t kVertexOutputBytes = sizeof(float) * (4 + kMaxVaryingFloats) + sizeof(raster::SnappedVertex) + 1;
 // A bin entry (a uint32 triangle index) per tile a triangle touches. Most
 // triangles of a dense mesh touch one tile; 2 per triangle on average leaves

@@ -322,7 +322,7 @@ IndexedScene indexedScene(std::size_t triangles, unsigned seed, bool shuffled) {
 // A draw in batches of chunks (RenderOptions::chunksPerBatch) gives the bytes
 // of one batch: the same colour, depth, IDs and rasterized triangles for any
 // batch size, both shading orders and a deferred clear; the vertex stage runs
-// per batch over its vertex range when the ranges are compact, and once over
+// per chunk over its vertex range when the ranges are compact, and once over
 // all vertices when they are not (shuffled vertices).
 TEST(Batches, GiveTheBytesOfOneBatchForAnyBatchSize) {
   const int w = 203, h = 149;
@@ -364,12 +364,10 @@ TEST(Batches, GiveTheBytesOfOneBatchForAnyBatchSize) {
           EXPECT_EQ(std::memcmp(fb.depths().data(), one.depths().data(), sizeof(float) * w * h), 0) << label;
           EXPECT_EQ(fb.primitiveIds(), one.primitiveIds()) << label;
           EXPECT_EQ(stats.trianglesRasterized, oneStats.trianglesRasterized) << label;
-          // Shuffled: every batch's range spans nearly all vertices, so the
-          // vertex stage runs once over all of them. In order: per batch,
-          // each batch boundary shading the one shared vertex twice.
-          const std::size_t batches = (6 + std::size_t(chunksPerBatch) - 1) / std::size_t(chunksPerBatch);
-          EXPECT_EQ(stats.verticesShaded, shuffled ? scene.vertices.size() : scene.vertices.size() + batches - 1)
-              << label;
+          // Shuffled: every chunk's range spans nearly all vertices, so the
+          // vertex stage runs once over all of them. In order: per chunk,
+          // each of the 5 chunk boundaries shading its one shared vertex twice.
+          EXPECT_EQ(stats.verticesShaded, shuffled ? scene.vertices.size() : scene.vertices.size() + 5) << label;
         }
       }
     }
