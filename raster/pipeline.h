@@ -215,7 +215,8 @@ class Renderer {
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
   // indexed by TaskArena::parallelForWorkers' worker index.
   std::vector<IndexRange> chunkRanges_;  // draw()'s, from its validation
-  VertexStageBuffers allVertices_;                 // every vertex, when chunks do not shade their own
+  std::vector<IndexRange> batchRanges_;             // per batch: the vertices it indexes
+  VertexStageBuffers sharedVertices_;              // a batch's or every vertex, when chunks do not shade their own
   std::vector<VertexStageBuffers> chunkVertices_;  // per worker: the chunk it is setting up
   std::vector<double> vertexTaskMs_, setupTaskMs_;  // per worker, summed over a section's tasks
   std::vector<SetupChunk> chunks_;  // one batch's
@@ -291,37 +292,66 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   const std::size_t chunkCount = chunkRanges.size();  // ceil(triangleCount / kTrianglesPerChunk)
   const std::size_t batchChunks = std::size_t(chunksPerBatch_);
   const std::size_t batchCount = (chunkCount + batchChunks - 1) / batchChunks;
-  // 1. Vertex stage. Each chunk's task shades the vertices its triangles
-  // index, just before setting them up: the outputs stay in that core's
-  // cache (written by one core and read by another, they cost the setup of a
-  // 69k-triangle mesh 1.6x its one-thread time at 2 threads), and a draw
-  // holds one chunk's per worker. A vertex in two chunks' ranges is shaded
-  // twice, to the same values (shading and snapping depend on the vertex
-  // alone). When the ranges overlap so much (an index order without
-  // locality) that this would shade the vertices more than 1.25 times over,
-  // every vertex is shaded once, before the first batch, on all threads.
-  std::size_t rangeTotal = 0, rangeLargest = 0;
+  // 1. Vertex stage, where the index order allows, over the vertices each
+  // chunk (or else each batch) indexes, so a draw holds those of one chunk
+  // per worker (or of one batch), not the mesh's. A vertex in two ranges is
+  // shaded twice, to the same values (shading and snapping depend on the
+  // vertex alone). The finest grain whose ranges do not shade the vertices
+  // more than 1.25 times over in all is taken:
+  // - per chunk: each chunk's task shades its range just before setting up
+  //   its triangles, so the outputs are read by the core that wrote them
+  //   (written by one core and read by another they cost a 69k-triangle
+  //   mesh's setup 1.6x its one-thread time at 2 threads);
+  // - per batch, on all threads, before the batch's setup: a grid mesh whose
+  //   rows are about a chunk long (a sphere's rings) has chunks overlapping
+  //   by half, its batches by a thirty-second;
+  // - else (an index order without locality) every vertex once, before the
+  //   first batch.
+  std::size_t chunkTotal = 0, chunkLargest = 0;
   for (const IndexRange& range : chunkRanges) {
-    rangeTotal += range.end - range.begin;
-    rangeLargest = std::max(rangeLargest, range.end - range.begin);
+    chunkTotal += range.end - range.begin;
+    chunkLargest = std::max(chunkLargest, range.end - range.begin);
   }
-  const bool vertexStagePerChunk = rangeTotal <= vertices.size() + vertices.size() / 4;
+  batchRanges_.resize(batchCount);
+  std::size_t batchTotal = 0, batchLargest = 0;
+  for (std::size_t b = 0; b < batchCount; ++b) {
+    IndexRange range = chunkRanges[b * batchChunks];
+    for (std::size_t c = b * batchChunks + 1; c < std::min(chunkCount, (b + 1) * batchChunks); ++c) {
+      range.begin = std::min(range.begin, chunkRanges[c].begin);
+      range.end = std::max(range.end, chunkRanges[c].end);
+    }
+    batchRanges_[b] = range;
+    batchTotal += range.end - range.begin;
+    batchLargest = std::max(batchLargest, range.end - range.begin);
+  }
+  const std::size_t tolerated = vertices.size() + vertices.size() / 4;
+  enum class VertexGrain { Chunk, Batch, All };
+  const VertexGrain grain = chunkTotal <= tolerated   ? VertexGrain::Chunk
+                            : batchTotal <= tolerated ? VertexGrain::Batch
+                                                      : VertexGrain::All;
   StageTimer timer;
   constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
   const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
   const std::size_t workers = std::size_t(arena_.threads());
-  if (vertexStagePerChunk) {
-    if (chunkVertices_.size() != workers) chunkVertices_.resize(workers);
-    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(rangeLargest, kStride);
-    stats_.verticesShaded += rangeTotal;
-  } else {
-    allVertices_.resize(vertices.size(), kStride);
-    arena_.parallelFor(vertices.size(), 1024, [&](std::size_t begin, std::size_t end) {
-      shadeVertexRangeAt(vertices, begin, end, vs, viewport, allVertices_.outputs.data() + begin * kStride,
-                         allVertices_.snapped.data() + begin, allVertices_.inside.data() + begin);
+  // The vertex stage of [first, last) on all threads, into sharedVertices_.
+  auto shadeShared = [&](std::size_t first, std::size_t last) {
+    arena_.parallelFor(last - first, 1024, [&](std::size_t begin, std::size_t end) {
+      shadeVertexRangeAt(vertices, first + begin, first + end, vs, viewport,
+                         sharedVertices_.outputs.data() + begin * kStride, sharedVertices_.snapped.data() + begin,
+                         sharedVertices_.inside.data() + begin);
     });
-    stats_.verticesShaded += vertices.size();
+    stats_.verticesShaded += last - first;
     stats_.msVertex += timer.lapMs();
+  };
+  if (grain == VertexGrain::Chunk) {
+    if (chunkVertices_.size() != workers) chunkVertices_.resize(workers);
+    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(chunkLargest, kStride);
+    stats_.verticesShaded += chunkTotal;
+  } else if (grain == VertexGrain::Batch) {
+    sharedVertices_.resize(batchLargest, kStride);
+  } else {
+    sharedVertices_.resize(vertices.size(), kStride);
+    shadeShared(0, vertices.size());
   }
 
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
@@ -332,6 +362,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   }
   for (std::size_t b = 0; b < batchCount; ++b) {
     const std::size_t firstChunk = b * batchChunks, batchChunkCount = std::min(chunkCount - firstChunk, batchChunks);
+    if (grain == VertexGrain::Batch) shadeShared(batchRanges_[b].begin, batchRanges_[b].end);
+    const std::size_t sharedBase = grain == VertexGrain::Batch ? batchRanges_[b].begin : 0;
 
     // 2. Assembly, clipping, setup and binning, per chunk of triangles (with
     // the chunk's vertex stage first when it has its own). The section's
@@ -348,11 +380,11 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         SetupChunk& chunk = chunks_[c];
         chunk.reset(kVaryings);
         StageTimer taskTimer;
-        const float* outputs = allVertices_.outputs.data();
-        const SnappedVertex* snapped = allVertices_.snapped.data();
-        const std::uint8_t* inside = allVertices_.inside.data();
-        std::size_t base = 0;  // vertex i is at i - base
-        if (vertexStagePerChunk) {
+        const float* outputs = sharedVertices_.outputs.data();
+        const SnappedVertex* snapped = sharedVertices_.snapped.data();
+        const std::uint8_t* inside = sharedVertices_.inside.data();
+        std::size_t base = sharedBase;  // vertex i is at i - base
+        if (grain == VertexGrain::Chunk) {
           const IndexRange range = chunkRanges[firstChunk + c];
           VertexStageBuffers& own = chunkVertices_[worker];
           shadeVertexRangeAt(vertices, range.begin, range.end, vs, viewport, own.outputs.data(), own.snapped.data(),

@@ -374,6 +374,58 @@ TEST(Batches, GiveTheBytesOfOneBatchForAnyBatchSize) {
   }
 }
 
+// A grid mesh whose rows are one chunk long (a sphere's rings): chunk c's
+// triangles join row c to row c + 1, so consecutive chunks' ranges overlap
+// by half and the vertex stage runs per batch where the batches' ranges
+// overlap little enough (at most 1.25 vertex runs per vertex in all), else
+// once over all vertices; the bytes are the same for every batch size.
+TEST(Batches, VertexStagePerBatchForRowsAChunkLong) {
+  constexpr std::uint32_t kRow = std::uint32_t(raster::kTrianglesPerChunk), kChunks = 6;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), attr(0.0f, 1.0f);
+  std::vector<AttrVertex<2>> vertices;
+  for (std::uint32_t row = 0; row <= kChunks; ++row) {
+    for (std::uint32_t col = 0; col < kRow; ++col) {
+      const float w = 1.0f + attr(rng);
+      vertices.push_back({glm::vec4(unit(rng) * w, unit(rng) * w, 0.5f * unit(rng) * w, w), {attr(rng), attr(rng)}});
+    }
+  }
+  std::vector<std::uint32_t> indices;
+  for (std::uint32_t c = 0; c < kChunks; ++c) {
+    for (std::uint32_t i = 0; i < kRow; ++i) {
+      indices.insert(indices.end(), {c * kRow + i, (c + 1) * kRow + i, c * kRow + (i + 1) % kRow});
+    }
+  }
+  const raster::ValidatedIndices checked(indices, vertices.size());
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const int w = 24, h = 16;  // small: the triangles span the screen
+  std::vector<glm::vec4> colour0;
+  std::vector<std::uint32_t> ids0;
+  // chunks per batch -> vertex runs: batches [0, 4) and [4, 6) index rows
+  // [0, 5) and [4, 7), 8 rows for 7 (per batch); 1 or 2 chunks per batch
+  // would take 12 or 9 rows (every vertex once instead), one batch 7.
+  for (const auto& [chunksPerBatch, rows] : {std::pair{1, 7u}, std::pair{2, 7u}, std::pair{4, 8u}, std::pair{6, 7u}}) {
+    Renderer renderer({.threads = 2, .tileSize = 8, .chunksPerBatch = chunksPerBatch});
+    Framebuffer fb(w, h);
+    renderer.clear(fb, glm::vec4(0.0f));
+    renderer.resetStats();
+    renderer.draw(fb, state, std::span<const AttrVertex<2>>(vertices), checked, PassThroughVS<2>{}, IdColourFS<2>{});
+    EXPECT_EQ(renderer.stats().verticesShaded, std::uint64_t(rows) * kRow) << chunksPerBatch;
+    if (colour0.empty()) {
+      colour0 = fb.colors();
+      ids0 = fb.primitiveIds();
+      std::size_t covered = 0;
+      for (std::uint32_t id : ids0) covered += id != raster::kNoPrimitive;
+      EXPECT_EQ(covered, std::size_t(w * h));
+      continue;
+    }
+    EXPECT_EQ(std::memcmp(fb.colors().data(), colour0.data(), sizeof(glm::vec4) * w * h), 0) << chunksPerBatch;
+    EXPECT_EQ(fb.primitiveIds(), ids0) << chunksPerBatch;
+  }
+}
+
 TEST(IndexValidation, ChunkRangesHoldEveryIndexOfTheirChunk) {
   std::mt19937 rng(3);
   const std::size_t vertexCount = 50000;
