@@ -51,6 +51,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)  # libcli11-dev, header-only: the subcommands' option parsing
+find_package(ZLIB REQUIRED)  # zlib1g-dev: the PNG encoder's deflate, CRC-32 and Adler-32
 # Debian 12's OpenImageIOConfig.cmake names /usr/include/opencv4 and fails
 # without libopencv-dev; its pkg-config file works on its own.
 find_package(PkgConfig REQUIRED)

@@ -9,6 +9,7 @@ add_library(tessera_scenes
   input_file.cpp
   memory_budget.cpp
   mesh_loader.cpp
+  png_encoder.cpp
   render.cpp
   render_command.cpp
   scene_file.cpp
@@ -16,7 +17,7 @@ add_library(tessera_scenes
 )
 target_link_libraries(tessera_scenes
   PUBLIC tessera_shading tessera_cli
-  PRIVATE tessera_codec nlohmann_json::nlohmann_json assimp::assimp tessera_warnings)
+  PRIVATE tessera_codec nlohmann_json::nlohmann_json assimp::assimp ZLIB::ZLIB tessera_warnings)
 target_compile_definitions(tessera_scenes PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 
 add_executable(tessera main.cpp)

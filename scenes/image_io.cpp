@@ -8,8 +8,10 @@
 #include <stdexcept>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include "codec/image_codec.h"
+#include "scenes/png_encoder.h"
 
 namespace tessera::scenes {
 namespace {
@@ -18,20 +20,6 @@ namespace fs = std::filesystem;
 using codec::ImageDescription;
 using codec::PixelType;
 
-// libpng's PNG_FILTER_UP (png.h): each row stored as its difference from
-// the row above. Rendered frames are smooth vertically; one fixed filter
-// spares libpng the per-row trial of all five.
-constexpr int kPngFilterUp = 0x20;
-
-// The zlib strategy for a PNG level. OpenImageIO 2.4's PNG writer takes the
-// level from "png:compressionLevel" and the strategy from "compression"
-// ("rle" = Z_RLE, anything else Z_DEFAULT_STRATEGY; pngoutput.cpp, open()).
-// Level 1 uses Z_RLE: matches only at distance 1 (a run of equal bytes),
-// which after the "up" filter is what a rendered frame's flat and smooth
-// regions are; measured on 1080p frames it is as fast as or faster than
-// level 1's LZ77 and its files as small or up to 25 % smaller (README,
-// Performance). zlib ignores the level under Z_RLE, so 2..9 keep LZ77.
-const char* pngStrategy(int level) { return level == 1 ? "rle" : "default"; }
 
 // The image module (codec/image_codec.h), loaded on first use; its absence
 // is an error naming the file being read or written.
@@ -87,10 +75,6 @@ void quantizeRgba8(const glm::vec4* colors, std::size_t pixels, bool srgb, std::
   }
 }
 
-// PNG rows quantized per band of this many, each band encoded while it is
-// still in cache (16 rows of 1920 pixels: 120 KiB), instead of a whole 8-bit
-// copy of the image (8 MiB at 1080p, page-faulted in for one pass).
-constexpr int kPngBandRows = 16;
 
 // Encodes the pixels of `request` (its description, dataType and pixels or
 // bands) with the writer for the destination's extension into `out`'s
@@ -163,7 +147,9 @@ ImageFormat imageFormatFor(const fs::path& file) {
                              "' (use .png, .exr, .tif or .tiff)");
 }
 
-void loadImageModule(const fs::path& forFile) { codecFor(forFile); }
+void loadImageModule(const fs::path& forFile) {
+  if (imageFormatFor(forFile) != ImageFormat::Png) codecFor(forFile);  // PNG is encoded without it
+}
 
 bool isEightBit(ImageFormat format) { return format == ImageFormat::Png; }
 
@@ -176,39 +162,35 @@ void writeImage(const raster::Framebuffer& fb, const fs::path& file, ColorEncodi
 }
 
 void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding, int pngCompression,
-                ExrColor exrColor) {
+                ExrColor exrColor, int pngThreads) {
   const ImageFormat format = imageFormatFor(out.destination());
   const int w = fb.width(), h = fb.height();
   if (fb.colorPlane() == raster::ColorPlane::Unorm8 && (!isEightBit(format) || encoding != ColorEncoding::Linear)) {
     throw std::logic_error("an RGBA8 framebuffer can only be written as a linear 8-bit image");
   }
   if (isEightBit(format)) {
+    // PNG is encoded here (png_encoder.h), in bands on several threads, not
+    // by OpenImageIO: rendering to PNG never loads the image module.
     const bool srgb = encoding == ColorEncoding::Srgb;
-    ImageDescription d = codec::describe(w, h, 4, PixelType::UInt8);
-    // Store colour as given: OpenImageIO would otherwise divide it by alpha,
-    // assuming our buffer is premultiplied (it is not: nothing blends).
-    d.intAttributes.emplace_back("oiio:UnassociatedAlpha", 1);
-    d.textAttributes.emplace_back("oiio:ColorSpace", srgb ? "sRGB" : "Linear");
-    const int level = std::clamp(pngCompression, 0, kMaxPngCompression);
-    d.textAttributes.emplace_back("compression", pngStrategy(level));
-    d.intAttributes.emplace_back("png:compressionLevel", level);
-    d.intAttributes.emplace_back("png:filter", kPngFilterUp);
-    std::vector<std::uint8_t> band(std::size_t(w) * 4 * kPngBandRows);
-    codec::WriteRequest request;
-    request.description = std::move(d);
-    request.dataType = PixelType::UInt8;
-    request.bandRows = kPngBandRows;
-    request.band = [&](int y0, int y1) -> const void* {
-      const std::size_t first = std::size_t(y0) * std::size_t(w), count = std::size_t(y1 - y0) * std::size_t(w);
+    const PngRowSource rows = [&](int y, std::uint8_t* scratch) -> const std::uint8_t* {
+      const std::size_t first = std::size_t(y) * std::size_t(w);
       if (fb.colorPlane() == raster::ColorPlane::Unorm8) {
         // Already the file's bytes (r, g, b, a in memory order on a little-endian host).
         static_assert(std::endian::native == std::endian::little);
-        return fb.rgba8Pixels().data() + first;
+        return reinterpret_cast<const std::uint8_t*>(fb.rgba8Pixels().data() + first);
       }
-      quantizeRgba8(fb.colors().data() + first, count, srgb, band.data());
-      return band.data();
+      quantizeRgba8(fb.colors().data() + first, std::size_t(w), srgb, scratch);
+      return scratch;
     };
-    encodeInto(out, std::move(request));
+    std::vector<std::uint8_t> file;
+    try {
+      file = encodePng(w, h, rows, {std::clamp(pngCompression, 0, kMaxPngCompression), srgb, pngThreads});
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw ImageError(out.destination(), e.what());
+    }
+    out.write(std::span<const unsigned char>(file.data(), file.size()));
     return;
   }
   // Float formats: the framebuffer's values, bit for bit (glm::vec4 is four

@@ -67,11 +67,11 @@ ImageFormat imageFormatFor(const std::filesystem::path& file);
 // True when the format stores 8-bit values (where ColorEncoding matters).
 bool isEightBit(ImageFormat format);
 
-// Loads the image module (codec/image_codec.h) now, which the first image
-// read or write would otherwise do: `tessera render` calls it once the
-// scene is valid and the outputs are staged, so that a missing module is
-// reported before the render and the output stage's time does not include
-// OpenImageIO's load. Throws ImageError naming `forFile` when it cannot.
+// Loads the image module (codec/image_codec.h) now if writing `forFile`
+// needs it (every format but PNG, which png_encoder.h encodes), which the
+// first image read or write would otherwise do: `tessera render` calls it
+// for each output after the frames, so that the output stage's time does not
+// include OpenImageIO's load. Throws ImageError naming `forFile` when it cannot.
 void loadImageModule(const std::filesystem::path& forFile);
 
 // IEC 61966-2-1 sRGB transfer function (linear -> encoded), for c in [0, 1]:
@@ -79,11 +79,9 @@ void loadImageModule(const std::filesystem::path& forFile);
 //   1.055 c^(1/2.4) - 0.055      otherwise
 float srgbEncode(float c);
 
-// PNG encoding: the zlib level (0 = stored; 1 = fastest, with zlib's
-// run-length strategy Z_RLE; 2 .. 9 = zlib's LZ77 levels, 9 smallest) and
-// the row filter, always "up". Level 1 encodes a 1080p frame in 29-38 ms of
-// one core on the loaded 2-core machine, libpng's default (level 6, adaptive
-// filters) in 180-220 ms, for files 26-35 % larger (README "Performance").
+// PNG encoding (png_encoder.h): the zlib level (0 = stored; 1 = fastest,
+// with zlib's run-length strategy Z_RLE; 2 .. 9 = zlib's LZ77 levels, 9
+// smallest) and the row filter, always "up" (README "Performance").
 inline constexpr int kDefaultPngCompression = 1;
 inline constexpr int kMaxPngCompression = 9;
 
@@ -95,8 +93,11 @@ void writeImage(const raster::Framebuffer& fb, const std::filesystem::path& file
 // Writes the colour buffer into `out`'s temporary file (format by the
 // destination's extension) without renaming it into place: the caller
 // commits it, possibly together with other outputs. Throws ImageError.
+// A PNG is encoded on pngThreads threads (0: all hardware threads; the
+// bytes do not depend on it).
 void stageImage(const raster::Framebuffer& fb, StagedFile& out, ColorEncoding encoding = ColorEncoding::Linear,
-                int pngCompression = kDefaultPngCompression, ExrColor exrColor = ExrColor::Float);
+                int pngCompression = kDefaultPngCompression, ExrColor exrColor = ExrColor::Float,
+                int pngThreads = 0);
 
 // Writes the primitive-ID buffer: one uint32 channel per pixel, the input
 // triangle index, raster::kNoPrimitive (0xFFFFFFFF) where none. Only .tif /

@@ -302,12 +302,15 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
   // outputs are known to be valid and the frames are rendered: not for a
   // usage or input error, not inside the timed output stage.
   loadImageModule(*args.output);
+  if (args.primitiveIds) loadImageModule(*args.primitiveIds);
+  if (args.depth) loadImageModule(*args.depth);
+  if (args.exrLayers) loadImageModule(*args.exrLayers);
 
   const auto outputStart = std::chrono::steady_clock::now();
   const ExrColor exrColor = args.halfFloat ? ExrColor::Half : ExrColor::Float;
   try {
     stageImage(fb, image, args.srgb ? ColorEncoding::Srgb : ColorEncoding::Linear,
-               args.pngCompression.value_or(kDefaultPngCompression), exrColor);
+               args.pngCompression.value_or(kDefaultPngCompression), exrColor, threads);
     if (ids) stagePrimitiveIds(fb, *ids);
     if (depth) stageDepth(fb, *depth);
     if (layers) stageExrLayers(fb, *layers, exrColor);

@@ -3,7 +3,7 @@
 file(GLOB TESSERA_SCENES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(tessera_scenes_tests ${TESSERA_SCENES_TEST_SOURCES})
 target_link_libraries(tessera_scenes_tests PRIVATE
-  tessera_scenes tessera_test_support PkgConfig::OpenImageIO nlohmann_json::nlohmann_json
+  tessera_scenes tessera_test_support PkgConfig::OpenImageIO nlohmann_json::nlohmann_json ZLIB::ZLIB
   GTest::gtest_main tessera_warnings)
 target_compile_definitions(tessera_scenes_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

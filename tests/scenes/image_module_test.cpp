@@ -1,9 +1,9 @@
 // image_module_test.cpp — OpenImageIO only in the image module
 // (codec/image_codec.h), loaded on first use: the `tessera` binary does not
 // load OpenImageIO at start-up (ld.so's own list of what it loads), answers
-// --version without the module, says clearly that the module is missing when
-// an image is to be written (and writes nothing), and finds the module next
-// to the binary. The binary is copied into a directory of its own for this,
+// --version and renders PNG without the module, says clearly that the
+// module is missing when another image format is to be written (and writes
+// nothing), and finds the module next to the binary. The binary is copied into a directory of its own for this,
 // so the build tree's lib/tessera/ is out of its reach.
 #include <cstdlib>
 #include <filesystem>
@@ -61,17 +61,22 @@ TEST(ImageModule, MissingModuleIsAClearErrorAndFoundNextToTheBinary) {
   EXPECT_EQ(version.exitCode, 0) << version.err;
   EXPECT_TRUE(version.out.starts_with("tessera ")) << version.out;
 
-  const CliResult render = runIn(dir, "", binary, "render -o out.png --size 16x16");
+  // PNG is encoded without the module (scenes/png_encoder.h).
+  const CliResult png = runIn(dir, "", binary, "render -o out.png --size 16x16");
+  EXPECT_EQ(png.exitCode, 0) << png.err;
+  EXPECT_GT(fs::file_size(dir / "out.png"), 0u);
+
+  const CliResult render = runIn(dir, "", binary, "render -o out.exr --size 16x16");
   EXPECT_EQ(render.exitCode, 1) << render.err;
-  EXPECT_TRUE(contains(render.err, "out.png: cannot load the image module libtessera_image_codec.so")) << render.err;
+  EXPECT_TRUE(contains(render.err, "out.exr: cannot load the image module libtessera_image_codec.so")) << render.err;
   EXPECT_TRUE(contains(render.err, (dir / "bin" / "libtessera_image_codec.so").string() + ": not found")) << render.err;
-  EXPECT_FALSE(fs::exists(dir / "out.png"));
-  EXPECT_EQ(dir.entryCount(), 1u);  // bin/ only: no temporary left behind
+  EXPECT_FALSE(fs::exists(dir / "out.exr"));
+  EXPECT_EQ(dir.entryCount(), 2u);  // bin/ and out.png only: no temporary left behind
 
   fs::copy_file(TESSERA_CODEC_MODULE, dir / "bin" / "libtessera_image_codec.so");
-  const CliResult found = runIn(dir, "", binary, "render -o out.png --size 16x16");
+  const CliResult found = runIn(dir, "", binary, "render -o out.exr --size 16x16");
   EXPECT_EQ(found.exitCode, 0) << found.err;
-  EXPECT_GT(fs::file_size(dir / "out.png"), 0u);
+  EXPECT_GT(fs::file_size(dir / "out.exr"), 0u);
 }
 
 }  // namespace
