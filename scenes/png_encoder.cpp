@@ -3,6 +3,9 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstring>
+#include <memory>
+#include <utility>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -44,46 +47,68 @@ struct Band {
   std::size_t bytes = 0;  // filtered bytes
 };
 
-void compressBand(int width, int y0, int y1, bool last, const PngRowSource& rows, int level, Band& band) {
-  const std::size_t rowBytes = 4 * std::size_t(width);
-  std::vector<std::uint8_t> above(rowBytes, 0), current(rowBytes);  // scratch rows for the source
-  std::vector<std::uint8_t> filtered((rowBytes + 1) * std::size_t(y1 - y0));
-  const std::uint8_t* previous = y0 == 0 ? above.data() : rows(y0 - 1, above.data());  // zeros above row 0
-  std::uint8_t* out = filtered.data();
-  for (int y = y0; y < y1; ++y) {
-    const std::uint8_t* row = rows(y, current.data());
-    *out++ = 2;  // filter type Up
-    for (std::size_t i = 0; i < rowBytes; ++i) out[i] = std::uint8_t(row[i] - previous[i]);  // mod 256 (§9.2)
-    out += rowBytes;
-    if (row == current.data()) {
-      above.swap(current);  // the row just filled becomes the next "above"
-      previous = above.data();
+// A worker's buffers and deflate state, reused for each band it takes:
+// allocating and zero-filling them per band (and zlib's ~270 KiB of state)
+// took a quarter of a 1080p frame's encoding (perf: memset, malloc, faults).
+class BandCompressor {
+ public:
+  BandCompressor(int width, int level) : rowBytes_(4 * std::size_t(width)) {
+    // windowBits -15: a raw deflate stream, no zlib header or trailer (the
+    // file's one header and Adler-32 are written around the bands).
+    if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, level == 1 ? Z_RLE : Z_DEFAULT_STRATEGY) != Z_OK) {
+      throw std::runtime_error("PNG: zlib deflateInit2 failed");
+    }
+    const std::size_t filteredBytes = (rowBytes_ + 1) * std::size_t(kPngBandRows);
+    filtered_ = std::make_unique_for_overwrite<std::uint8_t[]>(filteredBytes);
+    // deflateBound covers Z_FINISH; a sync flush adds an empty stored block
+    // (at most 5 bytes plus the bits pending before it): 16 spare bytes.
+    deflatedCapacity_ = deflateBound(&z_, uLong(filteredBytes)) + 16;
+    deflated_ = std::make_unique_for_overwrite<std::uint8_t[]>(deflatedCapacity_);
+    above_ = std::make_unique_for_overwrite<std::uint8_t[]>(rowBytes_);
+    current_ = std::make_unique_for_overwrite<std::uint8_t[]>(rowBytes_);
+  }
+  ~BandCompressor() { deflateEnd(&z_); }
+  BandCompressor(const BandCompressor&) = delete;
+  BandCompressor& operator=(const BandCompressor&) = delete;
+
+  void compress(int y0, int y1, bool last, const PngRowSource& rows, Band& band) {
+    std::uint8_t* above = above_.get();
+    std::uint8_t* current = current_.get();
+    const std::uint8_t* previous = above;
+    if (y0 == 0) {
+      std::memset(above, 0, rowBytes_);  // zeros above row 0 (spec §9.2)
     } else {
+      previous = rows(y0 - 1, above);
+    }
+    std::uint8_t* out = filtered_.get();
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* row = rows(y, current);
+      *out++ = 2;  // filter type Up
+      for (std::size_t i = 0; i < rowBytes_; ++i) out[i] = std::uint8_t(row[i] - previous[i]);  // mod 256 (§9.2)
+      out += rowBytes_;
+      if (row == current) std::swap(above, current);  // the row just filled becomes the next "above"
       previous = row;
     }
-  }
-  band.bytes = filtered.size();
-  band.adler = adler32(1L, filtered.data(), uInt(filtered.size()));
+    band.bytes = std::size_t(out - filtered_.get());
+    band.adler = adler32(1L, filtered_.get(), uInt(band.bytes));
 
-  z_stream z{};
-  // windowBits -15: a raw deflate stream, no zlib header or trailer (the
-  // file's one header and Adler-32 are written around the bands).
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, level == 1 ? Z_RLE : Z_DEFAULT_STRATEGY) != Z_OK) {
-    throw std::runtime_error("PNG: zlib deflateInit2 failed");
+    if (deflateReset(&z_) != Z_OK) throw std::runtime_error("PNG: zlib deflateReset failed");
+    z_.next_in = filtered_.get();
+    z_.avail_in = uInt(band.bytes);
+    z_.next_out = deflated_.get();
+    z_.avail_out = uInt(deflatedCapacity_);
+    const int rc = deflate(&z_, last ? Z_FINISH : Z_SYNC_FLUSH);
+    const bool done = last ? rc == Z_STREAM_END : rc == Z_OK && z_.avail_in == 0 && z_.avail_out > 0;
+    if (!done) throw std::runtime_error("PNG: zlib deflate failed (" + std::to_string(rc) + ")");
+    band.deflated.assign(deflated_.get(), deflated_.get() + (deflatedCapacity_ - z_.avail_out));
   }
-  // deflateBound covers Z_FINISH; a sync flush adds an empty stored block
-  // (at most 5 bytes plus the bits pending before it): 16 spare bytes.
-  band.deflated.resize(deflateBound(&z, uLong(filtered.size())) + 16);
-  z.next_in = filtered.data();
-  z.avail_in = uInt(filtered.size());
-  z.next_out = band.deflated.data();
-  z.avail_out = uInt(band.deflated.size());
-  const int rc = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
-  const bool done = last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0 && z.avail_out > 0;
-  band.deflated.resize(z.total_out);
-  deflateEnd(&z);
-  if (!done) throw std::runtime_error("PNG: zlib deflate failed (" + std::to_string(rc) + ")");
-}
+
+ private:
+  std::size_t rowBytes_;
+  z_stream z_{};
+  std::unique_ptr<std::uint8_t[]> filtered_, deflated_, above_, current_;
+  std::size_t deflatedCapacity_ = 0;
+};
 
 }  // namespace
 
@@ -102,10 +127,12 @@ std::vector<std::uint8_t> encodePng(int width, int height, const PngRowSource& r
   const int bandCount = (height + kPngBandRows - 1) / kPngBandRows;
   std::vector<Band> bands(static_cast<std::size_t>(bandCount));
   raster::TaskArena arena(options.threads);
-  arena.parallelFor(std::size_t(bandCount), 1, [&](std::size_t begin, std::size_t end) {
+  std::vector<std::unique_ptr<BandCompressor>> compressors(std::size_t(arena.threads()));  // per worker, on first use
+  arena.parallelForWorkers(std::size_t(bandCount), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+    if (!compressors[worker]) compressors[worker] = std::make_unique<BandCompressor>(width, options.level);
     for (std::size_t b = begin; b < end; ++b) {
       const int y0 = int(b) * kPngBandRows, y1 = std::min(height, y0 + kPngBandRows);
-      compressBand(width, y0, y1, int(b) == bandCount - 1, rows, options.level, bands[b]);
+      compressors[worker]->compress(y0, y1, int(b) == bandCount - 1, rows, bands[b]);
     }
   });
 
