@@ -369,10 +369,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     // the chunk's vertex stage first when it has its own). The section's
     // wall time is split between msVertex and msSetup in the ratio of the
     // two parts' summed task times.
-    std::vector<double>& vertexMs = vertexTaskMs_;
-    std::vector<double>& setupMs = setupTaskMs_;
-    vertexMs.assign(workers, 0.0);
-    setupMs.assign(workers, 0.0);
+    vertexTaskMs_.assign(workers, 0.0);
+    setupTaskMs_.assign(workers, 0.0);
     arena_.parallelForWorkers(batchChunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
       ClipScratch& scratch = clipScratch_[worker];
       double rangeVertexMs = 0, rangeSetupMs = 0;  // added to the per-worker sums once, at the end
@@ -432,15 +430,15 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         binChunk(grid, chunk);
         rangeSetupMs += taskTimer.lapMs();
       }
-      vertexMs[worker] += rangeVertexMs;
-      setupMs[worker] += rangeSetupMs;
+      vertexTaskMs_[worker] += rangeVertexMs;
+      setupTaskMs_[worker] += rangeSetupMs;
     });
     for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
     const double sectionMs = timer.lapMs();
     double vertexSum = 0, setupSum = 0;
     for (std::size_t w = 0; w < workers; ++w) {
-      vertexSum += vertexMs[w];
-      setupSum += setupMs[w];
+      vertexSum += vertexTaskMs_[w];
+      setupSum += setupTaskMs_[w];
     }
     const double vertexShare = vertexSum + setupSum > 0 ? vertexSum / (vertexSum + setupSum) : 0.0;
     stats_.msVertex += sectionMs * vertexShare;
