@@ -350,6 +350,36 @@ void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthStat
   }
 }
 
+// How many bin entries ahead pass 1 asks for a triangle's records. A tile's
+// triangles lie anywhere in the chunk (the bunny's index order has no
+// locality) and the chunk was written by the setup of the whole batch, so
+// each record is usually a miss to L3 or memory; asking a few triangles
+// ahead overlaps those misses with the rasterization of the current one.
+// 1 to 12 measured within noise of each other on the bunny (1 thread); 2
+// kept. Without it, the load of the triangle's box took a fifth of pass 1
+// and the first load of its varyings a fifth of pass 2 (perf annotate).
+inline constexpr std::size_t kPrefetchAhead = 2;
+
+// Asks for the cache lines of a triangle's setup record (pass 1 reads it)
+// and of its vertices' varyings (pass 2 reads them: asked for now, they are
+// in cache when the tile's second pass gets to the triangle). Always
+// inlined: GCC 12 counts __builtin_prefetch as free of side effects, finds
+// an out-of-line function made of nothing else "const", and deletes every
+// call to it (checked: the kernels had no prefetch at all).
+[[gnu::always_inline]] inline void prefetchTriangle(const SetupChunk& chunk, std::uint32_t triangle) {
+  const char* record = reinterpret_cast<const char*>(&chunk.triangles[triangle]);
+  static_assert(sizeof(SetupTriangle) <= 128);  // at most three cache lines: start, start + 64, end
+  __builtin_prefetch(record);
+  __builtin_prefetch(record + 64);
+  __builtin_prefetch(record + sizeof(SetupTriangle) - 1);
+  if (chunk.varyingFloats > 0) {
+    const char* varyings = reinterpret_cast<const char*>(chunk.vertexVaryings(triangle, 0));
+    const std::size_t bytes = 3 * std::size_t(chunk.varyingFloats) * sizeof(float);
+    for (std::size_t offset = 0; offset < bytes; offset += 64) __builtin_prefetch(varyings + offset);
+    __builtin_prefetch(varyings + bytes - 1);
+  }
+}
+
 // Deferred order, pass 1 (shader-independent): coverage and depth of every
 // triangle binned to the tile, in submission order, remembering the last
 // writer of each pixel.
@@ -389,7 +419,10 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
     }
   }
   for (const SetupChunk& chunk : job.chunks) {
-    for (std::uint32_t triangle : chunk.bin(job.tile)) {
+    const std::span<const std::uint32_t> bin = chunk.bin(job.tile);
+    for (std::size_t i = 0; i < bin.size(); ++i) {
+      const std::uint32_t triangle = bin[i];
+      if (i + kPrefetchAhead < bin.size()) prefetchTriangle(chunk, bin[i + kPrefetchAhead]);
       const std::uint32_t slot = std::uint32_t(scratch.slots.size());
       scratch.slots.push_back({&chunk, triangle});
       const MaskVector slotLanes = MaskVector{} + std::int32_t(slot);
