@@ -143,6 +143,7 @@ struct BlockEdge {
 };
 
 inline constexpr MaskVector kLaneBits = {1, 2, 4, 8, 16, 32, 64, 128};
+inline constexpr MaskVector kLaneOffsets = {0, 1, 2, 3, 4, 5, 6, 7};
 inline constexpr DoubleVector kLaneIndices = {0, 1, 2, 3, 4, 5, 6, 7};
 
 // Lanes whose bit is set in `bits`.
@@ -458,6 +459,24 @@ struct TriangleVaryings {
   }
 };
 
+// Lanes [first, first + 8) of a packet are the block row (xs .. xs + 7, y):
+// two vector stores (a loop over the lanes compiled to eight scalar stores,
+// each reloading xs, in every block row of pass 2).
+template <int N>
+inline void setRunCoordinates(BasicFragmentContext<N>& ctx, int first, int xs, int y) {
+  const MaskVector x = kLaneOffsets + xs, rowY = MaskVector{} + y;
+  std::memcpy(ctx.x + first, &x, sizeof x);
+  std::memcpy(ctx.y + first, &rowY, sizeof rowY);
+}
+
+// Lanes [first, first + 8) of a packet repeat lanes [0, 8): the unused runs
+// of a packet shaded with fewer than N / 8 (finite, never written).
+template <int N>
+inline void repeatFirstRun(BasicFragmentContext<N>& ctx, int first) {
+  std::memcpy(ctx.x + first, ctx.x, kLanes * sizeof(int));
+  std::memcpy(ctx.y + first, ctx.y, kLanes * sizeof(int));
+}
+
 // The N lanes of a packet from its N / kLanes runs of 8 (N = 8 or 16).
 template <int N>
 inline BasicFloatLanes<N> concatLanes(const FloatLanes (&parts)[N / kLanes]) {
@@ -595,10 +614,7 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   std::uint64_t shaded = 0;
   auto flush = [&] {
     for (int r = runCount; r < kRuns; ++r) {  // unused runs repeat the first: finite, never written
-      for (int l = 0; l < kLanes; ++l) {
-        packet.x[r * kLanes + l] = packet.x[l];
-        packet.y[r * kLanes + l] = packet.y[l];
-      }
+      repeatFirstRun(packet, r * kLanes);
       for (int k = 0; k < 3; ++k) runWeights[k][r] = runWeights[k][0];
     }
     const L weights[3] = {concatLanes<N>(runWeights[0]), concatLanes<N>(runWeights[1]), concatLanes<N>(runWeights[2])};
@@ -608,10 +624,7 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   };
   coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&w)[3]) {
     const LaneMask bits = bitsFromLanes(on);
-    for (int l = 0; l < kLanes; ++l) {
-      packet.x[runCount * kLanes + l] = xs + l;
-      packet.y[runCount * kLanes + l] = y;
-    }
+    setRunCoordinates(packet, runCount * kLanes, xs, y);
     for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];  // 1/3 in the lanes that are off
     packet.mask |= bits << (runCount * kLanes);
     shaded += std::uint64_t(std::popcount(bits));
@@ -663,10 +676,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     int runCount = 0;
     auto flushRuns = [&] {
       for (int r = runCount; r < kRuns; ++r) {  // unused runs repeat the first: finite, never written
-        for (int l = 0; l < kLanes; ++l) {
-          runs.x[r * kLanes + l] = runs.x[l];
-          runs.y[r * kLanes + l] = runs.y[l];
-        }
+        repeatFirstRun(runs, r * kLanes);
         for (int k = 0; k < 3; ++k) runWeights[k][r] = runWeights[k][0];
       }
       runs.mask = kAllLanesOf<N> >> (N - runCount * kLanes);
@@ -719,10 +729,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         if (!anyLane(mine)) continue;
         const LaneMask bits = bitsFromLanes(mine);
         if (bits == kAllLanes) {
-          for (int l = 0; l < kLanes; ++l) {
-            runs.x[runCount * kLanes + l] = xs + l;
-            runs.y[runCount * kLanes + l] = y;
-          }
+          setRunCoordinates(runs, runCount * kLanes, xs, y);
           FloatLanes w[3];
           weightsOfRow(t, xs, y, mine, w);
           for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];
@@ -733,9 +740,19 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         // (kSetLaneOrder): the same pixels in the same order as a loop over
         // the set bits, so the packets are the same.
         const std::uint64_t order = kSetLaneOrder.lanes[bits];
-        for (int k = 0; k < kLanes; ++k) {
-          gatherX[gathered + k] = xs + int((order >> (8 * k)) & 0xFFu);
-          gatherY[gathered + k] = y;
+        if constexpr (std::endian::native == std::endian::little) {
+          // Byte k of `order` is the k-th set lane: widened to 8 lanes of int.
+          using ByteVector = std::uint8_t __attribute__((vector_size(kLanes)));
+          ByteVector bytes;
+          std::memcpy(&bytes, &order, sizeof bytes);
+          const MaskVector x = __builtin_convertvector(bytes, MaskVector) + xs, rowY = MaskVector{} + y;
+          std::memcpy(gatherX + gathered, &x, sizeof x);
+          std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
+        } else {
+          for (int k = 0; k < kLanes; ++k) {
+            gatherX[gathered + k] = xs + int((order >> (8 * k)) & 0xFFu);
+            gatherY[gathered + k] = y;
+          }
         }
         gathered += std::popcount(bits);
         if (gathered >= N) {
@@ -767,10 +784,7 @@ std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuff
       coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
         const LaneMask mask = bitsFromLanes(on);
         FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
-        for (int l = 0; l < kLanes; ++l) {
-          ctx.x[l] = xs + l;
-          ctx.y[l] = y;
-        }
+        setRunCoordinates(ctx, 0, xs, y);
         shadePacket<kLanes, kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
         shaded += std::uint64_t(std::popcount(mask));
       });
