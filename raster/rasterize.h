@@ -259,10 +259,15 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
     e.lowest = (spanX < 0 ? spanX : 0) + (spanY < 0 ? spanY : 0);
     e.highest = (spanX > 0 ? spanX : 0) + (spanY > 0 ? spanY : 0);
     e.threshold = t.edge[k].threshold();
-    for (int l = 0; l < kLanes; ++l) {
-      e.laneStep[l] = Int(e.stepX * l);
-      e.laneStepDouble[l] = double(e.stepX * l);
+    // stepX * l as vectors (a lane loop compiled to 16 scalar conversions
+    // and stores per triangle and tile): |stepX * l| < 2^35, exact in int64
+    // and double, and below 2^30 where Int is int32 (bit budget above).
+    if constexpr (std::is_same_v<Int, std::int32_t>) {
+      e.laneStep = kLaneOffsets * std::int32_t(e.stepX);
+    } else {
+      e.laneStep = __builtin_convertvector(kLaneOffsets, Int64Vector) * e.stepX;
     }
+    e.laneStepDouble = double(e.stepX) * kLaneIndices;
   }
 
   for (int by = by0; by <= y1; by += kBlockSize) {
@@ -441,20 +446,27 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
 }
 
 // What interpolation needs of one triangle, copied out of the chunk once per
-// triangle: as a local it cannot alias the framebuffer stores, so the
-// compiler keeps it in registers across the triangle's packets.
-template <int kVaryings>
+// triangle and broadcast to the packet width N: as a local it cannot alias
+// the framebuffer stores, and as whole vectors the packets' multiplies take
+// it as memory operands. Kept as floats, GCC rebuilt every broadcast (an add
+// of 0 and a shuffle, lanes.h) in every packet: 42 instructions of a Phong
+// packet.
+template <int N, int kVaryings>
 struct TriangleVaryings {
+  using L = BasicFloatLanes<N>;
   std::uint32_t primitiveId;
-  float invW[3];
-  float vary[3][kVaryings > 0 ? kVaryings : 1];  // per vertex, as in edge[]
+  L invW[3];                                 // unused without varyings
+  L vary[3][kVaryings > 0 ? kVaryings : 1];  // per vertex, as in edge[]
 
   TriangleVaryings(const SetupChunk& chunk, std::size_t triangle) {
     const SetupTriangle& t = chunk.triangles[triangle];
     primitiveId = t.primitiveId;
-    for (int k = 0; k < 3; ++k) {
-      invW[k] = t.invW[k];
-      for (int j = 0; j < kVaryings; ++j) vary[k][j] = chunk.vertexVaryings(triangle, k)[j];
+    if constexpr (kVaryings > 0) {
+      for (int k = 0; k < 3; ++k) {
+        invW[k] = L(t.invW[k]);
+        const float* v = chunk.vertexVaryings(triangle, k);
+        for (int j = 0; j < kVaryings; ++j) vary[k][j] = L(v[j]);
+      }
     }
   }
 };
@@ -572,7 +584,7 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
 // weights in `weights`), runs the fragment shader and writes the masked
 // lanes, run of 8 by run of 8.
 template <int N, int kVaryings, class FS>
-void shadePacket(const TriangleVaryings<kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
+void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
                  const BasicFragmentContext<N>& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
   using L = BasicFloatLanes<N>;
   typename FS::template Varyings<L> packet;
@@ -604,7 +616,7 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   using L = BasicFloatLanes<N>;
   const SetupChunk& chunk = *slot.chunk;
   const SetupTriangle& t = chunk.triangles[slot.triangle];
-  const TriangleVaryings<kVaryings> interpolation(chunk, slot.triangle);
+  const TriangleVaryings<N, kVaryings> interpolation(chunk, slot.triangle);
   BasicFragmentContext<N> packet;  // lanes written before each shade
   packet.primitiveId = t.primitiveId;
   packet.frontFacing = t.frontFacing;
@@ -662,7 +674,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     if (x0 > x1 || y0 > y1) continue;
     const int bx0 = x0 - x0 % kBlockSize;
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
-    const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
+    const TriangleVaryings<N, kVaryings> interpolation(chunk, triangle);
 
     // Whole owned block rows, kRuns per packet. The lane arrays of both
     // contexts are left uninitialized: every lane is written before a packet
@@ -780,7 +792,7 @@ std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuff
   for (const SetupChunk& chunk : job.chunks) {
     for (std::uint32_t triangle : chunk.bin(job.tile)) {
       const SetupTriangle& t = chunk.triangles[triangle];
-      const TriangleVaryings<kVaryings> interpolation(chunk, triangle);
+      const TriangleVaryings<kLanes, kVaryings> interpolation(chunk, triangle);
       coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
         const LaneMask mask = bitsFromLanes(on);
         FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
