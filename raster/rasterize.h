@@ -166,6 +166,22 @@ struct SetLaneOrder {
 };
 inline constexpr SetLaneOrder kSetLaneOrder{};
 
+// The indices of the lanes set in `bits`, in increasing order, then zeros:
+// kSetLaneOrder's bytes widened to 8 lanes of int.
+inline MaskVector setLaneIndices(LaneMask bits) {
+  const std::uint64_t order = kSetLaneOrder.lanes[bits];
+  MaskVector indices;
+  if constexpr (std::endian::native == std::endian::little) {
+    using ByteVector = std::uint8_t __attribute__((vector_size(kLanes)));
+    ByteVector bytes;
+    std::memcpy(&bytes, &order, sizeof bytes);
+    indices = __builtin_convertvector(bytes, MaskVector);
+  } else {
+    for (int k = 0; k < kLanes; ++k) indices[k] = int((order >> (8 * k)) & 0xFFu);
+  }
+  return indices;
+}
+
 // The bits of the set lanes (every lane is 0 or -1, so its sign bit is its
 // value). On x86 two SSE movemasks, which every target has: GCC does not turn
 // the lane loop into one, and in deferred pass 2 the loop took a tenth of the
@@ -535,9 +551,12 @@ inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
 // in the framebuffer's colour plane, run of 8 by run of 8: 8 lanes on one
 // row spanning 8 columns (lanes are filled in scan order, x increasing
 // within a row) are one contiguous store, other lanes are written one by one.
+// laneIds, where not null, gives each lane's primitive ID (a packet of
+// several triangles' pixels, MixedPacketQueue); otherwise every lane's is
+// primitiveId.
 template <int N>
 void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId, const BasicFragmentContext<N>& ctx,
-                 Framebuffer& fb, bool writePrimitiveIds) {
+                 Framebuffer& fb, bool writePrimitiveIds, const std::uint32_t* laneIds = nullptr) {
   const bool unorm8 = fb.colorPlane() == ColorPlane::Unorm8;
   std::uint32_t packed[N];  // ColorPlane::Unorm8 pixels
   if (unorm8) {
@@ -550,7 +569,15 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
     const int* x = ctx.x + s * kLanes;
     const int* y = ctx.y + s * kLanes;
     const std::uint32_t* bytes = packed + s * kLanes;
-    const bool wholeRun = mask == kAllLanes && y[0] == y[kLanes - 1] && x[kLanes - 1] - x[0] == kLanes - 1;
+    // A run: lane l at (x[0] + l, y[0]) for every l (a packet of several
+    // triangles' pixels can have 8 pixels of one row out of order).
+    bool wholeRun = false;
+    if (mask == kAllLanes) {
+      MaskVector runX, runY;
+      std::memcpy(&runX, x, sizeof runX);
+      std::memcpy(&runY, y, sizeof runY);
+      wholeRun = bitsFromLanes(BoolLanes{(runX == kLaneOffsets + x[0]) & (runY == y[0])}) == kAllLanes;
+    }
     // Float: transposed once with shuffles, straight to the framebuffer for
     // a run; otherwise into `pixels`, then one 16-byte copy per written pixel
     // (instead of four lane extractions each).
@@ -564,7 +591,7 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
       if (unorm8) std::memcpy(&fb.rgba8(x[0], y[0]), bytes, kLanes * sizeof(std::uint32_t));
       if (writePrimitiveIds) {
         std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
-        for (int l = 0; l < kLanes; ++l) ids[l] = primitiveId;
+        for (int l = 0; l < kLanes; ++l) ids[l] = laneIds ? laneIds[s * kLanes + l] : primitiveId;
       }
       continue;
     }
@@ -575,9 +602,24 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
       } else {
         fb.color(x[l], y[l]) = pixels[l];
       }
-      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = primitiveId;
+      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = laneIds ? laneIds[s * kLanes + l] : primitiveId;
     }
   }
+}
+
+// The triangle's varyings at N lanes of screen weights, perspective-correct:
+// b_k = (l_k / w_k) / sum_j (l_j / w_j), varying j = sum_k b_k v_kj. Lane by
+// lane the same operations for every N, so a pixel's varyings do not depend
+// on the packet it is interpolated in.
+template <int N, int kVaryings>
+inline void interpolateVaryings(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
+                                BasicFloatLanes<N> (&out)[kVaryings]) {
+  using L = BasicFloatLanes<N>;
+  const auto& vary = t.vary;
+  const L f0 = weights[0] * t.invW[0], f1 = weights[1] * t.invW[1], f2 = weights[2] * t.invW[2];
+  const L inv = L(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
+  const L b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
+  for (int j = 0; j < kVaryings; ++j) out[j] = b0 * vary[0][j] + b1 * vary[1][j] + b2 * vary[2][j];
 }
 
 // Interpolates the triangle's varyings at the packet's N lanes (screen
@@ -589,13 +631,8 @@ void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<
   using L = BasicFloatLanes<N>;
   typename FS::template Varyings<L> packet;
   if constexpr (kVaryings > 0) {
-    const auto& vary = t.vary;
-    // Perspective-correct weights: b_k = (l_k / w_k) / sum_j (l_j / w_j).
-    const L f0 = weights[0] * t.invW[0], f1 = weights[1] * t.invW[1], f2 = weights[2] * t.invW[2];
-    const L inv = L(1.0f) / (f0 + f1 + f2);  // > 0: weights are >= 0, not all 0, and every 1/w > 0
-    const L b0 = f0 * inv, b1 = f1 * inv, b2 = f2 * inv;
     L soa[kVaryings];
-    for (int j = 0; j < kVaryings; ++j) soa[j] = b0 * vary[0][j] + b1 * vary[1][j] + b2 * vary[2][j];
+    interpolateVaryings(t, weights, soa);
     static_assert(sizeof(packet) == sizeof(soa));
     std::memcpy(&packet, soa, sizeof(soa));
   } else {
@@ -646,6 +683,83 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   return shaded;
 }
 
+// Deferred pass 2 for shaders with kPacketsMayMixTriangles (shader_api.h):
+// the visible pixels of a tile's small triangles of one facing, interpolated
+// row by row with each triangle's own constants and queued until they fill a
+// packet of N, so that triangles of a few pixels do not each shade a packet
+// of mostly unused lanes. A pixel's colour is the shader's function of its
+// own varyings (interpolated exactly as in a packet of its triangle alone),
+// its pixel and the facing, so the bits are those of the per-triangle path.
+template <int N, int kVaryings>
+struct MixedPacketQueue {
+  static constexpr int kCapacity = N + kLanes;  // a block row's 8 lanes land past the count
+  static constexpr int kArrays = kVaryings > 0 ? kVaryings : 1;
+  alignas(64) float varyings[kArrays][kCapacity];
+  alignas(64) int x[kCapacity];
+  alignas(64) int y[kCapacity];
+  alignas(64) std::uint32_t primitiveIds[kCapacity];
+  int count = 0;
+
+  // Appends the set lanes of a block row (xs .. xs + 7, y), in lane order.
+  void append(LaneMask bits, const FloatLanes (&vary)[kArrays], int xs, int rowY, std::uint32_t primitiveId) {
+    const MaskVector order = setLaneIndices(bits);
+    for (int j = 0; j < kVaryings; ++j) {
+      const FloatVector packed = __builtin_shuffle(vary[j].v, order);
+      std::memcpy(varyings[j] + count, &packed, sizeof packed);
+    }
+    const MaskVector px = order + xs, py = MaskVector{} + rowY, ids = MaskVector{} + std::int32_t(primitiveId);
+    std::memcpy(x + count, &px, sizeof px);
+    std::memcpy(y + count, &py, sizeof py);
+    std::memcpy(primitiveIds + count, &ids, sizeof ids);
+    count += std::popcount(bits);
+  }
+
+  // Moves lanes [N, count) (fewer than 8) to the front after a packet.
+  void dropPacket() {
+    for (int j = 0; j < kVaryings; ++j) std::memcpy(varyings[j], varyings[j] + N, kLanes * sizeof(float));
+    std::memcpy(x, x + N, kLanes * sizeof(int));
+    std::memcpy(y, y + N, kLanes * sizeof(int));
+    std::memcpy(primitiveIds, primitiveIds + N, kLanes * sizeof(std::uint32_t));
+    count -= N;
+  }
+};
+
+// Shades the first `lanes` (1 .. N) queued pixels as one packet and writes
+// them. The unused lanes repeat the first pixel: finite, never written.
+template <class FS, int N, int kVaryings>
+std::uint64_t shadeQueuedPacket(MixedPacketQueue<N, kVaryings>& q, int lanes, bool frontFacing, const FS& fs,
+                                Framebuffer& fb, bool writePrimitiveIds) {
+  using L = BasicFloatLanes<N>;
+  for (int l = lanes; l < N; ++l) {
+    for (int j = 0; j < kVaryings; ++j) q.varyings[j][l] = q.varyings[j][0];
+    q.x[l] = q.x[0];
+    q.y[l] = q.y[0];
+    q.primitiveIds[l] = q.primitiveIds[0];
+  }
+  BasicFragmentContext<N> ctx;
+  ctx.primitiveId = q.primitiveIds[0];  // such shaders do not read it (shader_api.h)
+  ctx.frontFacing = frontFacing;
+  ctx.mask = kAllLanesOf<N> >> (N - lanes);
+  std::memcpy(ctx.x, q.x, sizeof ctx.x);
+  std::memcpy(ctx.y, q.y, sizeof ctx.y);
+  typename FS::template Varyings<L> packet;
+  if constexpr (kVaryings > 0) {
+    L soa[kVaryings];
+    for (int j = 0; j < kVaryings; ++j) std::memcpy(&soa[j].v, q.varyings[j], sizeof soa[j].v);
+    static_assert(sizeof(packet) == sizeof(soa));
+    std::memcpy(&packet, soa, sizeof(soa));
+  }
+  const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
+  const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
+  storePacket<N>(rgba, ctx.primitiveId, ctx, fb, writePrimitiveIds, q.primitiveIds);
+  return std::uint64_t(lanes);
+}
+
+// Triangles whose pixel box inside the tile has at most this many pixels go
+// through the queues (at most 5 x 5 block rows' worth of candidates); larger
+// ones fill packets of their own, with whole block rows as contiguous runs.
+inline constexpr int kMixedPacketBoxPixels = 128;
+
 // Deferred order, pass 2: shades each visible pixel once, in packets of N
 // pixels of one triangle (N = 8, or 16 where the target has 16-lane
 // registers and the shader takes WideFloatLanes): per triangle, its box's
@@ -664,6 +778,8 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
   const TileRect& rect = job.rect;
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
+  using MixedQueue = MixedPacketQueue<N, kVaryings>;
+  MixedQueue queues[2];  // [frontFacing]: a packet has one facing
   const std::size_t slotCount = scratch.slots.size();
   for (std::size_t s = 0; s < slotCount; ++s) {
     const SetupChunk& chunk = *scratch.slots[s].chunk;
@@ -674,6 +790,32 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     if (x0 > x1 || y0 > y1) continue;
     const int bx0 = x0 - x0 % kBlockSize;
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
+    if constexpr (kPacketsMayMixTriangles<FS>) {
+      if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
+        const TriangleVaryings<kLanes, kVaryings> rowInterpolation(chunk, triangle);
+        MixedQueue& q = queues[t.frontFacing ? 1 : 0];
+        for (int y = y0; y <= y1; ++y) {
+          const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
+          for (int xs = bx0; xs <= x1; xs += kBlockSize) {
+            MaskVector owner;
+            std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
+            const BoolLanes mine{owner == slotLanes};
+            const LaneMask bits = bitsFromLanes(mine);
+            if (bits == 0) continue;
+            FloatLanes w[3];
+            weightsOfRow(t, xs, y, mine, w);
+            FloatLanes vary[MixedQueue::kArrays];
+            if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
+            q.append(bits, vary, xs, y, t.primitiveId);
+            if (q.count >= N) {
+              shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
+              q.dropPacket();
+            }
+          }
+        }
+        continue;
+      }
+    }
     const TriangleVaryings<N, kVaryings> interpolation(chunk, triangle);
 
     // Whole owned block rows, kRuns per packet. The lane arrays of both
@@ -751,21 +893,9 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         // All 8 candidates written, the count advanced by the set ones
         // (kSetLaneOrder): the same pixels in the same order as a loop over
         // the set bits, so the packets are the same.
-        const std::uint64_t order = kSetLaneOrder.lanes[bits];
-        if constexpr (std::endian::native == std::endian::little) {
-          // Byte k of `order` is the k-th set lane: widened to 8 lanes of int.
-          using ByteVector = std::uint8_t __attribute__((vector_size(kLanes)));
-          ByteVector bytes;
-          std::memcpy(&bytes, &order, sizeof bytes);
-          const MaskVector x = __builtin_convertvector(bytes, MaskVector) + xs, rowY = MaskVector{} + y;
-          std::memcpy(gatherX + gathered, &x, sizeof x);
-          std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
-        } else {
-          for (int k = 0; k < kLanes; ++k) {
-            gatherX[gathered + k] = xs + int((order >> (8 * k)) & 0xFFu);
-            gatherY[gathered + k] = y;
-          }
-        }
+        const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
+        std::memcpy(gatherX + gathered, &x, sizeof x);
+        std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
         gathered += std::popcount(bits);
         if (gathered >= N) {
           flushGathered(N);
@@ -779,6 +909,13 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     }
     if (runCount > 0) flushRuns();
     if (gathered > 0) flushGathered(gathered);
+  }
+  if constexpr (kPacketsMayMixTriangles<FS>) {
+    for (int facing = 0; facing < 2; ++facing) {
+      if (queues[facing].count > 0) {
+        shaded += shadeQueuedPacket<FS>(queues[facing], queues[facing].count, facing == 1, fs, fb, job.writePrimitiveIds);
+      }
+    }
   }
   return shaded;
 }

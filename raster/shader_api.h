@@ -53,6 +53,16 @@ using FragmentContext = BasicFragmentContext<kLanes>;
 template <class FS>
 inline constexpr bool kShadesEveryFragment = requires { requires FS::kShadeEveryFragment; };
 
+// A fragment shader whose colour for a lane depends only on that lane's
+// varyings and pixel and on ctx.frontFacing (not on ctx.primitiveId, and not
+// on other lanes) declares
+//   static constexpr bool kPacketsMayMixTriangles = true;
+// The deferred pass 2 may then shade the pixels of several small triangles of
+// one facing in one packet (rasterize.h, MixedPacketQueue); ctx.primitiveId is
+// then that of the packet's first lane.
+template <class FS>
+inline constexpr bool kPacketsMayMixTriangles = requires { requires FS::kPacketsMayMixTriangles; };
+
 // An empty set of varyings (a shader that needs none).
 template <class F>
 struct alignas(float) NoVaryings {};

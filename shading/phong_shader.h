@@ -60,6 +60,9 @@ struct PhongFragmentShader {
 
   // Compiled once per instruction set (shading/fragment_kernels.h).
   static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) { return builtinShadeKernel<PhongFragmentShader>(isa); }
+  // Per lane a function of its varyings and the facing only: small
+  // triangles may share packets (raster/shader_api.h).
+  static constexpr bool kPacketsMayMixTriangles = true;
 
 
 
