@@ -31,11 +31,12 @@
 //   coverage and depth in submission order, recording for each pixel the last
 //   triangle that wrote it and its screen weights there; then every visible
 //   pixel is shaded exactly once, in packets filled with pixels of one
-//   triangle. Because shading has no side effects and nothing blends, a
-//   pixel's colour is the shader's function of the last fragment written
-//   there either way, so this equals shading every fragment bit for bit,
-//   while it shades no hidden fragment and fills packets even for triangles a
-//   few pixels wide. The first pass does not depend on the shader
+//   triangle (or, for shaders that allow it, of several small triangles of
+//   one facing: MixedPacketQueue). Because shading has no side effects and
+//   nothing blends, a pixel's colour is the shader's function of the last
+//   fragment written there either way, so this equals shading every fragment
+//   bit for bit, while it shades no hidden fragment and fills packets even
+//   for triangles a few pixels wide. The first pass does not depend on the shader
 //   (coverDeferred, compiled once per instruction set in tile_kernels); the
 //   second (shadeDeferred) is compiled per shader.
 // - immediate: every fragment that passes the depth test is shaded at once,
