@@ -684,6 +684,26 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   return shaded;
 }
 
+// Calls visit(xs, y, mine, bits) for every block row of the box [x0, x1] x
+// [y0, y1] (bx0: x0 rounded down to a block) in which the tile's owner array
+// holds `slotLanes` at some pixel; `mine` has those lanes set, `bits` is
+// their mask. Pass 2's one scan of a triangle's pixels, for both kinds of
+// packet.
+template <class Visit>
+inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rect, int shift, int bx0, int x1, int y0,
+                                 int y1, const MaskVector& slotLanes, Visit&& visit) {
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
+    for (int xs = bx0; xs <= x1; xs += kBlockSize) {
+      MaskVector owner;
+      std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
+      const BoolLanes mine{owner == slotLanes};
+      const LaneMask bits = bitsFromLanes(mine);
+      if (bits != 0) visit(xs, y, mine, bits);
+    }
+  }
+}
+
 // Deferred pass 2 for shaders with kPacketsMayMixTriangles (shader_api.h):
 // the visible pixels of a tile's small triangles of one facing, interpolated
 // row by row with each triangle's own constants and queued until they fill a
@@ -795,25 +815,18 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
         const TriangleVaryings<kLanes, kVaryings> rowInterpolation(chunk, triangle);
         MixedQueue& q = queues[t.frontFacing ? 1 : 0];
-        for (int y = y0; y <= y1; ++y) {
-          const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
-          for (int xs = bx0; xs <= x1; xs += kBlockSize) {
-            MaskVector owner;
-            std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
-            const BoolLanes mine{owner == slotLanes};
-            const LaneMask bits = bitsFromLanes(mine);
-            if (bits == 0) continue;
-            FloatLanes w[3];
-            weightsOfRow(t, xs, y, mine, w);
-            FloatLanes vary[MixedQueue::kArrays];
-            if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
-            q.append(bits, vary, xs, y, t.primitiveId);
-            if (q.count >= N) {
-              shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
-              q.dropPacket();
-            }
-          }
-        }
+        forEachOwnedBlockRow(scratch, rect, shift, bx0, x1, y0, y1, slotLanes,
+                             [&](int xs, int y, const BoolLanes& mine, LaneMask bits) {
+                               FloatLanes w[3];
+                               weightsOfRow(t, xs, y, mine, w);
+                               FloatLanes vary[MixedQueue::kArrays];
+                               if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
+                               q.append(bits, vary, xs, y, t.primitiveId);
+                               if (q.count >= N) {
+                                 shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
+                                 q.dropPacket();
+                               }
+                             });
         continue;
       }
     }
@@ -875,39 +888,32 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       flushPending();
     };
 
-    for (int y = y0; y <= y1; ++y) {
-      const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
-      for (int xs = bx0; xs <= x1; xs += kBlockSize) {
-        MaskVector owner;
-        std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
-        const BoolLanes mine{owner == slotLanes};
-        if (!anyLane(mine)) continue;
-        const LaneMask bits = bitsFromLanes(mine);
-        if (bits == kAllLanes) {
-          setRunCoordinates(runs, runCount * kLanes, xs, y);
-          FloatLanes w[3];
-          weightsOfRow(t, xs, y, mine, w);
-          for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];
-          if (++runCount == kRuns) flushRuns();
-          continue;
-        }
-        // All 8 candidates written, the count advanced by the set ones
-        // (kSetLaneOrder): the same pixels in the same order as a loop over
-        // the set bits, so the packets are the same.
-        const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
-        std::memcpy(gatherX + gathered, &x, sizeof x);
-        std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
-        gathered += std::popcount(bits);
-        if (gathered >= N) {
-          flushGathered(N);
-          gathered -= N;
-          for (int k = 0; k < gathered; ++k) {
-            gatherX[k] = gatherX[N + k];
-            gatherY[k] = gatherY[N + k];
-          }
+    forEachOwnedBlockRow(scratch, rect, shift, bx0, x1, y0, y1, slotLanes,
+                         [&](int xs, int y, const BoolLanes& mine, LaneMask bits) {
+      if (bits == kAllLanes) {
+        setRunCoordinates(runs, runCount * kLanes, xs, y);
+        FloatLanes w[3];
+        weightsOfRow(t, xs, y, mine, w);
+        for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];
+        if (++runCount == kRuns) flushRuns();
+        return;
+      }
+      // All 8 candidates written, the count advanced by the set ones
+      // (kSetLaneOrder): the same pixels in the same order as a loop over
+      // the set bits, so the packets are the same.
+      const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
+      std::memcpy(gatherX + gathered, &x, sizeof x);
+      std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
+      gathered += std::popcount(bits);
+      if (gathered >= N) {
+        flushGathered(N);
+        gathered -= N;
+        for (int k = 0; k < gathered; ++k) {
+          gatherX[k] = gatherX[N + k];
+          gatherY[k] = gatherY[N + k];
         }
       }
-    }
+    });
     if (runCount > 0) flushRuns();
     if (gathered > 0) flushGathered(gathered);
   }
