@@ -279,38 +279,60 @@ template <int N>
   }
 }
 // ColorPlane::Unorm8 pixels of a packet's colour (framebuffer.h): per lane
-// and channel quantizeUnorm8 (in double, by halves of N / 2 lanes, the
-// width a register holds on AVX-512, as lanesPowUniformExponent), packed
+// and channel quantizeUnorm8, floor(255 c + 1/2), packed
 // r | g << 8 | b << 16 | a << 24. The channels must already be in [0, 1]
 // (clampUnit), which is quantizeUnorm8's own clamp for such values.
+// Two exact computations of the same integer:
+// - 16 lanes (the AVX-512 packets): in 32-bit integers from the float's bits.
+//   A float c in [2^-9, 1] is m 2^(e - 150) (e its biased exponent, m its
+//   24-bit significand with the hidden bit), so with a = 255 m (< 2^32) and
+//   s = 150 - e (22..31 + 1):
+//     floor(255 c + 1/2) = floor((a + 2^(s-1)) / 2^s)
+//                        = floor((floor(a / 2^(s-1)) + 1) / 2),
+//   a shift by s - 1 (22..31), an add and a shift by 1. Below 2^-9, 255 c +
+//   1/2 < 1 (the first boundary, 1/510, is above 2^-9): 0. No conversion to
+//   double: GCC 12 widened each half of 8 floats with two 4-lane
+//   conversions and an insert, and the double form took a tenth of a
+//   full-screen Phong layer's pass 2 (perf).
+// - 8 lanes (AVX2, SSE4 and the scalar target): in double, by halves of 4
+//   lanes, as quantizeUnorm8 does it (x = 255 c has at most 32 significant
+//   bits, exact in double; SSE4 has no per-lane variable shift for the form
+//   above).
+// tests/raster/lane_exp_log_test.cpp checks both against exact integers at
+// every rounding boundary and the 16-lane form at every float in [0, 1].
 // always_inline for the reason given at lanesPowUniformExponent.
 template <int N>
 [[gnu::always_inline]] inline typename LaneVectorTypes<N>::UInt lanesPackUnorm8(const BasicFloatLanes<N> (&rgba)[4]) {
   static_assert(N == 8 || N == 16);
-  using Half = typename LaneVectorTypes<N>::HalfDouble;
-  using HalfInt = typename LaneVectorTypes<N>::HalfInt;
   using UInt = typename LaneVectorTypes<N>::UInt;
   UInt packed = UInt{};
-  for (int c = 0; c < 4; ++c) {
-    const auto& v = rgba[c].v;
-    Half low, high;
-    if constexpr (N == 8) {
-      low = __builtin_convertvector(__builtin_shufflevector(v, v, 0, 1, 2, 3), Half);
-      high = __builtin_convertvector(__builtin_shufflevector(v, v, 4, 5, 6, 7), Half);
-    } else {
-      low = __builtin_convertvector(__builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7), Half);
-      high = __builtin_convertvector(__builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15), Half);
+  if constexpr (N == 16) {
+    using Int = BasicMaskVector<N>;
+    for (int c = 0; c < 4; ++c) {
+      const UInt bits = std::bit_cast<UInt>(rgba[c].v);
+      const Int biasedExponent = Int((bits >> 23) & 0xFFu);  // the sign bit is 0: c >= +0
+      const UInt significand = (bits & 0x7FFFFFu) | 0x800000u;
+      const UInt a = (significand << 8) - significand;  // 255 m < 2^32
+      const Int inRange = biasedExponent >= 118;        // c >= 2^-9
+      // s - 1 = 149 - e, in [22, 31] where inRange (e <= 127: c <= 1);
+      // clamped to 31 elsewhere so that no lane shifts by 32 or more.
+      const Int shift = 149 - (biasedExponent > 118 ? biasedExponent : Int{} + 118);
+      const UInt byte = ((a >> UInt(shift)) + 1u) >> 1;
+      packed |= (byte & UInt(inRange)) << (8 * c);
     }
-    // int(x * 255.0 + 0.5): conversion truncates, as quantizeUnorm8's int().
-    const HalfInt lowByte = __builtin_convertvector(low * 255.0 + 0.5, HalfInt);
-    const HalfInt highByte = __builtin_convertvector(high * 255.0 + 0.5, HalfInt);
-    UInt channel;
-    if constexpr (N == 8) {
-      channel = UInt(__builtin_shufflevector(lowByte, highByte, 0, 1, 2, 3, 4, 5, 6, 7));
-    } else {
-      channel = UInt(__builtin_shufflevector(lowByte, highByte, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+  } else {
+    using Half = typename LaneVectorTypes<N>::HalfDouble;
+    using HalfInt = typename LaneVectorTypes<N>::HalfInt;
+    for (int c = 0; c < 4; ++c) {
+      const auto& v = rgba[c].v;
+      const Half low = __builtin_convertvector(__builtin_shufflevector(v, v, 0, 1, 2, 3), Half);
+      const Half high = __builtin_convertvector(__builtin_shufflevector(v, v, 4, 5, 6, 7), Half);
+      // int(x * 255.0 + 0.5): conversion truncates, as quantizeUnorm8's int().
+      const HalfInt lowByte = __builtin_convertvector(low * 255.0 + 0.5, HalfInt);
+      const HalfInt highByte = __builtin_convertvector(high * 255.0 + 0.5, HalfInt);
+      const UInt channel = UInt(__builtin_shufflevector(lowByte, highByte, 0, 1, 2, 3, 4, 5, 6, 7));
+      packed |= channel << (8 * c);
     }
-    packed |= channel << (8 * c);
   }
   return packed;
 }

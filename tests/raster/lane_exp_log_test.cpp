@@ -539,5 +539,35 @@ TEST(LanesPackUnorm8, BitIdenticalToExactRoundingOnEveryInstructionSet) {
   }
 }
 
+// The 16-lane form of lanesPackUnorm8 (integer shifts from the float's
+// bits) at every float in [0, 1], in all four channels, against the scalar
+// quantizeUnorm8 (itself checked against exact integers above): an
+// exhaustive proof that the two computations agree. Returns the bits of the
+// first float where they differ, or -1.
+[[gnu::target("avx512f,avx512vl,avx512dq,avx512bw")]] std::int64_t firstPackMismatchAvx512() {
+  constexpr std::uint32_t kOne = 0x3F800000u;  // the bits of 1.0f
+  for (std::uint32_t first = 0; first <= kOne; first += kWideLanes) {
+    BasicFloatLanes<kWideLanes> planes[4];
+    for (int l = 0; l < kWideLanes; ++l) {
+      const std::uint32_t bits = first + std::uint32_t(l) <= kOne ? first + std::uint32_t(l) : kOne;
+      for (int c = 0; c < 4; ++c) planes[c][l] = std::bit_cast<float>(bits);
+    }
+    const auto packed = lanesPackUnorm8<kWideLanes>(planes);
+    for (int l = 0; l < kWideLanes; ++l) {
+      const std::uint32_t expected = std::uint32_t(quantizeUnorm8(planes[0][l])) * 0x01010101u;
+      if (packed[l] != expected) return std::int64_t(std::bit_cast<std::uint32_t>(planes[0][l]));
+    }
+  }
+  return -1;
+}
+
+TEST(LanesPackUnorm8, WideFormMatchesQuantizeUnorm8AtEveryFloatInTheUnitInterval) {
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl") ||
+      !__builtin_cpu_supports("avx512dq") || !__builtin_cpu_supports("avx512bw")) {
+    GTEST_SKIP() << "AVX-512 not supported by this CPU";
+  }
+  EXPECT_EQ(firstPackMismatchAvx512(), -1);
+}
+
 }  // namespace
 }  // namespace tessera::raster
