@@ -95,6 +95,10 @@ struct TileJob {
   // (coverDeferredBody); false runs both passes on it (benchmarks of pass 1,
   // and the test that both give the same bytes).
   bool fuseSingleTriangle = true;
+  // Pass 1 takes coverSmallTriangleOwners for the triangles it fits; false
+  // sends every triangle through the block walk (the test that both give
+  // the same bytes).
+  bool smallTrianglePath = true;
 };
 
 // Per-task working memory of the deferred order, reused across tiles. One
@@ -373,6 +377,80 @@ void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthStat
   }
 }
 
+// Deferred pass 1 of a small triangle: one whose box inside the tile is at
+// most 8 pixels wide and 8 tall (most triangles of a dense mesh, e.g. the
+// bunny's ~17-pixel ones, which usually straddle two 8x8 blocks). Each row
+// of the box is one run of 8 lanes starting at x0 (moved left to end at the
+// tile's right edge where needed), with no block walk and no branch per row:
+// a row whose lanes are all outside or behind stores back the depth and
+// owner values it loaded. Edge values are exact int32 (the bound below), so
+// float(E) is exact and the weights, depth and owners are those of
+// coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
+// triangle that does not qualify.
+inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rect, const DepthState& depth,
+                                     Framebuffer& fb, std::uint32_t* owner, int strideShift,
+                                     const MaskVector& slotLanes) {
+  const int x0 = t.minX > rect.x0 ? t.minX : rect.x0;
+  const int x1 = t.maxX < rect.x1 - 1 ? t.maxX : rect.x1 - 1;  // inclusive
+  const int y0 = t.minY > rect.y0 ? t.minY : rect.y0;
+  const int y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
+  if (x0 > x1 || y0 > y1) return true;  // nothing of it in the tile
+  // A run of 8 must fit in the tile's columns (a tile at the framebuffer's
+  // right edge can be narrower than 8): it then never touches another
+  // tile's pixels, and it stays inside the framebuffer row and the owner row.
+  if (x1 - x0 >= kLanes || y1 - y0 >= kLanes || rect.x1 - rect.x0 < kLanes) return false;
+  const int xs = x0 < rect.x1 - kLanes ? x0 : rect.x1 - kLanes;
+  MaskVector value[3];
+  std::int32_t stepY[3], threshold[3];
+  for (int k = 0; k < 3; ++k) {
+    const EdgeFunction& e = t.edge[k];
+    const std::int64_t origin = edgeValueAt(e, xs, y0);
+    const std::int64_t stepX = std::int64_t(e.a) * kSubpixelOne, stepDown = std::int64_t(e.b) * kSubpixelOne;
+    // Every lane of every row: |E| <= |origin| + 7 |stepX| + 7 |stepY|. Below
+    // 2^24 it is exact in int32 and in float (so float(E) is the correctly
+    // rounded value the block walk gets through double); the value after the
+    // last row (one more stepY) stays below 2^25. Larger values take the
+    // block walk.
+    const std::int64_t bound = (origin < 0 ? -origin : origin) + 7 * ((stepX < 0 ? -stepX : stepX) +
+                                                                      (stepDown < 0 ? -stepDown : stepDown));
+    if (bound >= (std::int64_t(1) << 24)) return false;
+    value[k] = kLaneOffsets * std::int32_t(stepX) + std::int32_t(origin);
+    stepY[k] = std::int32_t(stepDown);
+    threshold[k] = std::int32_t(e.threshold());
+  }
+  const MaskVector columns = (kLaneOffsets >= x0 - xs) & (kLaneOffsets <= x1 - xs);
+  const bool writeDepth = depth.test && depth.write;
+  const DepthOrderings orderings(depth.func);
+  const FloatLanes invDoubleArea(t.invDoubleArea);
+  const FloatLanes zWindow[3] = {FloatLanes(t.zWindow[0]), FloatLanes(t.zWindow[1]), FloatLanes(t.zWindow[2])};
+  for (int y = y0; y <= y1; ++y) {
+    BoolLanes on{columns & (value[0] > threshold[0]) & (value[1] > threshold[1]) & (value[2] > threshold[2])};
+    if (depth.test) {
+      FloatLanes weights[3];
+      for (int k = 0; k < 3; ++k) {
+        const FloatLanes w = FloatLanes(__builtin_convertvector(value[k], FloatVector)) * invDoubleArea;
+        weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+      }
+      float* depthRow = &fb.depth(xs, y);
+      FloatLanes stored;
+      std::memcpy(&stored.v, depthRow, sizeof stored.v);
+      const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
+      on = on && orderings.passes(z, stored);
+      if (writeDepth) {
+        const FloatLanes updated = lanesSelect(on, z, stored);
+        std::memcpy(depthRow, &updated.v, sizeof updated.v);
+      }
+    }
+    std::uint32_t* row = owner + (std::size_t(y - rect.y0) << strideShift) + std::size_t(xs - rect.x0);
+    MaskVector owners;
+    std::memcpy(&owners, row, sizeof owners);
+    owners = (on.v & slotLanes) | (~on.v & owners);
+    std::memcpy(row, &owners, sizeof owners);
+    for (int k = 0; k < 3; ++k) value[k] += stepY[k];
+  }
+  return true;
+}
+
 // How many bin entries ahead pass 1 asks for a triangle's records. A tile's
 // triangles lie anywhere in the chunk (the bunny's index order has no
 // locality) and the chunk was written by the setup of the whole batch, so
@@ -449,6 +527,11 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
       const std::uint32_t slot = std::uint32_t(scratch.slots.size());
       scratch.slots.push_back({&chunk, triangle});
       const MaskVector slotLanes = MaskVector{} + std::int32_t(slot);
+      if (job.smallTrianglePath &&
+          coverSmallTriangleOwners(chunk.triangles[triangle], rect, job.depth, fb, scratch.owner.data(),
+                                   scratchStrideShift(rect), slotLanes)) {
+        continue;
+      }
       coverTriangle<false>(chunk.triangles[triangle], rect, job.depth, fb,
                            [&](int xs, int y, const BoolLanes& on, const FloatLanes (&)[3]) {
                              std::uint32_t* row = scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(stride) +

@@ -353,6 +353,84 @@ TEST(DeferredShading, MixedPacketsGiveTheBytesOfPacketsPerTriangle) {
   }
 }
 
+// Pass 1's run-per-row path for triangles whose box in the tile is at most
+// 8x8 pixels (rasterize.h coverSmallTriangleOwners) against the block walk
+// for every triangle: the same owner array and depth after pass 1, and the
+// same colour, depth and ID bytes after pass 2, for every depth function,
+// with and without depth writes and with the test off. The framebuffer's
+// last column of tiles is 5 pixels wide (too narrow for a run of 8: the
+// block walk there) and the triangles are 1 to ~30 pixels across, so both
+// kinds share tiles.
+TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
+  constexpr int kW = 197, kH = 121, kTile = 32;
+  const raster::Viewport viewport{kW, kH};
+  const raster::TileGrid grid(kW, kH, kTile);
+  raster::SetupChunk chunk;
+  chunk.reset(2);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f), size(0.005f, 0.15f), w(0.5f, 2.0f);
+  std::uint32_t id = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const float cx = unit(rng), cy = unit(rng), s = size(rng);
+    float v[3][6];
+    for (int k = 0; k < 3; ++k) {
+      const float wk = w(rng), x = cx + s * unit(rng), y = cy + s * unit(rng);
+      // Depths from a few values, so that equal depths (Equal, LEqual) occur.
+      const float z = float(int(depth01(rng) * 4.0f)) / 4.0f;
+      const float values[6] = {x * wk, y * wk, z * wk, wk, depth01(rng), depth01(rng)};
+      std::memcpy(v[k], values, sizeof values);
+    }
+    raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, id++, chunk);
+  }
+  raster::binChunk(grid, chunk);
+  // Triangles whose whole box is at most 8x8 (the path also takes parts of
+  // larger ones that a tile cuts down to 8x8): many of each kind.
+  int small = 0;
+  for (const raster::SetupTriangle& t : chunk.triangles) small += t.maxX - t.minX < 8 && t.maxY - t.minY < 8;
+  ASSERT_GT(small, 1000);
+  ASSERT_LT(small, int(chunk.triangles.size()) - 500);
+
+  struct Case {
+    bool test, write;
+    raster::DepthFunc func;
+  };
+  const Case cases[] = {{true, true, raster::DepthFunc::Less},     {true, true, raster::DepthFunc::LEqual},
+                        {true, true, raster::DepthFunc::Greater},  {true, true, raster::DepthFunc::Equal},
+                        {true, true, raster::DepthFunc::NotEqual}, {true, true, raster::DepthFunc::Always},
+                        {true, false, raster::DepthFunc::Less},    {false, false, raster::DepthFunc::Less}};
+  for (const Case& c : cases) {
+    raster::DepthState depth;
+    depth.test = c.test;
+    depth.func = c.func;
+    depth.write = c.write;
+    const std::string label = "depth test " + std::to_string(c.test) + " write " + std::to_string(c.write) +
+                              " func " + std::to_string(int(c.func));
+    std::uint64_t packets = 0;
+    const AttrFacingFS<false> fs{&packets};
+    Framebuffer fbSmall(kW, kH, raster::PrimitiveIdPlane::Yes), fbWalk(kW, kH, raster::PrimitiveIdPlane::Yes);
+    for (Framebuffer* fb : {&fbSmall, &fbWalk}) fb->clear(glm::vec4(0.0f), 0.5f);
+    raster::TileScratch small, walk;
+    std::uint64_t fragments[2] = {0, 0};
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
+      job.fuseSingleTriangle = false;
+      raster::coverDeferredBody(job, fbSmall, small);
+      job.smallTrianglePath = false;
+      raster::coverDeferredBody(job, fbWalk, walk);
+      ASSERT_EQ(small.owner, walk.owner) << label << ", tile " << tile;
+      fragments[0] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, small, fs, fbSmall);
+      fragments[1] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, walk, fs, fbWalk);
+    }
+    EXPECT_EQ(fragments[0], fragments[1]) << label;
+    EXPECT_GT(fragments[0], 100u) << label;
+    EXPECT_EQ(std::memcmp(fbSmall.colors().data(), fbWalk.colors().data(), fbSmall.colors().size() * sizeof(glm::vec4)), 0)
+        << label;
+    EXPECT_EQ(std::memcmp(fbSmall.depths().data(), fbWalk.depths().data(), fbSmall.depths().size() * sizeof(float)), 0)
+        << label;
+    EXPECT_EQ(fbSmall.primitiveIds(), fbWalk.primitiveIds()) << label;
+  }
+}
+
 // A tile binned one triangle is rasterized and shaded in one pass
 // (rasterize.h shadeSingleTriangle); every other tile, and every tile with
 // fuseSingleTriangle off, takes the two deferred passes. Both must give the
