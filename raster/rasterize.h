@@ -217,6 +217,8 @@ struct DepthOrderings {
         greater(depthPasses(f, 1.0f, 0.0f) ? -1 : 0),
         unordered(f == DepthFunc::NotEqual || f == DepthFunc::Always ? -1 : 0) {}
   BoolLanes passes(const FloatLanes& z, const FloatLanes& stored) const {
+    // Less (the default function) is the one ordering: one compare.
+    if (less && !equal && !greater && !unordered) return BoolLanes{z.v < stored.v};
     const MaskVector lt = z.v < stored.v, eq = z.v == stored.v, gt = z.v > stored.v;
     return BoolLanes{(lt & less) | (eq & equal) | (gt & greater) | (~(lt | eq | gt) & unordered)};
   }
@@ -248,9 +250,10 @@ inline void weightsOfPixels(const SetupTriangle& t, const int* x, const int* y, 
   }
 }
 
-// Calls visit(xs, y, on, weights) for every block row (xs a multiple of
-// kLanes) in which some pixel of the triangle inside `rect` is covered and
-// passes the depth test; writes depth where enabled. weights[k] holds vertex
+// Calls visit(xs, y, on, bits, weights) for every block row (xs a multiple
+// of kLanes) in which some pixel of the triangle inside `rect` is covered and
+// passes the depth test (`on` those lanes, `bits` their mask); writes depth
+// where enabled. weights[k] holds vertex
 // k's screen weight at the lanes that are on and 1/3 elsewhere, so nothing
 // downstream sees an infinity or NaN from outside the triangle; computed only
 // when the depth test or the visitor (kVisitWeights) needs them.
@@ -299,20 +302,22 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
       // Classify the block against each edge: outside, inside, or crossing.
       bool rejected = false;
       int crossing[3], crossingCount = 0;
+      std::int64_t blockValue[3];  // at the block's first pixel centre
       for (int k = 0; k < 3; ++k) {
-        const std::int64_t v = origin[k] + std::int64_t(bx - bx0) * edge[k].stepX;
+        const std::int64_t v = blockValue[k] = origin[k] + std::int64_t(bx - bx0) * edge[k].stepX;
         if (v + edge[k].highest <= edge[k].threshold) rejected = true;
         if (v + edge[k].lowest <= edge[k].threshold) crossing[crossingCount++] = k;
       }
       if (rejected) continue;
       // Columns of the block inside the triangle's box and the tile.
       const int colFirst = bx > x0 ? bx : x0, colLast = bx + kBlockSize - 1 < x1 ? bx + kBlockSize - 1 : x1;
-      const BoolLanes columns = lanesFromBits(((LaneMask(2) << (colLast - bx)) - 1u) & ~((LaneMask(1) << (colFirst - bx)) - 1u));
+      const LaneMask columnBits = ((LaneMask(2) << (colLast - bx)) - 1u) & ~((LaneMask(1) << (colFirst - bx)) - 1u);
+      const BoolLanes columns = lanesFromBits(columnBits);
 
       for (int y = rowFirst; y <= rowLast; ++y) {
         std::int64_t rowValue[3];
         for (int k = 0; k < 3; ++k) {
-          rowValue[k] = origin[k] + std::int64_t(bx - bx0) * edge[k].stepX + std::int64_t(y - by) * edge[k].stepY;
+          rowValue[k] = blockValue[k] + std::int64_t(y - by) * edge[k].stepY;
         }
         BoolLanes on = columns;
         for (int c = 0; c < crossingCount; ++c) {
@@ -325,7 +330,11 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
             on.v &= __builtin_convertvector(inside, MaskVector);
           }
         }
-        if (!anyLane(on)) continue;
+        // A block no edge crosses has every column of the box covered (and
+        // the box has at least one column in every block walked): no
+        // movemask for it.
+        LaneMask bits = crossingCount > 0 ? bitsFromLanes(on) : columnBits;
+        if (bits == 0) continue;
 
         FloatLanes weights[3];
         if (kVisitWeights || depth.test) {
@@ -350,7 +359,8 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
           }
           const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
           on = on && orderings.passes(z, stored);
-          if (!anyLane(on)) continue;
+          bits = bitsFromLanes(on);
+          if (bits == 0) continue;
           if (writeDepth) {
             const FloatLanes updated = lanesSelect(on, z, stored);
             if (inImage == kLanes) {
@@ -360,7 +370,7 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
             }
           }
         }
-        visit(bx, y, on, weights);
+        visit(bx, y, on, bits, weights);
       }
     }
   }
@@ -533,7 +543,7 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
         continue;
       }
       coverTriangle<false>(chunk.triangles[triangle], rect, job.depth, fb,
-                           [&](int xs, int y, const BoolLanes& on, const FloatLanes (&)[3]) {
+                           [&](int xs, int y, const BoolLanes& on, LaneMask, const FloatLanes (&)[3]) {
                              std::uint32_t* row = scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(stride) +
                                                   std::size_t(xs - rect.x0);
                              MaskVector owner;
@@ -755,8 +765,7 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
     packet.mask = 0;
     runCount = 0;
   };
-  coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&w)[3]) {
-    const LaneMask bits = bitsFromLanes(on);
+  coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes&, LaneMask bits, const FloatLanes (&w)[3]) {
     setRunCoordinates(packet, runCount * kLanes, xs, y);
     for (int k = 0; k < 3; ++k) runWeights[k][runCount] = w[k];  // 1/3 in the lanes that are off
     packet.mask |= bits << (runCount * kLanes);
@@ -1020,8 +1029,7 @@ std::uint64_t rasterizeImmediateBody(const TileJob& job, const FS& fs, Framebuff
     for (std::uint32_t triangle : chunk.bin(job.tile)) {
       const SetupTriangle& t = chunk.triangles[triangle];
       const TriangleVaryings<kLanes, kVaryings> interpolation(chunk, triangle);
-      coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes& on, const FloatLanes (&weights)[3]) {
-        const LaneMask mask = bitsFromLanes(on);
+      coverTriangle<true>(t, job.rect, job.depth, fb, [&](int xs, int y, const BoolLanes&, LaneMask mask, const FloatLanes (&weights)[3]) {
         FragmentContext ctx{t.primitiveId, t.frontFacing, mask, {}, {}};
         setRunCoordinates(ctx, 0, xs, y);
         shadePacket<kLanes, kVaryings, FS>(interpolation, weights, ctx, fs, fb, job.writePrimitiveIds);
