@@ -20,6 +20,9 @@
 // fit in int32 with a factor 2 to spare; larger triangles take the same code
 // in int64 (setup.h bounds every edge value below 2^49). The covered set is
 // exactly the pixels with E > threshold for all three edges, as before.
+// Small triangles: in the deferred first pass, a triangle whose box inside
+// the tile is at most 8x8 pixels skips the block walk and covers one run of
+// 8 lanes per row of its box (coverSmallTriangleOwners, with its own bound).
 //
 // Screen weights. A covered pixel's weight of vertex k is float(E_k) / (2
 // area) with E_k its exact edge value; E_k is evaluated in double, where it
