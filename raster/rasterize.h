@@ -390,6 +390,15 @@ void coverTriangle(const SetupTriangle& t, const TileRect& rect, const DepthStat
   }
 }
 
+// Pass 1's record of a block row or run: the 8 owner slots from `row` on
+// take `slotLanes` where `on`, and keep their value elsewhere.
+inline void markOwners(std::uint32_t* row, const BoolLanes& on, const MaskVector& slotLanes) {
+  MaskVector owners;
+  std::memcpy(&owners, row, sizeof owners);
+  owners = (on.v & slotLanes) | (~on.v & owners);
+  std::memcpy(row, &owners, sizeof owners);
+}
+
 // Deferred pass 1 of a small triangle: one whose box inside the tile is at
 // most 8 pixels wide and 8 tall (most triangles of a dense mesh, e.g. the
 // bunny's ~17-pixel ones, which usually straddle two 8x8 blocks). Each row
@@ -454,11 +463,7 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
         std::memcpy(depthRow, &updated.v, sizeof updated.v);
       }
     }
-    std::uint32_t* row = owner + (std::size_t(y - rect.y0) << strideShift) + std::size_t(xs - rect.x0);
-    MaskVector owners;
-    std::memcpy(&owners, row, sizeof owners);
-    owners = (on.v & slotLanes) | (~on.v & owners);
-    std::memcpy(row, &owners, sizeof owners);
+    markOwners(owner + (std::size_t(y - rect.y0) << strideShift) + std::size_t(xs - rect.x0), on, slotLanes);
     for (int k = 0; k < 3; ++k) value[k] += stepY[k];
   }
   return true;
@@ -547,12 +552,9 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
       }
       coverTriangle<false>(chunk.triangles[triangle], rect, job.depth, fb,
                            [&](int xs, int y, const BoolLanes& on, LaneMask, const FloatLanes (&)[3]) {
-                             std::uint32_t* row = scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(stride) +
-                                                  std::size_t(xs - rect.x0);
-                             MaskVector owner;
-                             std::memcpy(&owner, row, sizeof owner);
-                             owner = (on.v & slotLanes) | (~on.v & owner);
-                             std::memcpy(row, &owner, sizeof owner);
+                             markOwners(scratch.owner.data() + std::size_t(y - rect.y0) * std::size_t(stride) +
+                                            std::size_t(xs - rect.x0),
+                                        on, slotLanes);
                            });
     }
   }
