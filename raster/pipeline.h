@@ -539,8 +539,13 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
     TileScratch& scratch = tileScratch_[worker];
     for (std::size_t b = begin; b < end; ++b) {
       const std::size_t tile = busy[b];
-      const TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
-      if (pendingClear) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
+      TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
+      if (pendingClear) {
+        // A tile the draw writes whole is not cleared first (rasterize.h
+        // tileWrittenWhole): its planes are written once instead of twice.
+        if constexpr (!kShadesEveryFragment<FS>) job.depthPassesEverywhere = tileWrittenWhole(job, *pendingClear);
+        if (!job.depthPassesEverywhere) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
+      }
       if constexpr (kShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {

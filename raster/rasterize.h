@@ -102,6 +102,14 @@ struct TileJob {
   // sends every triangle through the block walk (the test that both give
   // the same bytes).
   bool smallTrianglePath = true;
+  // A tile with one triangle that covers all of it is shaded in rows of
+  // packets (shadeCoveredTile); false sends it through the block walk (the
+  // test that both give the same bytes).
+  bool coveredTilePath = true;
+  // Set by the pipeline where it left out the tile's deferred clear
+  // (tileWrittenWhole): the stored depth is not read (every fragment passes
+  // for sure) and every pixel of every plane is written.
+  bool depthPassesEverywhere = false;
 };
 
 // Per-task working memory of the deferred order, reused across tiles. One
@@ -209,6 +217,19 @@ inline LaneMask bitsFromLanes(const BoolLanes& on) {
 
 inline bool anyLane(const BoolLanes& on) { return bitsFromLanes(on) != 0; }
 
+// bitsFromLanes for 8 or 16 lanes (lane l is bit l).
+template <int N>
+inline LaneMask bitsFromLanesOf(const BasicBoolLanes<N>& on) {
+  static_assert(N == kLanes || N == 2 * kLanes);
+  if constexpr (N == kLanes) {
+    return bitsFromLanes(on);
+  } else {
+    const BoolLanes low{__builtin_shufflevector(on.v, on.v, 0, 1, 2, 3, 4, 5, 6, 7)};
+    const BoolLanes high{__builtin_shufflevector(on.v, on.v, 8, 9, 10, 11, 12, 13, 14, 15)};
+    return bitsFromLanes(low) | (bitsFromLanes(high) << kLanes);
+  }
+}
+
 // depthPasses for 8 lanes without a branch: the function as the set of
 // orderings (less, equal, greater, unordered) it accepts. Unordered (a NaN
 // stored depth) passes exactly where depthPasses does: NotEqual and Always.
@@ -224,6 +245,19 @@ struct DepthOrderings {
     if (less && !equal && !greater && !unordered) return BoolLanes{z.v < stored.v};
     const MaskVector lt = z.v < stored.v, eq = z.v == stored.v, gt = z.v > stored.v;
     return BoolLanes{(lt & less) | (eq & equal) | (gt & greater) | (~(lt | eq | gt) & unordered)};
+  }
+  // 16 lanes as two halves of 8: written on 16-lane vectors, GCC 12 turned
+  // the compares into 16 scalar comparisons each (48 vcomiss per packet in
+  // the AVX-512 kernels).
+  BasicBoolLanes<2 * kLanes> passes(const BasicFloatLanes<2 * kLanes>& z,
+                                    const BasicFloatLanes<2 * kLanes>& stored) const {
+    const BoolLanes low = passes(FloatLanes(__builtin_shufflevector(z.v, z.v, 0, 1, 2, 3, 4, 5, 6, 7)),
+                                 FloatLanes(__builtin_shufflevector(stored.v, stored.v, 0, 1, 2, 3, 4, 5, 6, 7)));
+    const BoolLanes high =
+        passes(FloatLanes(__builtin_shufflevector(z.v, z.v, 8, 9, 10, 11, 12, 13, 14, 15)),
+               FloatLanes(__builtin_shufflevector(stored.v, stored.v, 8, 9, 10, 11, 12, 13, 14, 15)));
+    return BasicBoolLanes<2 * kLanes>{
+        __builtin_shufflevector(low.v, high.v, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)};
   }
 };
 
@@ -742,6 +776,181 @@ void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<
   storePacket<N>(rgba, t.primitiveId, ctx, fb, writePrimitiveIds);
 }
 
+// Whether the triangle covers every pixel centre of `rect`: each edge value
+// is affine in the pixel, so its minimum over the rectangle is at a corner.
+inline bool triangleCoversRect(const SetupTriangle& t, const TileRect& rect) {
+  for (int k = 0; k < 3; ++k) {
+    const EdgeFunction& e = t.edge[k];
+    const std::int64_t threshold = e.threshold();
+    if (edgeValueAt(e, rect.x0, rect.y0) <= threshold || edgeValueAt(e, rect.x1 - 1, rect.y0) <= threshold ||
+        edgeValueAt(e, rect.x0, rect.y1 - 1) <= threshold || edgeValueAt(e, rect.x1 - 1, rect.y1 - 1) <= threshold) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Whether every fragment the triangle has in `rect` passes `func` against a
+// stored depth of `stored` for certain. The window depth a pixel gets,
+// z = fl(fl(fl(w0 z0) + fl(w1 z1)) + fl(w2 z2)) with w_k = fl(fl(E_k) s) and
+// s = fl(1 / 2A), is at most (1 + 2^-24)^7 < 1 + 2^-20 times the exact
+// z = sum_k (E_k / 2A) z_k when every z_k >= 0 (each rounding multiplies by
+// at most 1 + 2^-24, and no term is negative); the exact z is affine in the
+// pixel, so its maximum over the rectangle is at a corner, computed here in
+// double (relative error ~2^-50, inside the margin). Only Less, LEqual and
+// Always answer true. The triangle must cover the rectangle.
+inline bool depthPassesInRect(const SetupTriangle& t, const TileRect& rect, DepthFunc func, float stored) {
+  if (func == DepthFunc::Always) return true;
+  if (func != DepthFunc::Less && func != DepthFunc::LEqual) return false;
+  for (float z : t.zWindow) {
+    if (!(z >= 0.0f)) return false;  // negative or NaN: the bound above does not hold
+  }
+  double highest = 0.0;
+  for (int corner = 0; corner < 4; ++corner) {
+    const int x = corner & 1 ? rect.x1 - 1 : rect.x0, y = corner & 2 ? rect.y1 - 1 : rect.y0;
+    double e[3];
+    for (int k = 0; k < 3; ++k) e[k] = double(edgeValueAt(t.edge[k], x, y));  // exact (below 2^49)
+    // E_0 + E_1 + E_2 = 2A at every point (the three sub-triangles).
+    const double z = (e[0] * t.zWindow[0] + e[1] * t.zWindow[1] + e[2] * t.zWindow[2]) / (e[0] + e[1] + e[2]);
+    highest = z > highest ? z : highest;
+  }
+  const double bound = highest * (1.0 + 0x1p-20);
+  return func == DepthFunc::Less ? bound < double(stored) : bound <= double(stored);
+}
+
+// Whether a tile's deferred clear can be left out: its only triangle (over
+// all chunks) covers it, writes depth, and passes the depth test against the
+// clear value at every pixel for sure, so the draw writes every pixel of
+// every plane. The pipeline then sets TileJob::depthPassesEverywhere and
+// does not clear the tile. The tile's width must be a multiple of 16, so
+// that the covered-tile path takes it at every packet width.
+inline bool tileWrittenWhole(const TileJob& job, const ClearValues& clear) {
+  if (!job.depth.test || !job.depth.write || !job.fuseSingleTriangle || !job.coveredTilePath) return false;
+  if ((job.rect.x1 - job.rect.x0) % kWideLanes != 0) return false;
+  const SetupTriangle* only = nullptr;
+  for (const SetupChunk& chunk : job.chunks) {
+    const std::span<const std::uint32_t> bin = chunk.bin(job.tile);
+    if (bin.empty()) continue;
+    if (only != nullptr || bin.size() > 1) return false;
+    only = &chunk.triangles[bin.front()];
+  }
+  return only != nullptr && triangleCoversRect(*only, job.rect) &&
+         depthPassesInRect(*only, job.rect, job.depth.func, clear.depth);
+}
+
+// Writes N shaded pixels (x .. x + N - 1, y), every lane: one contiguous
+// store per plane.
+template <int N>
+inline void storeWholeRow(const BasicFloatLanes<N> (&rgba)[4], int x, int y, std::uint32_t primitiveId,
+                          Framebuffer& fb, bool writePrimitiveIds) {
+  if (fb.colorPlane() == ColorPlane::Unorm8) {
+    const auto packed = lanesPackUnorm8<N>(rgba);
+    std::memcpy(&fb.rgba8(x, y), &packed, sizeof packed);
+  } else {
+    for (int s = 0; s < N / kLanes; ++s) {
+      const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
+                                 segmentLanes(rgba[3], s)};
+      storeRgbaRun(run, &fb.color(x + s * kLanes, y));
+    }
+  }
+  if (writePrimitiveIds) {
+    const MaskVector ids = MaskVector{} + std::int32_t(primitiveId);
+    for (int s = 0; s < N / kLanes; ++s) std::memcpy(&fb.primitiveId(x + s * kLanes, y), &ids, sizeof ids);
+  }
+}
+
+// Deferred pass 2 of a tile whose only triangle covers all of it
+// (triangleCoversRect) and whose width is a multiple of N: no coverage test
+// at all; each row is walked in packets of N contiguous pixels, their edge
+// values stepped exactly in double from the row's first pixel (integers
+// below 2^49: every sum exact), so the weights, depth and varyings are
+// those of the block walk bit for bit. A packet lives in registers from its
+// weights to its store: the block walk's packets of two 8-pixel rows went
+// through memory between the two (a store-forwarding stall per packet, a
+// tenth of a full-screen Gouraud layer in perf) and were checked run by run
+// before the store.
+template <class FS, int N, bool kDepthPassesEverywhere>
+std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std::uint32_t triangle, const FS& fs,
+                               Framebuffer& fb) {
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  constexpr int kRuns = N / kLanes;
+  using L = BasicFloatLanes<N>;
+  const SetupTriangle& t = chunk.triangles[triangle];
+  const TileRect& rect = job.rect;
+  const TriangleVaryings<N, kVaryings> interpolation(chunk, triangle);
+  const L invDoubleArea(t.invDoubleArea);
+  const L zWindow[3] = {L(t.zWindow[0]), L(t.zWindow[1]), L(t.zWindow[2])};
+  const bool writeDepth = job.depth.test && job.depth.write;
+  const DepthOrderings orderings(job.depth.func);
+  DoubleVector laneStep[3][kRuns];  // stepX * l for lane l, exact
+  double packetStep[3];             // stepX * N, exact
+  for (int k = 0; k < 3; ++k) {
+    const double stepX = double(t.edge[k].a * kSubpixelOne);
+    for (int r = 0; r < kRuns; ++r) laneStep[k][r] = stepX * (kLaneIndices + double(r * kLanes));
+    packetStep[k] = stepX * N;
+  }
+  BasicFragmentContext<N> ctx;
+  ctx.primitiveId = t.primitiveId;
+  ctx.frontFacing = t.frontFacing;
+  using Int = BasicMaskVector<N>;
+  Int laneX;
+  for (int l = 0; l < N; ++l) laneX[l] = l;
+  std::uint64_t shaded = 0;
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    double value[3];  // edge k at the packet's first pixel
+    for (int k = 0; k < 3; ++k) value[k] = double(edgeValueAt(t.edge[k], rect.x0, y));
+    for (int x = rect.x0; x < rect.x1; x += N) {
+      L weights[3];
+      for (int k = 0; k < 3; ++k) {
+        FloatLanes parts[kRuns];
+        for (int r = 0; r < kRuns; ++r) {
+          parts[r] = FloatLanes(__builtin_convertvector(value[k] + laneStep[k][r], FloatVector));
+        }
+        weights[k] = concatLanes<N>(parts) * invDoubleArea;
+        value[k] += packetStep[k];
+      }
+      LaneMask mask = kAllLanesOf<N>;
+      if constexpr (kDepthPassesEverywhere) {
+        // Every fragment passes (tileWrittenWhole): depth is written, not read.
+        const L z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
+        std::memcpy(&fb.depth(x, y), &z.v, sizeof z.v);
+      } else if (job.depth.test) {
+        float* depthRow = &fb.depth(x, y);
+        L stored;
+        std::memcpy(&stored.v, depthRow, sizeof stored.v);
+        const L z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
+        const BasicBoolLanes<N> on = orderings.passes(z, stored);
+        mask = bitsFromLanesOf(on);
+        if (mask == 0) continue;
+        if (writeDepth) {
+          const L updated = lanesSelect(on, z, stored);
+          std::memcpy(depthRow, &updated.v, sizeof updated.v);
+        }
+      }
+      ctx.mask = mask;
+      const Int px = laneX + x, py = Int{} + y;
+      std::memcpy(ctx.x, &px, sizeof px);
+      std::memcpy(ctx.y, &py, sizeof py);
+      typename FS::template Varyings<L> packet;
+      if constexpr (kVaryings > 0) {
+        L soa[kVaryings];
+        interpolateVaryings(interpolation, weights, soa);
+        static_assert(sizeof(packet) == sizeof(soa));
+        std::memcpy(&packet, soa, sizeof(soa));
+      }
+      const LaneVec4<L> color = fs.shadeFragments(packet, ctx);
+      const L rgba[4] = {clampUnit(color.x), clampUnit(color.y), clampUnit(color.z), clampUnit(color.w)};
+      if (mask == kAllLanesOf<N>) {
+        storeWholeRow<N>(rgba, x, y, t.primitiveId, fb, job.writePrimitiveIds);
+      } else {
+        storePacket<N>(rgba, t.primitiveId, ctx, fb, job.writePrimitiveIds);
+      }
+      shaded += std::uint64_t(std::popcount(mask));
+    }
+  }
+  return shaded;
+}
+
 // Deferred order, pass 2 of a tile with one triangle (coverDeferredBody):
 // coverage, depth test and write as pass 1 does them, and each depth-passing
 // block row shaded at once, kRuns rows (with their own masks) per packet.
@@ -752,6 +961,10 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   using L = BasicFloatLanes<N>;
   const SetupChunk& chunk = *slot.chunk;
   const SetupTriangle& t = chunk.triangles[slot.triangle];
+  if (job.depthPassesEverywhere) return shadeCoveredTile<FS, N, true>(job, chunk, slot.triangle, fs, fb);
+  if (job.coveredTilePath && (job.rect.x1 - job.rect.x0) % N == 0 && triangleCoversRect(t, job.rect)) {
+    return shadeCoveredTile<FS, N, false>(job, chunk, slot.triangle, fs, fb);
+  }
   const TriangleVaryings<N, kVaryings> interpolation(chunk, slot.triangle);
   BasicFragmentContext<N> packet;  // lanes written before each shade
   packet.primitiveId = t.primitiveId;

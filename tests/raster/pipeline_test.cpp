@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -156,6 +158,82 @@ TEST(DeferredClear, GivesTheBytesOfAnEagerClear) {
         }
         EXPECT_GT(cleared, w * h / 3) << label;
         EXPECT_LT(cleared, w * h * 9 / 10) << label;
+      }
+    }
+  }
+}
+
+// A tile whose only triangle covers it and passes the depth test against the
+// clear value for sure is not cleared (rasterize.h tileWrittenWhole): the
+// draw writes its planes whole. The bytes must be those of an eager clear
+// followed by the same draws, for both colour planes, threads, tile sizes
+// and two widths (one whose last tile column is not a multiple of 16 wide:
+// cleared and drawn as before). The planes start
+// stale (colour 9, NaN depth: a tile left uncleared and not written whole,
+// or whose stale depth was read, shows). The first draw is a quad over the
+// whole viewport, tilted in depth from 0.25 (left) to 0.9 (right) against a
+// clear depth of 0.75, so tiles on the left take the path and those on the
+// right are cleared and drawn as before; the second draw is a triangle in
+// front of part of it.
+TEST(DeferredClear, TilesDrawnWholeSkipTheClearWithTheBytesOfAnEagerClear) {
+  const auto corner = [](float x, float y, float zNdc, float a) {
+    AttrVertex<2> v;
+    v.posClip = glm::vec4(x, y, zNdc, 1.0f);
+    v.attr = {a, 1.0f - a};
+    return v;
+  };
+  const std::vector<AttrVertex<2>> quad = {corner(-1.1f, -1.1f, -0.5f, 0.0f), corner(1.1f, -1.1f, 0.8f, 1.0f),
+                                           corner(1.1f, 1.1f, 0.8f, 0.5f),    corner(-1.1f, -1.1f, -0.5f, 0.0f),
+                                           corner(1.1f, 1.1f, 0.8f, 0.5f),    corner(-1.1f, 1.1f, -0.5f, 0.25f)};
+  const std::vector<AttrVertex<2>> front = {corner(-0.6f, -0.7f, -0.9f, 0.75f), corner(0.7f, -0.2f, -0.9f, 0.5f),
+                                            corner(-0.2f, 0.8f, -0.9f, 1.0f)};
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const glm::vec4 background(0.1f, 0.2f, 0.3f, 1.0f);
+  const float clearDepth = 0.75f;
+  for (raster::ColorPlane plane : {raster::ColorPlane::Float, raster::ColorPlane::Unorm8}) {
+    for (int w : {256, 203}) {
+      for (int threads : {1, 2}) {
+        for (int tile : {32, 64}) {
+          const int h = 149;
+          const std::string label = std::string(plane == raster::ColorPlane::Float ? "float" : "unorm8") +
+                                    " width " + std::to_string(w) + " threads " + std::to_string(threads) +
+                                    " tile " + std::to_string(tile);
+          Renderer renderer({.threads = threads, .tileSize = tile});
+          Framebuffer eager(w, h, raster::PrimitiveIdPlane::Yes, plane),
+              deferred(w, h, raster::PrimitiveIdPlane::Yes, plane);
+          for (Framebuffer* fb : {&eager, &deferred}) fb->clear(glm::vec4(9.0f), std::numeric_limits<float>::quiet_NaN());
+          renderer.clear(eager, background, clearDepth);
+          renderer.clearAtNextDraw(deferred, background, clearDepth);
+          for (Framebuffer* fb : {&eager, &deferred}) {
+            drawList<2>(renderer, *fb, state, std::span<const AttrVertex<2>>(quad), IdColourFS<2>{});
+            drawList<2>(renderer, *fb, state, std::span<const AttrVertex<2>>(front), IdColourFS<2>{}, 2);
+          }
+          if (plane == raster::ColorPlane::Float) {
+            EXPECT_EQ(std::memcmp(eager.colors().data(), deferred.colors().data(), sizeof(glm::vec4) * w * h), 0)
+                << label;
+          } else {
+            EXPECT_EQ(eager.rgba8Pixels(), deferred.rgba8Pixels()) << label;
+          }
+          EXPECT_EQ(std::memcmp(eager.depths().data(), deferred.depths().data(), sizeof(float) * w * h), 0) << label;
+          EXPECT_EQ(eager.primitiveIds(), deferred.primitiveIds()) << label;
+          // Independently of the eager path: no stale or NaN depth is left,
+          // the left half is drawn (the quad's IDs 0 and 1, or the front
+          // triangle's 2), and the right edge, behind the clear depth, is
+          // the clear values.
+          for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+              const float d = deferred.depth(x, y);
+              ASSERT_TRUE(d >= 0.0f && d <= clearDepth) << label << " at " << x << "," << y;
+              if (x < w / 2) {
+                ASSERT_LT(deferred.primitiveId(x, y), 3u) << label << " at " << x << "," << y;
+                ASSERT_LT(d, clearDepth) << label << " at " << x << "," << y;
+              }
+              if (x == w - 1) ASSERT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive) << label << " at " << x << "," << y;
+            }
+          }
+        }
       }
     }
   }

@@ -1,6 +1,7 @@
 // The per-pixel back end: perspective-correct varyings and screen-linear
 // depth on a slanted quad checked against ray-plane intersection in double,
 // and the framebuffer write (clamping, NaN never stored).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -508,6 +509,201 @@ TEST(DeferredShading, OneTrianglePassGivesTheSameBytesAsTwoPasses) {
     EXPECT_EQ(std::memcmp(fused.colors().data(), every.colors().data(), sizeof(glm::vec4) * kW * kH), 0) << name;
     EXPECT_EQ(fused.primitiveIds(), every.primitiveIds()) << name;
   }
+}
+
+// A tile whose only triangle covers all of it is shaded in rows of packets
+// (rasterize.h shadeCoveredTile) instead of the block walk: the same colour,
+// depth and ID bytes and fragment counts for 8- and 16-lane packets, both
+// colour planes and every depth function (with writes, without, test off).
+// The stored depths are the triangle's own at two pixels in three (so Equal
+// and LEqual pass there and Less does not), random elsewhere, NaN at a few;
+// the framebuffer's last tile column is 11 pixels wide (not a multiple of
+// the packet width: the block walk there).
+TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
+  constexpr int kW = 203, kH = 121, kTile = 32;
+  const raster::Viewport viewport{kW, kH};
+  const raster::TileGrid grid(kW, kH, kTile);
+  raster::SetupChunk chunk;
+  chunk.reset(2);
+  // One perspective triangle over the whole viewport: x, y in NDC, z, w,
+  // then the two varyings.
+  const float v[3][6] = {{-1.5f * 1.0f, -1.5f * 1.0f, 0.3f * 1.0f, 1.0f, 0.0f, 1.0f},
+                         {3.5f * 2.5f, -1.5f * 2.5f, 0.9f * 2.5f, 2.5f, 1.0f, 0.25f},
+                         {-1.5f * 0.7f, 3.5f * 0.7f, -0.2f * 0.7f, 0.7f, 0.5f, 0.0f}};
+  raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, 0, chunk);
+  ASSERT_EQ(chunk.triangles.size(), 1u);
+  raster::binChunk(grid, chunk);
+  int covered16 = 0;
+  for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+    const raster::TileRect rect = grid.tileRect(tile);
+    ASSERT_TRUE(raster::triangleCoversRect(chunk.triangles[0], rect)) << "tile " << tile;
+    covered16 += (rect.x1 - rect.x0) % raster::kWideLanes == 0;
+  }
+  ASSERT_GT(covered16, 10);
+  ASSERT_LT(covered16, int(grid.tileCount()));
+
+  struct Case {
+    bool test, write;
+    raster::DepthFunc func;
+  };
+  const Case cases[] = {{true, true, raster::DepthFunc::Less},     {true, true, raster::DepthFunc::LEqual},
+                        {true, true, raster::DepthFunc::Greater},  {true, true, raster::DepthFunc::Equal},
+                        {true, true, raster::DepthFunc::NotEqual}, {true, true, raster::DepthFunc::Always},
+                        {true, false, raster::DepthFunc::GEqual},  {false, false, raster::DepthFunc::Less}};
+  for (raster::ColorPlane plane : {raster::ColorPlane::Float, raster::ColorPlane::Unorm8}) {
+    // The stored depths: the triangle's own (drawn with Always), then
+    // replaced at random pixels.
+    Framebuffer prefilled(kW, kH, raster::PrimitiveIdPlane::Yes, plane);
+    prefilled.clear(glm::vec4(0.0f));
+    {
+      raster::DepthState always;
+      always.test = true;
+      always.func = raster::DepthFunc::Always;
+      always.write = true;
+      std::uint64_t packets = 0;
+      const AttrFacingFS<false> fs{&packets};
+      raster::TileScratch scratch;
+      for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+        raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, true};
+        job.coveredTilePath = false;
+        raster::coverDeferredBody(job, prefilled, scratch);
+        raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, prefilled);
+      }
+    }
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<float> depth01(0.0f, 1.0f);
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const std::uint32_t draw = rng() % 64;
+        if (draw == 0) {
+          prefilled.depth(x, y) = std::numeric_limits<float>::quiet_NaN();
+        } else if (draw < 22) {
+          prefilled.depth(x, y) = depth01(rng);
+        }
+      }
+    }
+    for (int lanes : {raster::kLanes, raster::kWideLanes}) {
+      for (const Case& c : cases) {
+        raster::DepthState depth;
+        depth.test = c.test;
+        depth.func = c.func;
+        depth.write = c.write;
+        const std::string label = std::string(plane == raster::ColorPlane::Float ? "float" : "unorm8") + ", " +
+                                  std::to_string(lanes) + " lanes, depth test " + std::to_string(c.test) +
+                                  " write " + std::to_string(c.write) + " func " + std::to_string(int(c.func));
+        std::uint64_t packets = 0;
+        const AttrFacingFS<false> fs{&packets};
+        Framebuffer fbCovered = prefilled, fbWalk = prefilled;
+        raster::TileScratch scratch;
+        std::uint64_t fragments[2] = {0, 0};
+        for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+          raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
+          for (int walk = 0; walk < 2; ++walk) {
+            job.coveredTilePath = walk == 0;
+            Framebuffer& fb = walk == 0 ? fbCovered : fbWalk;
+            raster::coverDeferredBody(job, fb, scratch);
+            fragments[walk] += lanes == raster::kLanes
+                                   ? raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb)
+                                   : raster::shadeDeferredBody<AttrFacingFS<false>, raster::kWideLanes>(job, scratch, fs, fb);
+          }
+        }
+        EXPECT_EQ(fragments[0], fragments[1]) << label;
+        EXPECT_GT(fragments[0], 1000u) << label;
+        if (c.func != raster::DepthFunc::Always && c.test) EXPECT_LT(fragments[0], std::uint64_t(kW * kH)) << label;
+        if (plane == raster::ColorPlane::Float) {
+          EXPECT_EQ(std::memcmp(fbCovered.colors().data(), fbWalk.colors().data(), fbWalk.colors().size() * sizeof(glm::vec4)), 0)
+              << label;
+        } else {
+          EXPECT_EQ(fbCovered.rgba8Pixels(), fbWalk.rgba8Pixels()) << label;
+        }
+        EXPECT_EQ(std::memcmp(fbCovered.depths().data(), fbWalk.depths().data(), fbWalk.depths().size() * sizeof(float)), 0)
+            << label;
+        EXPECT_EQ(fbCovered.primitiveIds(), fbWalk.primitiveIds()) << label;
+      }
+    }
+  }
+}
+
+// depthPassesInRect's bound (rasterize.h): wherever it answers that every
+// fragment of a covered tile passes Less or LEqual against a stored depth,
+// every depth the rasterizer computes there (drawn here with Always) does;
+// and it is not so loose that it refuses a stored depth 2^-18 above the
+// tile's largest. tileWrittenWhole takes such tiles only with depth writes
+// on, and only where the triangle is the tile's only one.
+TEST(DeferredShading, DepthPassesInRectHoldsAtEveryPixelOfTheTile) {
+  constexpr int kW = 203, kH = 121, kTile = 16;
+  const raster::Viewport viewport{kW, kH};
+  const raster::TileGrid grid(kW, kH, kTile);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f), w(0.5f, 2.0f);
+  int checkedTiles = 0, acceptedTiles = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    raster::SetupChunk chunk;
+    chunk.reset(2);
+    float v[3][6];
+    for (int k = 0; k < 3; ++k) {
+      const float wk = w(rng), x = 2.5f * unit(rng), y = 2.5f * unit(rng), z = depth01(rng);
+      const float values[6] = {x * wk, y * wk, (2.0f * z - 1.0f) * wk, wk, 0.5f, 0.25f};
+      std::memcpy(v[k], values, sizeof values);
+    }
+    raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, 0, chunk);
+    if (chunk.triangles.empty()) continue;
+    raster::binChunk(grid, chunk);
+    const raster::SetupTriangle& t = chunk.triangles[0];
+    Framebuffer fb(kW, kH, raster::PrimitiveIdPlane::No);
+    fb.clear(glm::vec4(0.0f));
+    raster::DepthState always;
+    always.test = true;
+    always.func = raster::DepthFunc::Always;
+    always.write = true;
+    std::uint64_t packets = 0;
+    const AttrFacingFS<false> fs{&packets};
+    raster::TileScratch scratch;
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, false};
+      job.coveredTilePath = false;
+      raster::coverDeferredBody(job, fb, scratch);
+      raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb);
+    }
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      const raster::TileRect rect = grid.tileRect(tile);
+      if (!raster::triangleCoversRect(t, rect)) continue;
+      ++checkedTiles;
+      float highest = 0.0f;
+      for (int y = rect.y0; y < rect.y1; ++y) {
+        for (int x = rect.x0; x < rect.x1; ++x) highest = std::max(highest, fb.depth(x, y));
+      }
+      EXPECT_TRUE(raster::depthPassesInRect(t, rect, raster::DepthFunc::Less, highest * (1.0f + 0x1p-18f)))
+          << "trial " << trial << " tile " << tile;
+      EXPECT_FALSE(raster::depthPassesInRect(t, rect, raster::DepthFunc::Greater, 2.0f));
+      for (int step = -4; step <= 64; ++step) {
+        const float stored = highest * (1.0f + float(step) * 0x1p-23f);
+        for (raster::DepthFunc func : {raster::DepthFunc::Less, raster::DepthFunc::LEqual}) {
+          if (!raster::depthPassesInRect(t, rect, func, stored)) continue;
+          ++acceptedTiles;
+          for (int y = rect.y0; y < rect.y1; ++y) {
+            for (int x = rect.x0; x < rect.x1; ++x) {
+              ASSERT_TRUE(raster::depthPasses(func, fb.depth(x, y), stored))
+                  << "trial " << trial << " tile " << tile << " at " << x << "," << y << ": " << fb.depth(x, y)
+                  << " against " << stored;
+            }
+          }
+        }
+      }
+      // Only the tile's triangle, with depth writes, and a width of a multiple of 16.
+      raster::DepthState less;
+      less.test = true;
+      less.func = raster::DepthFunc::Less;
+      less.write = true;
+      const raster::ClearValues clear{glm::vec4(0.0f), 1.5f};
+      const raster::TileJob job{rect, tile, {&chunk, 1}, less, false};
+      EXPECT_EQ(raster::tileWrittenWhole(job, clear), (rect.x1 - rect.x0) % raster::kWideLanes == 0);
+      less.write = false;
+      EXPECT_FALSE(raster::tileWrittenWhole(raster::TileJob{rect, tile, {&chunk, 1}, less, false}, clear));
+    }
+  }
+  EXPECT_GT(checkedTiles, 200);
+  EXPECT_GT(acceptedTiles, checkedTiles);
 }
 
 }  // namespace
