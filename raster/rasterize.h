@@ -41,7 +41,11 @@
 //   bit for bit, while it shades no hidden fragment and fills packets even
 //   for triangles a few pixels wide. The first pass does not depend on the shader
 //   (coverDeferred, compiled once per instruction set in tile_kernels); the
-//   second (shadeDeferred) is compiled per shader.
+//   second (shadeDeferred) is compiled per shader. A tile with one triangle
+//   takes one pass (shadeSingleTriangle); one that the triangle covers whole
+//   is shaded in rows of packets with no coverage test (shadeCoveredTile),
+//   and not even cleared first where the depth test passes for sure against
+//   a pending clear (tileWrittenWhole): a full-screen layer's tiles.
 // - immediate: every fragment that passes the depth test is shaded at once,
 //   packets being the covered pixels of one 8-pixel block row.
 // Every value of a pixel is computed from that pixel's exact edge values, so
@@ -994,17 +998,19 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   return shaded;
 }
 
-// Calls visit(xs, y, mine, bits) for every block row of the box [x0, x1] x
-// [y0, y1] (bx0: x0 rounded down to a block) in which the tile's owner array
-// holds `slotLanes` at some pixel; `mine` has those lanes set, `bits` is
-// their mask. Pass 2's one scan of a triangle's pixels, for both kinds of
-// packet.
+// Calls visit(xs, y, mine, bits) for every run of 8 pixels (xs .. xs + 7,
+// y), xs = first, first + 8, ... up to x1, of the rows y0 .. y1, in which the
+// tile's owner array holds `slotLanes` at some pixel; `mine` has those lanes
+// set, `bits` is their mask. `first` is x0 rounded down to a block (block
+// rows), or for a box at most 8 wide any column with [x0, x1] inside
+// [first, first + 8) inside the tile (firstRunColumn). Pass 2's one scan of
+// a triangle's pixels, for both kinds of packet.
 template <class Visit>
-inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rect, int shift, int bx0, int x1, int y0,
+inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rect, int shift, int first, int x1, int y0,
                                  int y1, const MaskVector& slotLanes, Visit&& visit) {
   for (int y = y0; y <= y1; ++y) {
     const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
-    for (int xs = bx0; xs <= x1; xs += kBlockSize) {
+    for (int xs = first; xs <= x1; xs += kBlockSize) {
       MaskVector owner;
       std::memcpy(&owner, row + (xs - rect.x0), sizeof owner);
       const BoolLanes mine{owner == slotLanes};
@@ -1012,6 +1018,17 @@ inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rec
       if (bits != 0) visit(xs, y, mine, bits);
     }
   }
+}
+
+// Where pass 2 scans a triangle's box [x0, x1] of a tile: a box at most 8
+// pixels wide is one run of 8 per row from x0 (moved left to end at the
+// tile's right edge), as in pass 1's small path, so a triangle that straddles
+// two blocks (most of a dense mesh's) is not visited, weighted and
+// interpolated as two partial block rows per row; otherwise block rows from
+// x0 rounded down to a block. Tiles narrower than 8 take block rows.
+inline int firstRunColumn(const TileRect& rect, int x0, int x1) {
+  if (x1 - x0 < kLanes && rect.x1 - rect.x0 >= kLanes) return x0 < rect.x1 - kLanes ? x0 : rect.x1 - kLanes;
+  return x0 - x0 % kBlockSize;
 }
 
 // Deferred pass 2 for shaders with kPacketsMayMixTriangles (shader_api.h):
@@ -1125,7 +1142,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
         const TriangleVaryings<kLanes, kVaryings> rowInterpolation(chunk, triangle);
         MixedQueue& q = queues[t.frontFacing ? 1 : 0];
-        forEachOwnedBlockRow(scratch, rect, shift, bx0, x1, y0, y1, slotLanes,
+        forEachOwnedBlockRow(scratch, rect, shift, firstRunColumn(rect, x0, x1), x1, y0, y1, slotLanes,
                              [&](int xs, int y, const BoolLanes& mine, LaneMask bits) {
                                FloatLanes w[3];
                                weightsOfRow(t, xs, y, mine, w);
