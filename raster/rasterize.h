@@ -58,6 +58,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -794,32 +795,74 @@ inline bool triangleCoversRect(const SetupTriangle& t, const TileRect& rect) {
   return true;
 }
 
-// Whether every fragment the triangle has in `rect` passes `func` against a
-// stored depth of `stored` for certain. The window depth a pixel gets,
-// z = fl(fl(fl(w0 z0) + fl(w1 z1)) + fl(w2 z2)) with w_k = fl(fl(E_k) s) and
-// s = fl(1 / 2A), is at most (1 + 2^-24)^7 < 1 + 2^-20 times the exact
+// Bounds on the window depths the rasterizer computes for a triangle inside
+// a rectangle it covers. A pixel's depth, z = fl(fl(fl(w0 z0) + fl(w1 z1)) +
+// fl(w2 z2)) with w_k = fl(fl(E_k) s) and s = fl(1 / 2A), is within a factor
+// (1 +- 2^-24)^7, so strictly within 1 +- 2^-20, of the exact
 // z = sum_k (E_k / 2A) z_k when every z_k >= 0 (each rounding multiplies by
-// at most 1 + 2^-24, and no term is negative); the exact z is affine in the
-// pixel, so its maximum over the rectangle is at a corner, computed here in
-// double (relative error ~2^-50, inside the margin). Only Less, LEqual and
-// Always answer true. The triangle must cover the rectangle.
-inline bool depthPassesInRect(const SetupTriangle& t, const TileRect& rect, DepthFunc func, float stored) {
-  if (func == DepthFunc::Always) return true;
-  if (func != DepthFunc::Less && func != DepthFunc::LEqual) return false;
+// a factor in [1 - 2^-24, 1 + 2^-24], and no term is negative); the exact z
+// is affine in the pixel, so its extremes over the rectangle are at corners,
+// computed here in double (relative error ~2^-50, inside the margin).
+// Returns false where a z_k is negative or NaN (no bound).
+inline bool depthBoundsInRect(const SetupTriangle& t, const TileRect& rect, double& lowest, double& highest) {
   for (float z : t.zWindow) {
-    if (!(z >= 0.0f)) return false;  // negative or NaN: the bound above does not hold
+    if (!(z >= 0.0f)) return false;
   }
-  double highest = 0.0;
+  lowest = 1e300;
+  highest = 0.0;
   for (int corner = 0; corner < 4; ++corner) {
     const int x = corner & 1 ? rect.x1 - 1 : rect.x0, y = corner & 2 ? rect.y1 - 1 : rect.y0;
     double e[3];
     for (int k = 0; k < 3; ++k) e[k] = double(edgeValueAt(t.edge[k], x, y));  // exact (below 2^49)
     // E_0 + E_1 + E_2 = 2A at every point (the three sub-triangles).
     const double z = (e[0] * t.zWindow[0] + e[1] * t.zWindow[1] + e[2] * t.zWindow[2]) / (e[0] + e[1] + e[2]);
+    lowest = z < lowest ? z : lowest;
     highest = z > highest ? z : highest;
   }
-  const double bound = highest * (1.0 + 0x1p-20);
-  return func == DepthFunc::Less ? bound < double(stored) : bound <= double(stored);
+  lowest *= 1.0 - 0x1p-20;
+  highest *= 1.0 + 0x1p-20;
+  return true;
+}
+
+// Whether every fragment the triangle has in `rect` (which it covers)
+// passes `func` against a stored depth of `stored` for certain
+// (depthBoundsInRect). Only Less, LEqual and Always can answer true.
+inline bool depthPassesInRect(const SetupTriangle& t, const TileRect& rect, DepthFunc func, float stored) {
+  if (func == DepthFunc::Always) return true;
+  if (func != DepthFunc::Less && func != DepthFunc::LEqual) return false;
+  double lowest, highest;
+  if (!depthBoundsInRect(t, rect, lowest, highest)) return false;
+  return func == DepthFunc::Less ? highest < double(stored) : highest <= double(stored);
+}
+
+// Whether every fragment the triangle has in `rect` (which it covers) fails
+// `func` against stored depths whose largest is `storedMax` (NaN depths
+// fail Less and LEqual anyway) for certain. Only Less and LEqual can answer
+// true.
+inline bool depthFailsInRect(const SetupTriangle& t, const TileRect& rect, DepthFunc func, float storedMax) {
+  if (func != DepthFunc::Less && func != DepthFunc::LEqual) return false;
+  double lowest, highest;
+  if (!depthBoundsInRect(t, rect, lowest, highest)) return false;
+  return func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
+}
+
+// The largest stored depth of a rectangle whose width is a multiple of 8,
+// NaN depths left out (-infinity if every one is NaN). Takes the
+// framebuffer non-const for its row pointers (the const accessor returns
+// values).
+inline float storedDepthMax(Framebuffer& fb, const TileRect& rect) {
+  FloatLanes highest(-std::numeric_limits<float>::infinity());
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const float* row = &fb.depth(rect.x0, y);
+    for (int x = 0; x < rect.x1 - rect.x0; x += kLanes) {
+      FloatLanes stored;
+      std::memcpy(&stored.v, row + x, sizeof stored.v);
+      highest = lanesMax(stored, highest);  // a NaN stored depth keeps `highest`
+    }
+  }
+  float result = highest[0];
+  for (int l = 1; l < kLanes; ++l) result = lanesMax(highest[l], result);
+  return result;
 }
 
 // Whether a tile's deferred clear can be left out: its only triangle (over
@@ -892,6 +935,15 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
     const double stepX = double(t.edge[k].a * kSubpixelOne);
     for (int r = 0; r < kRuns; ++r) laneStep[k][r] = stepX * (kLaneIndices + double(r * kLanes));
     packetStep[k] = stepX * N;
+  }
+  // A tile behind what is drawn already (a layer under another, drawn front
+  // to back): one pass over its stored depths instead of a depth test per
+  // packet.
+  if constexpr (!kDepthPassesEverywhere) {
+    if (job.depth.test && (job.depth.func == DepthFunc::Less || job.depth.func == DepthFunc::LEqual) &&
+        depthFailsInRect(t, rect, job.depth.func, storedDepthMax(fb, rect))) {
+      return 0;
+    }
   }
   BasicFragmentContext<N> ctx;
   ctx.primitiveId = t.primitiveId;

@@ -230,7 +230,9 @@ TEST(DeferredClear, TilesDrawnWholeSkipTheClearWithTheBytesOfAnEagerClear) {
                 ASSERT_LT(deferred.primitiveId(x, y), 3u) << label << " at " << x << "," << y;
                 ASSERT_LT(d, clearDepth) << label << " at " << x << "," << y;
               }
-              if (x == w - 1) ASSERT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive) << label << " at " << x << "," << y;
+              if (x == w - 1) {
+                ASSERT_EQ(deferred.primitiveId(x, y), raster::kNoPrimitive) << label << " at " << x << "," << y;
+              }
             }
           }
         }

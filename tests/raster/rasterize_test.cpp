@@ -582,18 +582,42 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
         }
       }
     }
+    // A second set of stored depths in front of the triangle (0.05, NaN at
+    // a few pixels), but for one pixel at 1 in two tiles out of three: the
+    // other tiles take the early exit for a tile the triangle is behind for
+    // sure (depthFailsInRect), and a tile that took it wrongly would miss
+    // its one visible pixel.
+    Framebuffer inFront = prefilled;
+    int tilesBehind = 0, visibleInFront = 0;
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) inFront.depth(x, y) = rng() % 64 == 0 ? std::numeric_limits<float>::quiet_NaN() : 0.05f;
+    }
+    for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
+      const raster::TileRect rect = grid.tileRect(tile);
+      if (tile % 3 != 0) {
+        inFront.depth(rect.x0 + int(rng() % unsigned(rect.x1 - rect.x0)), rect.y0 + int(rng() % unsigned(rect.y1 - rect.y0))) = 1.0f;
+        ++visibleInFront;
+      } else if ((rect.x1 - rect.x0) % raster::kWideLanes == 0) {
+        ASSERT_TRUE(raster::depthFailsInRect(chunk.triangles[0], rect, raster::DepthFunc::Less,
+                                             raster::storedDepthMax(inFront, rect)));
+        ++tilesBehind;
+      }
+    }
+    ASSERT_GT(tilesBehind, 5);
     for (int lanes : {raster::kLanes, raster::kWideLanes}) {
       for (const Case& c : cases) {
+       for (const Framebuffer* start : {&prefilled, &inFront}) {
         raster::DepthState depth;
         depth.test = c.test;
         depth.func = c.func;
         depth.write = c.write;
         const std::string label = std::string(plane == raster::ColorPlane::Float ? "float" : "unorm8") + ", " +
                                   std::to_string(lanes) + " lanes, depth test " + std::to_string(c.test) +
-                                  " write " + std::to_string(c.write) + " func " + std::to_string(int(c.func));
+                                  " write " + std::to_string(c.write) + " func " + std::to_string(int(c.func)) +
+                                  (start == &inFront ? ", stored in front" : "");
         std::uint64_t packets = 0;
         const AttrFacingFS<false> fs{&packets};
-        Framebuffer fbCovered = prefilled, fbWalk = prefilled;
+        Framebuffer fbCovered = *start, fbWalk = *start;
         raster::TileScratch scratch;
         std::uint64_t fragments[2] = {0, 0};
         for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
@@ -608,8 +632,14 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
           }
         }
         EXPECT_EQ(fragments[0], fragments[1]) << label;
-        EXPECT_GT(fragments[0], 1000u) << label;
-        if (c.func != raster::DepthFunc::Always && c.test) EXPECT_LT(fragments[0], std::uint64_t(kW * kH)) << label;
+        if (start == &prefilled) {
+          EXPECT_GT(fragments[0], 1000u) << label;
+        } else if (c.test && c.func == raster::DepthFunc::Less) {
+          EXPECT_EQ(fragments[0], std::uint64_t(visibleInFront)) << label;  // the pixels at 1
+        }
+        if (start == &prefilled && c.func != raster::DepthFunc::Always && c.test) {
+          EXPECT_LT(fragments[0], std::uint64_t(kW * kH)) << label;
+        }
         if (plane == raster::ColorPlane::Float) {
           EXPECT_EQ(std::memcmp(fbCovered.colors().data(), fbWalk.colors().data(), fbWalk.colors().size() * sizeof(glm::vec4)), 0)
               << label;
@@ -619,18 +649,19 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
         EXPECT_EQ(std::memcmp(fbCovered.depths().data(), fbWalk.depths().data(), fbWalk.depths().size() * sizeof(float)), 0)
             << label;
         EXPECT_EQ(fbCovered.primitiveIds(), fbWalk.primitiveIds()) << label;
+       }
       }
     }
   }
 }
 
-// depthPassesInRect's bound (rasterize.h): wherever it answers that every
-// fragment of a covered tile passes Less or LEqual against a stored depth,
-// every depth the rasterizer computes there (drawn here with Always) does;
-// and it is not so loose that it refuses a stored depth 2^-18 above the
-// tile's largest. tileWrittenWhole takes such tiles only with depth writes
+// depthPassesInRect's and depthFailsInRect's bounds (rasterize.h): wherever
+// they answer that every fragment of a covered tile passes (fails) Less or
+// LEqual against a stored depth, every depth the rasterizer computes there
+// (drawn here with Always) does; and they are not so loose that they refuse
+// a stored depth 2^-18 above the tile's largest (below its smallest). tileWrittenWhole takes such tiles only with depth writes
 // on, and only where the triangle is the tile's only one.
-TEST(DeferredShading, DepthPassesInRectHoldsAtEveryPixelOfTheTile) {
+TEST(DeferredShading, DepthPassesAndFailsInRectHoldAtEveryPixelOfTheTile) {
   constexpr int kW = 203, kH = 121, kTile = 16;
   const raster::Viewport viewport{kW, kH};
   const raster::TileGrid grid(kW, kH, kTile);
@@ -676,6 +707,27 @@ TEST(DeferredShading, DepthPassesInRectHoldsAtEveryPixelOfTheTile) {
       EXPECT_TRUE(raster::depthPassesInRect(t, rect, raster::DepthFunc::Less, highest * (1.0f + 0x1p-18f)))
           << "trial " << trial << " tile " << tile;
       EXPECT_FALSE(raster::depthPassesInRect(t, rect, raster::DepthFunc::Greater, 2.0f));
+      float lowest = 2.0f;
+      for (int y = rect.y0; y < rect.y1; ++y) {
+        for (int x = rect.x0; x < rect.x1; ++x) lowest = std::min(lowest, fb.depth(x, y));
+      }
+      EXPECT_TRUE(raster::depthFailsInRect(t, rect, raster::DepthFunc::Less, lowest * (1.0f - 0x1p-18f)))
+          << "trial " << trial << " tile " << tile;
+      EXPECT_FALSE(raster::depthFailsInRect(t, rect, raster::DepthFunc::Greater, -1.0f));
+      for (int step = -4; step <= 64; ++step) {
+        const float stored = lowest * (1.0f - float(step) * 0x1p-24f);
+        for (raster::DepthFunc func : {raster::DepthFunc::Less, raster::DepthFunc::LEqual}) {
+          if (!raster::depthFailsInRect(t, rect, func, stored)) continue;
+          ++acceptedTiles;
+          for (int y = rect.y0; y < rect.y1; ++y) {
+            for (int x = rect.x0; x < rect.x1; ++x) {
+              ASSERT_FALSE(raster::depthPasses(func, fb.depth(x, y), stored))
+                  << "trial " << trial << " tile " << tile << " at " << x << "," << y << ": " << fb.depth(x, y)
+                  << " against " << stored;
+            }
+          }
+        }
+      }
       for (int step = -4; step <= 64; ++step) {
         const float stored = highest * (1.0f + float(step) * 0x1p-23f);
         for (raster::DepthFunc func : {raster::DepthFunc::Less, raster::DepthFunc::LEqual}) {
