@@ -761,11 +761,11 @@ inline void interpolateVaryings(const TriangleVaryings<N, kVaryings>& t, const B
 }
 
 // Interpolates the triangle's varyings at the packet's N lanes (screen
-// weights in `weights`), runs the fragment shader and writes the masked
-// lanes, run of 8 by run of 8.
+// weights in `weights`), runs the fragment shader and clamps its colour to
+// [0, 1] (NaN -> 0): the packet's pixels, ready to store.
 template <int N, int kVaryings, class FS>
-void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
-                 const BasicFragmentContext<N>& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
+void shadeLanes(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
+                const BasicFragmentContext<N>& ctx, const FS& fs, BasicFloatLanes<N> (&rgba)[4]) {
   using L = BasicFloatLanes<N>;
   typename FS::template Varyings<L> packet;
   if constexpr (kVaryings > 0) {
@@ -777,7 +777,20 @@ void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<
     (void)weights;
   }
   const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
-  const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
+  rgba[0] = clampUnit(shaded.x);
+  rgba[1] = clampUnit(shaded.y);
+  rgba[2] = clampUnit(shaded.z);
+  rgba[3] = clampUnit(shaded.w);
+}
+
+// Interpolates the triangle's varyings at the packet's N lanes (screen
+// weights in `weights`), runs the fragment shader and writes the masked
+// lanes, run of 8 by run of 8.
+template <int N, int kVaryings, class FS>
+void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
+                 const BasicFragmentContext<N>& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
+  BasicFloatLanes<N> rgba[4];
+  shadeLanes(t, weights, ctx, fs, rgba);
   storePacket<N>(rgba, t.primitiveId, ctx, fb, writePrimitiveIds);
 }
 
@@ -987,15 +1000,8 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
       const Int px = laneX + x, py = Int{} + y;
       std::memcpy(ctx.x, &px, sizeof px);
       std::memcpy(ctx.y, &py, sizeof py);
-      typename FS::template Varyings<L> packet;
-      if constexpr (kVaryings > 0) {
-        L soa[kVaryings];
-        interpolateVaryings(interpolation, weights, soa);
-        static_assert(sizeof(packet) == sizeof(soa));
-        std::memcpy(&packet, soa, sizeof(soa));
-      }
-      const LaneVec4<L> color = fs.shadeFragments(packet, ctx);
-      const L rgba[4] = {clampUnit(color.x), clampUnit(color.y), clampUnit(color.z), clampUnit(color.w)};
+      L rgba[4];
+      shadeLanes(interpolation, weights, ctx, fs, rgba);
       if (mask == kAllLanesOf<N>) {
         storeWholeRow<N>(rgba, x, y, t.primitiveId, fb, job.writePrimitiveIds);
       } else {

@@ -280,6 +280,18 @@ struct AttrFacingFS {
   }
 };
 
+// The colour plane (float or RGBA8), depth and primitive-ID bytes of two
+// framebuffers are the same.
+void expectSameBytes(const Framebuffer& a, const Framebuffer& b, const std::string& label) {
+  if (a.colorPlane() == raster::ColorPlane::Float) {
+    EXPECT_EQ(std::memcmp(a.colors().data(), b.colors().data(), a.colors().size() * sizeof(glm::vec4)), 0) << label;
+  } else {
+    EXPECT_EQ(a.rgba8Pixels(), b.rgba8Pixels()) << label;
+  }
+  EXPECT_EQ(std::memcmp(a.depths().data(), b.depths().data(), a.depths().size() * sizeof(float)), 0) << label;
+  EXPECT_EQ(a.primitiveIds(), b.primitiveIds()) << label;
+}
+
 // Packets that mix the visible pixels of several small triangles (rasterize.h
 // MixedPacketQueue) give the colour, depth and primitive-ID bytes of packets
 // per triangle, for 8- and 16-lane packets and both colour planes, on a tile
@@ -339,17 +351,7 @@ TEST(DeferredShading, MixedPacketsGiveTheBytesOfPacketsPerTriangle) {
       EXPECT_GT(fragments[0], 5000u) << label;
       // Fewer packets: the mixing took place.
       EXPECT_LT(packets[1] * 10, packets[0] * 9) << label << ": " << packets[1] << " vs " << packets[0];
-      if (plane == raster::ColorPlane::Float) {
-        EXPECT_EQ(std::memcmp(fbMixed.colors().data(), fbSeparate.colors().data(),
-                              fbMixed.colors().size() * sizeof(glm::vec4)),
-                  0)
-            << label;
-      } else {
-        EXPECT_EQ(fbMixed.rgba8Pixels(), fbSeparate.rgba8Pixels()) << label;
-      }
-      EXPECT_EQ(std::memcmp(fbMixed.depths().data(), fbSeparate.depths().data(), fbMixed.depths().size() * sizeof(float)), 0)
-          << label;
-      EXPECT_EQ(fbMixed.primitiveIds(), fbSeparate.primitiveIds()) << label;
+      expectSameBytes(fbMixed, fbSeparate, label);
     }
   }
 }
@@ -424,11 +426,7 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     }
     EXPECT_EQ(fragments[0], fragments[1]) << label;
     EXPECT_GT(fragments[0], 100u) << label;
-    EXPECT_EQ(std::memcmp(fbSmall.colors().data(), fbWalk.colors().data(), fbSmall.colors().size() * sizeof(glm::vec4)), 0)
-        << label;
-    EXPECT_EQ(std::memcmp(fbSmall.depths().data(), fbWalk.depths().data(), fbSmall.depths().size() * sizeof(float)), 0)
-        << label;
-    EXPECT_EQ(fbSmall.primitiveIds(), fbWalk.primitiveIds()) << label;
+    expectSameBytes(fbSmall, fbWalk, label);
   }
 }
 
@@ -640,15 +638,7 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
         if (start == &prefilled && c.func != raster::DepthFunc::Always && c.test) {
           EXPECT_LT(fragments[0], std::uint64_t(kW * kH)) << label;
         }
-        if (plane == raster::ColorPlane::Float) {
-          EXPECT_EQ(std::memcmp(fbCovered.colors().data(), fbWalk.colors().data(), fbWalk.colors().size() * sizeof(glm::vec4)), 0)
-              << label;
-        } else {
-          EXPECT_EQ(fbCovered.rgba8Pixels(), fbWalk.rgba8Pixels()) << label;
-        }
-        EXPECT_EQ(std::memcmp(fbCovered.depths().data(), fbWalk.depths().data(), fbWalk.depths().size() * sizeof(float)), 0)
-            << label;
-        EXPECT_EQ(fbCovered.primitiveIds(), fbWalk.primitiveIds()) << label;
+        expectSameBytes(fbCovered, fbWalk, label);
        }
       }
     }
@@ -659,8 +649,9 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
 // they answer that every fragment of a covered tile passes (fails) Less or
 // LEqual against a stored depth, every depth the rasterizer computes there
 // (drawn here with Always) does; and they are not so loose that they refuse
-// a stored depth 2^-18 above the tile's largest (below its smallest). tileWrittenWhole takes such tiles only with depth writes
-// on, and only where the triangle is the tile's only one.
+// a stored depth 2^-18 above the tile's largest (below its smallest).
+// tileWrittenWhole takes such tiles only with depth writes on, and only
+// where the triangle is the tile's only one.
 TEST(DeferredShading, DepthPassesAndFailsInRectHoldAtEveryPixelOfTheTile) {
   constexpr int kW = 203, kH = 121, kTile = 16;
   const raster::Viewport viewport{kW, kH};
