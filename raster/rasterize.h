@@ -20,9 +20,10 @@
 // fit in int32 with a factor 2 to spare; larger triangles take the same code
 // in int64 (setup.h bounds every edge value below 2^49). The covered set is
 // exactly the pixels with E > threshold for all three edges, as before.
-// Small triangles: in the deferred first pass, a triangle whose box inside
-// the tile is at most 8x8 pixels skips the block walk and covers one run of
-// 8 lanes per row of its box (coverSmallTriangleOwners, with its own bound).
+// Narrow triangles: in the deferred first pass, a triangle whose box inside
+// the tile is at most 8 pixels wide skips the block walk and covers one run
+// of 8 lanes per row of its box (coverSmallTriangleOwners, with its own
+// bound).
 //
 // Screen weights. A covered pixel's weight of vertex k is float(E_k) / (2
 // area) with E_k its exact edge value; E_k is evaluated in double, where it
@@ -279,12 +280,17 @@ inline void weightsOfRow(const SetupTriangle& t, int xs, int y, const BoolLanes&
     weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
   }
 }
+// The same at 8 arbitrary pixels (x[l], y[l]) of the framebuffer: the
+// fixed-point centre 256 x + 128 is below 2^22 (x < 2^14), so int32, and
+// every product and sum below 2^49 (setup.h), so exact in double.
 inline void weightsOfPixels(const SetupTriangle& t, const int* x, const int* y, FloatLanes (&weights)[3]) {
-  DoubleVector px, py;
-  for (int l = 0; l < kLanes; ++l) {
-    px[l] = double(std::int64_t(x[l]) * kSubpixelOne + kSubpixelHalf);
-    py[l] = double(std::int64_t(y[l]) * kSubpixelOne + kSubpixelHalf);
-  }
+  MaskVector column, row;
+  std::memcpy(&column, x, sizeof column);
+  std::memcpy(&row, y, sizeof row);
+  const DoubleVector px = __builtin_convertvector(column * std::int32_t(kSubpixelOne) + std::int32_t(kSubpixelHalf),
+                                                  DoubleVector);
+  const DoubleVector py = __builtin_convertvector(row * std::int32_t(kSubpixelOne) + std::int32_t(kSubpixelHalf),
+                                                  DoubleVector);
   for (int k = 0; k < 3; ++k) {
     const EdgeFunction& e = t.edge[k];
     const DoubleVector value = double(e.a) * px + double(e.b) * py + double(e.c);
@@ -438,12 +444,14 @@ inline void markOwners(std::uint32_t* row, const BoolLanes& on, const MaskVector
   std::memcpy(row, &owners, sizeof owners);
 }
 
-// Deferred pass 1 of a small triangle: one whose box inside the tile is at
-// most 8 pixels wide and 8 tall (most triangles of a dense mesh, e.g. the
-// bunny's ~17-pixel ones, which usually straddle two 8x8 blocks). Each row
-// of the box is one run of 8 lanes starting at x0 (moved left to end at the
-// tile's right edge where needed), with no block walk and no branch per row:
-// a row whose lanes are all outside or behind stores back the depth and
+// Deferred pass 1 of a narrow triangle: one whose box inside the tile is at
+// most 8 pixels wide, of any height (most triangles of a dense mesh: of the
+// bunny's ~17-pixel ones at 1080p, 95% of the triangle-tile pairs are at
+// most 8 wide, but only 56% also at most 8 tall; 9 and 10 rows are the most
+// common heights, and those took the block walk over two block rows). Each
+// row of the box is one run of 8 lanes starting at x0 (moved left to end at
+// the tile's right edge where needed), with no block walk and no branch per
+// row: a row whose lanes are all outside or behind stores back the depth and
 // owner values it loaded. Edge values are exact int32 (the bound below), so
 // float(E) is exact and the weights, depth and owners are those of
 // coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
@@ -459,7 +467,7 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
   // A run of 8 must fit in the tile's columns (a tile at the framebuffer's
   // right edge can be narrower than 8): it then never touches another
   // tile's pixels, and it stays inside the framebuffer row and the owner row.
-  if (x1 - x0 >= kLanes || y1 - y0 >= kLanes || rect.x1 - rect.x0 < kLanes) return false;
+  if (x1 - x0 >= kLanes || rect.x1 - rect.x0 < kLanes) return false;
   const int xs = x0 < rect.x1 - kLanes ? x0 : rect.x1 - kLanes;
   MaskVector value[3];
   std::int32_t stepY[3], threshold[3];
@@ -467,13 +475,13 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
     const EdgeFunction& e = t.edge[k];
     const std::int64_t origin = edgeValueAt(e, xs, y0);
     const std::int64_t stepX = std::int64_t(e.a) * kSubpixelOne, stepDown = std::int64_t(e.b) * kSubpixelOne;
-    // Every lane of every row: |E| <= |origin| + 7 |stepX| + 7 |stepY|. Below
-    // 2^24 it is exact in int32 and in float (so float(E) is the correctly
-    // rounded value the block walk gets through double); the value after the
-    // last row (one more stepY) stays below 2^25. Larger values take the
+    // Every lane of every row, and the value after the last row (one more
+    // stepY): |E| <= |origin| + 7 |stepX| + (y1 - y0 + 1) |stepY|. Below 2^24
+    // it is exact in int32 and in float (so float(E) is the correctly rounded
+    // value the block walk gets through double). Larger values take the
     // block walk.
-    const std::int64_t bound = (origin < 0 ? -origin : origin) + 7 * ((stepX < 0 ? -stepX : stepX) +
-                                                                      (stepDown < 0 ? -stepDown : stepDown));
+    const std::int64_t bound = (origin < 0 ? -origin : origin) + 7 * (stepX < 0 ? -stepX : stepX) +
+                               std::int64_t(y1 - y0 + 1) * (stepDown < 0 ? -stepDown : stepDown);
     if (bound >= (std::int64_t(1) << 24)) return false;
     value[k] = kLaneOffsets * std::int32_t(stepX) + std::int32_t(origin);
     stepY[k] = std::int32_t(stepDown);
@@ -543,7 +551,7 @@ inline constexpr std::size_t kPrefetchAhead = 2;
 // writer of each pixel.
 inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
   const TileRect& rect = job.rect;
-  const int stride = 1 << scratchStrideShift(rect);
+  const int shift = scratchStrideShift(rect), stride = 1 << shift;
   scratch.slots.clear();
   scratch.singleTriangle = false;
   // A tile no triangle touches needs neither the owner array nor its depth
@@ -585,8 +593,8 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
       scratch.slots.push_back({&chunk, triangle});
       const MaskVector slotLanes = MaskVector{} + std::int32_t(slot);
       if (job.smallTrianglePath &&
-          coverSmallTriangleOwners(chunk.triangles[triangle], rect, job.depth, fb, scratch.owner.data(),
-                                   scratchStrideShift(rect), slotLanes)) {
+          coverSmallTriangleOwners(chunk.triangles[triangle], rect, job.depth, fb, scratch.owner.data(), shift,
+                                   slotLanes)) {
         continue;
       }
       coverTriangle<false>(chunk.triangles[triangle], rect, job.depth, fb,
@@ -1091,14 +1099,14 @@ inline int firstRunColumn(const TileRect& rect, int x0, int x1) {
 
 // Deferred pass 2 for shaders with kPacketsMayMixTriangles (shader_api.h):
 // the visible pixels of a tile's small triangles of one facing, interpolated
-// row by row with each triangle's own constants and queued until they fill a
-// packet of N, so that triangles of a few pixels do not each shade a packet
+// 8 at a time with each triangle's own constants and queued until they fill
+// a packet of N, so that triangles of a few pixels do not each shade a packet
 // of mostly unused lanes. A pixel's colour is the shader's function of its
 // own varyings (interpolated exactly as in a packet of its triangle alone),
 // its pixel and the facing, so the bits are those of the per-triangle path.
 template <int N, int kVaryings>
 struct MixedPacketQueue {
-  static constexpr int kCapacity = N + kLanes;  // a block row's 8 lanes land past the count
+  static constexpr int kCapacity = N + kLanes;  // 8 appended lanes land past the count
   static constexpr int kArrays = kVaryings > 0 ? kVaryings : 1;
   alignas(64) float varyings[kArrays][kCapacity];
   alignas(64) int x[kCapacity];
@@ -1106,18 +1114,16 @@ struct MixedPacketQueue {
   alignas(64) std::uint32_t primitiveIds[kCapacity];
   int count = 0;
 
-  // Appends the set lanes of a block row (xs .. xs + 7, y), in lane order.
-  void append(LaneMask bits, const FloatLanes (&vary)[kArrays], int xs, int rowY, std::uint32_t primitiveId) {
-    const MaskVector order = setLaneIndices(bits);
-    for (int j = 0; j < kVaryings; ++j) {
-      const FloatVector packed = __builtin_shuffle(vary[j].v, order);
-      std::memcpy(varyings[j] + count, &packed, sizeof packed);
-    }
-    const MaskVector px = order + xs, py = MaskVector{} + rowY, ids = MaskVector{} + std::int32_t(primitiveId);
-    std::memcpy(x + count, &px, sizeof px);
-    std::memcpy(y + count, &py, sizeof py);
+  // Appends the first `lanes` (1 .. 8) of 8 pixels of one triangle, given
+  // in order (x, y and the varyings lane by lane).
+  void appendPixels(int lanes, const FloatLanes (&vary)[kArrays], const int* px, const int* py,
+                    std::uint32_t primitiveId) {
+    for (int j = 0; j < kVaryings; ++j) std::memcpy(varyings[j] + count, &vary[j].v, sizeof vary[j].v);
+    const MaskVector ids = MaskVector{} + std::int32_t(primitiveId);
+    std::memcpy(x + count, px, kLanes * sizeof(int));
+    std::memcpy(y + count, py, kLanes * sizeof(int));
     std::memcpy(primitiveIds + count, &ids, sizeof ids);
-    count += std::popcount(bits);
+    count += lanes;
   }
 
   // Moves lanes [N, count) (fewer than 8) to the front after a packet.
@@ -1198,20 +1204,40 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
     if constexpr (kPacketsMayMixTriangles<FS>) {
       if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
+        // The triangle's visible pixels first, in scan order and packed
+        // (a row of a thin triangle has 1 to 3 of them), then weighted and
+        // interpolated 8 at a time: interpolating each row's 8 candidates
+        // used a quarter of the lanes on the bunny, whose triangles are
+        // mostly 9 or 10 rows tall.
+        int pixelX[kMixedPacketBoxPixels + kLanes], pixelY[kMixedPacketBoxPixels + kLanes];
+        int pixels = 0;
+        forEachOwnedBlockRow(scratch, rect, shift, firstRunColumn(rect, x0, x1), x1, y0, y1, slotLanes,
+                             [&](int xs, int y, const BoolLanes&, LaneMask bits) {
+                               const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
+                               std::memcpy(pixelX + pixels, &x, sizeof x);
+                               std::memcpy(pixelY + pixels, &rowY, sizeof rowY);
+                               pixels += std::popcount(bits);
+                             });
+        if (pixels == 0) continue;
+        {  // lanes past the last pixel repeat the first: finite weights, never queued
+          const MaskVector firstX = MaskVector{} + pixelX[0], firstY = MaskVector{} + pixelY[0];
+          std::memcpy(pixelX + pixels, &firstX, sizeof firstX);
+          std::memcpy(pixelY + pixels, &firstY, sizeof firstY);
+        }
         const TriangleVaryings<kLanes, kVaryings> rowInterpolation(chunk, triangle);
         MixedQueue& q = queues[t.frontFacing ? 1 : 0];
-        forEachOwnedBlockRow(scratch, rect, shift, firstRunColumn(rect, x0, x1), x1, y0, y1, slotLanes,
-                             [&](int xs, int y, const BoolLanes& mine, LaneMask bits) {
-                               FloatLanes w[3];
-                               weightsOfRow(t, xs, y, mine, w);
-                               FloatLanes vary[MixedQueue::kArrays];
-                               if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
-                               q.append(bits, vary, xs, y, t.primitiveId);
-                               if (q.count >= N) {
-                                 shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
-                                 q.dropPacket();
-                               }
-                             });
+        for (int first = 0; first < pixels; first += kLanes) {
+          FloatLanes w[3];
+          weightsOfPixels(t, pixelX + first, pixelY + first, w);
+          FloatLanes vary[MixedQueue::kArrays];
+          if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
+          q.appendPixels(pixels - first < kLanes ? pixels - first : kLanes, vary, pixelX + first, pixelY + first,
+                         t.primitiveId);
+          if (q.count >= N) {
+            shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
+            q.dropPacket();
+          }
+        }
         continue;
       }
     }

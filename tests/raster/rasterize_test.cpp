@@ -357,7 +357,7 @@ TEST(DeferredShading, MixedPacketsGiveTheBytesOfPacketsPerTriangle) {
 }
 
 // Pass 1's run-per-row path for triangles whose box in the tile is at most
-// 8x8 pixels (rasterize.h coverSmallTriangleOwners) against the block walk
+// 8 pixels wide (rasterize.h coverSmallTriangleOwners) against the block walk
 // for every triangle: the same owner array and depth after pass 1, and the
 // same colour, depth and ID bytes after pass 2, for every depth function,
 // with and without depth writes and with the test off. The framebuffer's
@@ -386,12 +386,17 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, id++, chunk);
   }
   raster::binChunk(grid, chunk);
-  // Triangles whose whole box is at most 8x8 (the path also takes parts of
-  // larger ones that a tile cuts down to 8x8): many of each kind.
-  int small = 0;
-  for (const raster::SetupTriangle& t : chunk.triangles) small += t.maxX - t.minX < 8 && t.maxY - t.minY < 8;
-  ASSERT_GT(small, 1000);
-  ASSERT_LT(small, int(chunk.triangles.size()) - 500);
+  // Triangles whose whole box is at most 8 wide (the path also takes parts
+  // of wider ones that a tile cuts down to 8 columns), among them many taller
+  // than one block, and many wider ones: many of each kind.
+  int narrow = 0, narrowTall = 0;
+  for (const raster::SetupTriangle& t : chunk.triangles) {
+    narrow += t.maxX - t.minX < 8;
+    narrowTall += t.maxX - t.minX < 8 && t.maxY - t.minY >= 8;
+  }
+  ASSERT_GT(narrow, 1000);
+  ASSERT_GT(narrowTall, 200);
+  ASSERT_LT(narrow, int(chunk.triangles.size()) - 500);
 
   struct Case {
     bool test, write;
