@@ -452,9 +452,9 @@ inline void markOwners(std::uint32_t* row, const BoolLanes& on, const MaskVector
 // row of the box is one run of 8 lanes starting at x0 (moved left to end at
 // the tile's right edge where needed), with no block walk and no branch per
 // row: a row whose lanes are all outside or behind stores back the depth and
-// owner values it loaded. Edge values are exact int32 (the bound below), so
-// float(E) is exact and the weights, depth and owners are those of
-// coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
+// owner values it loaded. Edge values are exact int32 (the bound below), and
+// float(E) is their one correct rounding, so the weights, depth and owners
+// are those of coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
 // triangle that does not qualify.
 inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rect, const DepthState& depth,
                                      Framebuffer& fb, std::uint32_t* owner, int strideShift,
@@ -476,13 +476,15 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
     const std::int64_t origin = edgeValueAt(e, xs, y0);
     const std::int64_t stepX = std::int64_t(e.a) * kSubpixelOne, stepDown = std::int64_t(e.b) * kSubpixelOne;
     // Every lane of every row, and the value after the last row (one more
-    // stepY): |E| <= |origin| + 7 |stepX| + (y1 - y0 + 1) |stepY|. Below 2^24
-    // it is exact in int32 and in float (so float(E) is the correctly rounded
-    // value the block walk gets through double). Larger values take the
-    // block walk.
+    // stepY): |E| <= |origin| + 7 |stepX| + (y1 - y0 + 1) |stepY|. Below 2^31
+    // every one of them is exact in int32, and float(E), one correctly
+    // rounded conversion of the exact integer, is the float the block walk
+    // gets through double (exact there) for every E. Larger values (the
+    // tips of large triangles, far from the opposite edge) take the block
+    // walk.
     const std::int64_t bound = (origin < 0 ? -origin : origin) + 7 * (stepX < 0 ? -stepX : stepX) +
                                std::int64_t(y1 - y0 + 1) * (stepDown < 0 ? -stepDown : stepDown);
-    if (bound >= (std::int64_t(1) << 24)) return false;
+    if (bound >= (std::int64_t(1) << 31)) return false;
     value[k] = kLaneOffsets * std::int32_t(stepX) + std::int32_t(origin);
     stepY[k] = std::int32_t(stepDown);
     threshold[k] = std::int32_t(e.threshold());

@@ -385,6 +385,22 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     }
     raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, id++, chunk);
   }
+  // Large triangles whose tip lies 4 pixels into a tile column (pointing
+  // right) or 4 pixels before its end (pointing left): the tile holding the
+  // tip gets a box 4 pixels wide and 32 tall whose edge values go far beyond
+  // int32 (~2 * area * 2^16 far from the opposite edge, and ~2^28 per row
+  // along the two long edges, which are ~4000 pixels wide and flat), which
+  // the run-per-row path must leave to the block walk.
+  for (int k = 1; k < kW / kTile; ++k) {
+    const float z = depth01(rng), tipY = 0.5f * unit(rng);
+    const float right = (float(k * kTile + 4) + 0.25f) * 2.0f / kW - 1.0f;
+    const float left = (float(k * kTile - 5) + 0.75f) * 2.0f / kW - 1.0f;
+    const float far = k % 2 == 0 ? -40.0f : 40.0f, tip = k % 2 == 0 ? right : left;
+    const float a[6] = {far, -2.0f, z, 1.0f, depth01(rng), depth01(rng)};
+    const float b[6] = {far, 2.0f, z, 1.0f, depth01(rng), depth01(rng)};
+    const float c[6] = {tip, tipY, z, 1.0f, depth01(rng), depth01(rng)};
+    raster::setupTriangle(a, b, c, 2, viewport, raster::CullMode::None, id++, chunk);
+  }
   raster::binChunk(grid, chunk);
   // Triangles whose whole box is at most 8 wide (the path also takes parts
   // of wider ones that a tile cuts down to 8 columns), among them many taller
