@@ -24,7 +24,7 @@ for i in $(seq "$R"); do
       python3 -c '
 import json, sys
 d = json.load(sys.stdin); p = d["ms_per_stage"]
-print(sys.argv[1], d["ms_median"], p["raster"], p["setup"] + p["vertex"] + p["application"], d["ms_min"])' "$b"
+print(sys.argv[1], d["ms_median"], p["raster"], p.get("setup", 0) + p.get("vertex", 0) + p.get("application", 0), d["ms_min"])' "$b"
   done
 done | python3 -c '
 import statistics as st, sys
