@@ -454,8 +454,8 @@ inline void markOwners(std::uint32_t* row, const BoolLanes& on, const MaskVector
 // row: a row whose lanes are all outside or behind stores back the depth and
 // owner values it loaded. Edge values are exact int32 (the bound below), and
 // float(E) is their one correct rounding, so the weights, depth and owners
-// are those of coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
-// triangle that does not qualify.
+// are those of coverTriangleBlocks bit for bit. Returns false, having done
+// nothing, for a triangle that does not qualify.
 inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rect, const DepthState& depth,
                                      Framebuffer& fb, std::uint32_t* owner, int strideShift,
                                      const MaskVector& slotLanes) {
@@ -1099,6 +1099,18 @@ inline int firstRunColumn(const TileRect& rect, int x0, int x1) {
   return x0 - x0 % kBlockSize;
 }
 
+// Appends the pixels of block row (xs .. xs + 7, y) whose bits are set to
+// x[count ..], y[count ..] in lane order and advances count by their number.
+// All 8 candidates are written (kSetLaneOrder), so both arrays need 8 slots
+// past the count: the same pixels in the same order as a loop over the set
+// bits, with no branch on them.
+inline void appendSetPixels(LaneMask bits, int xs, int y, int* x, int* rows, int& count) {
+  const MaskVector columns = setLaneIndices(bits) + xs, row = MaskVector{} + y;
+  std::memcpy(x + count, &columns, sizeof columns);
+  std::memcpy(rows + count, &row, sizeof row);
+  count += std::popcount(bits);
+}
+
 // Deferred pass 2 for shaders with kPacketsMayMixTriangles (shader_api.h):
 // the visible pixels of a tile's small triangles of one facing, interpolated
 // 8 at a time with each triangle's own constants and queued until they fill
@@ -1215,10 +1227,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         int pixels = 0;
         forEachOwnedBlockRow(scratch, rect, shift, firstRunColumn(rect, x0, x1), x1, y0, y1, slotLanes,
                              [&](int xs, int y, const BoolLanes&, LaneMask bits) {
-                               const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
-                               std::memcpy(pixelX + pixels, &x, sizeof x);
-                               std::memcpy(pixelY + pixels, &rowY, sizeof rowY);
-                               pixels += std::popcount(bits);
+                               appendSetPixels(bits, xs, y, pixelX, pixelY, pixels);
                              });
         if (pixels == 0) continue;
         {  // lanes past the last pixel repeat the first: finite weights, never queued
@@ -1226,13 +1235,13 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
           std::memcpy(pixelX + pixels, &firstX, sizeof firstX);
           std::memcpy(pixelY + pixels, &firstY, sizeof firstY);
         }
-        const TriangleVaryings<kLanes, kVaryings> rowInterpolation(chunk, triangle);
+        const TriangleVaryings<kLanes, kVaryings> interpolation8(chunk, triangle);
         MixedQueue& q = queues[t.frontFacing ? 1 : 0];
         for (int first = 0; first < pixels; first += kLanes) {
           FloatLanes w[3];
           weightsOfPixels(t, pixelX + first, pixelY + first, w);
           FloatLanes vary[MixedQueue::kArrays];
-          if constexpr (kVaryings > 0) interpolateVaryings(rowInterpolation, w, vary);
+          if constexpr (kVaryings > 0) interpolateVaryings(interpolation8, w, vary);
           q.appendPixels(pixels - first < kLanes ? pixels - first : kLanes, vary, pixelX + first, pixelY + first,
                          t.primitiveId);
           if (q.count >= N) {
@@ -1311,13 +1320,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         if (++runCount == kRuns) flushRuns();
         return;
       }
-      // All 8 candidates written, the count advanced by the set ones
-      // (kSetLaneOrder): the same pixels in the same order as a loop over
-      // the set bits, so the packets are the same.
-      const MaskVector x = setLaneIndices(bits) + xs, rowY = MaskVector{} + y;
-      std::memcpy(gatherX + gathered, &x, sizeof x);
-      std::memcpy(gatherY + gathered, &rowY, sizeof rowY);
-      gathered += std::popcount(bits);
+      appendSetPixels(bits, xs, y, gatherX, gatherY, gathered);
       if (gathered >= N) {
         flushGathered(N);
         gathered -= N;
