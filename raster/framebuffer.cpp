@@ -29,6 +29,7 @@ Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids, ColorPlane
 
 void Framebuffer::clear(const glm::vec4& background, float depth) {
   pendingClear_.reset();
+  tileDepthBoundsTileSize_ = 0;
   clearRows(0, height_, background, depth);
 }
 

@@ -8,7 +8,10 @@
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
+#include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -57,6 +60,14 @@ struct ClearValues {
   float depth = 1.0f;
 };
 
+class Renderer;
+
+// The tile depth bound (Framebuffer::tileDepthBounds) of a tile whose stored
+// depths all equal `depth`: NaN depths are left out of a bound.
+inline float depthBoundOfUniform(float depth) {
+  return depth == depth ? depth : -std::numeric_limits<float>::infinity();
+}
+
 struct Framebuffer {
   // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
   // Without the primitive-ID plane, draws skip the ID write entirely (a frame
@@ -73,13 +84,6 @@ struct Framebuffer {
 
   // Colour to `background`, depth to `depth`, primitive IDs to kNoPrimitive.
   void clear(const glm::vec4& background, float depth = 1.0f);
-  // The same for rows [y0, y1) only (Renderer::clear runs it in parallel).
-  void clearRows(int y0, int y1, const glm::vec4& background, float depth = 1.0f);
-  // The same for the rectangle [x0, x1) x [y0, y1) only (a deferred clear's tile).
-  void clearRect(int x0, int y0, int x1, int y1, const ClearValues& values);
-  // clearRect with non-temporal stores, for a rectangle nothing will draw
-  // into soon: no read for ownership, and the lines are not kept in cache.
-  void clearRectStreaming(int x0, int y0, int x1, int y1, const ClearValues& values);
 
   // A deferred clear (Renderer::clearAtNextDraw): recorded here, applied by
   // the next draw into this framebuffer tile by tile, each tile just before
@@ -96,8 +100,17 @@ struct Framebuffer {
   const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }
   std::uint32_t& rgba8(int x, int y) { return rgba8_[index(x, y)]; }
   std::uint32_t rgba8(int x, int y) const { return rgba8_[index(x, y)]; }
-  float& depth(int x, int y) { return depth_[index(x, y)]; }
+  // A depth written through this accessor (or by clear) marks the tile
+  // depth bounds unknown, so the renderer never rejects a tile on a stale one.
+  float& depth(int x, int y) {
+    tileDepthBoundsTileSize_ = 0;
+    return depth_[index(x, y)];
+  }
   float depth(int x, int y) const { return depth_[index(x, y)]; }
+  // Pixel (x, y) of the depth plane for the renderer's kernels (rasterize.h):
+  // the pipeline keeps the tile depth bounds true for what they write.
+  // Anything else writes depth(x, y).
+  float* depthRow(int x, int y) { return &depth_[index(x, y)]; }
   std::uint32_t& primitiveId(int x, int y) { return primitiveId_[index(x, y)]; }
   std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
 
@@ -107,6 +120,37 @@ struct Framebuffer {
   const std::vector<std::uint32_t>& primitiveIds() const { return checkedRead(primitiveId_); }
 
  private:
+  // The renderer's clears: they leave the tile depth bounds to it.
+  friend class Renderer;
+
+// The tile depth bound (Framebuffer::tileDepthBounds) of a tile whose stored
+// depths all equal `depth`: NaN depths are left out of a bound.
+inline float depthBoundOfUniform(float depth) {
+  return depth == depth ? depth : -std::numeric_limits<float>::infinity();
+}
+  // clear()'s planes for rows [y0, y1) only (Renderer::clear runs it in parallel).
+  void clearRows(int y0, int y1, const glm::vec4& background, float depth = 1.0f);
+  // The same for the rectangle [x0, x1) x [y0, y1) only (a deferred clear's tile).
+  void clearRect(int x0, int y0, int x1, int y1, const ClearValues& values);
+  // clearRect with non-temporal stores, for a rectangle nothing will draw
+  // into soon: no read for ownership, and the lines are not kept in cache.
+  void clearRectStreaming(int x0, int y0, int x1, int y1, const ClearValues& values);
+
+  // Per-tile upper bounds on the stored depth (Renderer::rasterizeChunks
+  // rejects a draw's tile whose triangles all lie behind its bound): for the
+  // grid of `tileSize` tiles (TileGrid's order), bound[t] is at least every
+  // non-NaN depth stored in tile t (-infinity where all are NaN), or NaN
+  // where unknown. Returned all unknown when the tile size differs from the
+  // last call's or a write outside the renderer (depth(x, y), clear)
+  // happened since.
+  std::span<float> tileDepthBounds(int tileSize, std::size_t tileCount) {
+    if (tileDepthBoundsTileSize_ != tileSize || tileDepthBounds_.size() != tileCount) {
+      tileDepthBounds_.assign(tileCount, std::numeric_limits<float>::quiet_NaN());
+      tileDepthBoundsTileSize_ = tileSize;
+    }
+    return tileDepthBounds_;
+  }
+
   std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
   template <class Plane>
   const Plane& checkedRead(const Plane& plane) const {
@@ -124,6 +168,8 @@ struct Framebuffer {
   std::vector<float> depth_;
   std::vector<std::uint32_t> primitiveId_;
   std::optional<ClearValues> pendingClear_;
+  std::vector<float> tileDepthBounds_;
+  int tileDepthBoundsTileSize_ = 0;  // 0: every bound unknown
 };
 
 }  // namespace tessera::raster

@@ -6,6 +6,7 @@ Renderer::Renderer(RenderOptions options)
     : arena_(options.threads),
       tileSize_(options.tileSize),
       chunksPerBatch_(options.chunksPerBatch),
+      tileDepthBounds_(options.tileDepthBounds),
       isa_(options.isa.value_or(defaultIsa())) {
   if (!cpuSupports(isa_)) {
     throw std::invalid_argument("this CPU does not support the " + std::string(isaName(isa_)) + " instruction set");
@@ -27,6 +28,9 @@ void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) 
     fb.clearRows(int(begin), int(end), background, depth);
   });
   fb.dropPendingClear();
+  const TileGrid grid(fb.width(), fb.height(), tileSize_);
+  std::span<float> bounds = fb.tileDepthBounds(tileSize_, grid.tileCount());
+  std::fill(bounds.begin(), bounds.end(), depthBoundOfUniform(depth));
   stats_.msClear += timer.lapMs();
 }
 

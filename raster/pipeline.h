@@ -58,6 +58,10 @@ struct RenderOptions {
   // gives the same bytes (drawValidated); smaller batches hold less memory
   // and synchronize the threads more often.
   int chunksPerBatch = kDefaultChunksPerBatch;
+  // Leaves out a draw's tiles whose triangles all lie behind the tile's depth
+  // bound (Framebuffer::tileDepthBounds); false draws every tile (the test
+  // that both give the same bytes).
+  bool tileDepthBounds = true;
 };
 
 // Counters and per-stage wall times, accumulated over draws until reset.
@@ -68,6 +72,8 @@ struct FrameStats {
   std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several) and snapping
   std::uint64_t fragmentsShaded = 0;      // fragment-shader lanes run on real pixels: the visible pixels
                                           // (deferred order), or every depth-passing fragment (immediate)
+  std::uint64_t tilesBehind = 0;          // tiles a draw (batch) left out, its triangles there all behind
+                                          // the tile's depth bound (Framebuffer::tileDepthBounds)
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
@@ -176,6 +182,7 @@ class Renderer {
   TaskArena arena_;
   int tileSize_;
   int chunksPerBatch_;
+  bool tileDepthBounds_;
   Isa isa_;
   FrameStats stats_;
   // chunkRanges: the vertices each chunk of kTrianglesPerChunk triangles
@@ -209,7 +216,7 @@ class Renderer {
   // laps `timer` into msClear and msRaster.
   template <FragmentShader FS>
   void rasterizeChunks(Framebuffer& fb, const RasterState& state, const FS& fs, const TileGrid& grid,
-                       std::span<const SetupChunk> chunks, StageTimer& timer);
+                       std::span<const SetupChunk> chunks, bool firstBatch, StageTimer& timer);
 
   // Reused across draws and frames: no allocation per frame once warm
   // (vectors only grow; clear() keeps their capacity). Per-thread scratch is
@@ -225,6 +232,7 @@ class Renderer {
   std::vector<std::uint64_t> fragmentsPerTile_;
   std::vector<std::uint8_t> tileEmpty_;  // per tile: no triangle of the batch is binned to it
   std::vector<std::uint32_t> busyTiles_;  // the others, in increasing order
+  std::vector<std::uint64_t> tilesBehindPerWorker_;  // FrameStats::tilesBehind of one batch, per worker
 };
 
 // ---------------------------------------------------------------------------
@@ -445,7 +453,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     stats_.msSetup += sectionMs * (1.0 - vertexShare);
 
     // 3. Rasterization and shading of the batch.
-    rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), timer);
+    rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), b == 0,
+                    timer);
   }
 }
 
@@ -486,7 +495,7 @@ void Renderer::shadeVertexRangeAt(std::span<const typename VS::Vertex> vertices,
 
 template <FragmentShader FS>
 void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const FS& fs, const TileGrid& grid,
-                               std::span<const SetupChunk> chunks, StageTimer& timer) {
+                               std::span<const SetupChunk> chunks, bool firstBatch, StageTimer& timer) {
   const std::size_t workers = std::size_t(arena_.threads());
   fragmentsPerTile_.assign(grid.tileCount(), 0);  // within capacity once warm
   std::uint64_t* const fragmentsPerTile = fragmentsPerTile_.data();
@@ -509,6 +518,15 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
       }
     }
   }
+  // Tile depth bounds (Framebuffer::tileDepthBounds): a tile whose binned
+  // chunks all lie behind its bound for sure is left out of this draw (its
+  // fragments would all fail a Less or LEqual test), without reading its
+  // depths: a layer under others drawn before it.
+  std::span<float> depthBounds = fb.tileDepthBounds(grid.tileSize(), grid.tileCount());
+  if (pendingClear) std::fill(depthBounds.begin(), depthBounds.end(), depthBoundOfUniform(pendingClear->depth));
+  const bool rejectsBehind =
+      tileDepthBounds_ && state.depth.test && (state.depth.func == DepthFunc::Less || state.depth.func == DepthFunc::LEqual);
+  const bool writesDepth = state.depth.test && state.depth.write;
   if (pendingClear) {
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
       const std::size_t tilesX = std::size_t(grid.tilesX());
@@ -535,8 +553,10 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
   const CoverDeferredFn cover = coverDeferredKernel(isa_);
   const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
   const std::uint32_t* const busy = busyTiles_.data();
+  tilesBehindPerWorker_.assign(workers, 0);
   arena_.parallelForWorkers(busyTiles_.size(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
     TileScratch& scratch = tileScratch_[worker];
+    std::uint64_t tilesBehind = 0;
     for (std::size_t b = begin; b < end; ++b) {
       const std::size_t tile = busy[b];
       TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
@@ -546,6 +566,26 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         if constexpr (!kShadesEveryFragment<FS>) job.depthPassesEverywhere = tileWrittenWhole(job, *pendingClear);
         if (!job.depthPassesEverywhere) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
       }
+      if (rejectsBehind) {
+        float& bound = depthBounds[tile];
+        // Unknown after an earlier draw wrote the tile: one pass over its
+        // depths, which the kernels would read anyway, and known for the
+        // draws after this one as long as none writes the tile. Not in a
+        // draw's later batches: a mesh's next band of triangles is rarely
+        // behind the last one (the 4.2M-triangle sphere's 32 batches would
+        // read their tiles' depths for nothing).
+        if (bound != bound && firstBatch) bound = storedDepthMax(fb, job.rect);
+        job.storedDepthBound = bound;
+        if (chunksBehindInTile(job, bound)) {
+          fragmentsPerTile[tile] = 0;
+          ++tilesBehind;
+          continue;
+        }
+      }
+      if (writesDepth) {
+        depthBounds[tile] = std::numeric_limits<float>::quiet_NaN();  // written: unknown, unless the kernel knows
+        job.depthBoundOut = &depthBounds[tile];
+      }
       if constexpr (kShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {
@@ -553,7 +593,9 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         fragmentsPerTile[tile] = shade(job, scratch, &fs, fb);
       }
     }
+    tilesBehindPerWorker_[worker] += tilesBehind;
   });
+  for (std::uint64_t n : tilesBehindPerWorker_) stats_.tilesBehind += n;
   fb.dropPendingClear();
   for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) stats_.fragmentsShaded += fragmentsPerTile[tile];
   stats_.msRaster += timer.lapMs();

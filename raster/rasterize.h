@@ -116,6 +116,14 @@ struct TileJob {
   // (tileWrittenWhole): the stored depth is not read (every fragment passes
   // for sure) and every pixel of every plane is written.
   bool depthPassesEverywhere = false;
+  // An upper bound on the tile's stored depths (Framebuffer::tileDepthBounds)
+  // where the pipeline knows one, else NaN; not read with depthPassesEverywhere.
+  float storedDepthBound = std::numeric_limits<float>::quiet_NaN();
+  // Where the pipeline keeps tile depth bounds: this tile's, unknown (NaN)
+  // when the kernels start; a kernel that learns the tile's largest stored
+  // depth after the draw (shadeCoveredTile, which visits every pixel)
+  // stores it here.
+  float* depthBoundOut = nullptr;
 };
 
 // Per-task working memory of the deferred order, reused across tiles. One
@@ -395,7 +403,7 @@ void coverTriangleBlocks(const SetupTriangle& t, const TileRect& rect, const Dep
         }
         if (depth.test) {
           // Depth, linear in screen space (D3D/Vulkan; OpenGL's window z is too).
-          float* depthRow = &fb.depth(bx, y);
+          float* depthRow = fb.depthRow(bx, y);
           // A block row that runs past the framebuffer's right edge goes
           // through a copy (the lanes outside stay unused).
           const int inImage = fb.width() - bx < kLanes ? fb.width() - bx : kLanes;
@@ -502,7 +510,7 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
         const FloatLanes w = FloatLanes(__builtin_convertvector(value[k], FloatVector)) * invDoubleArea;
         weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
       }
-      float* depthRow = &fb.depth(xs, y);
+      float* depthRow = fb.depthRow(xs, y);
       FloatLanes stored;
       std::memcpy(&stored.v, depthRow, sizeof stored.v);
       const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
@@ -582,7 +590,7 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
   if (job.depth.test) {
     constexpr int kFloatsPerLine = 64 / int(sizeof(float));
     for (int y = rect.y0; y < rect.y1; ++y) {
-      const float* row = &fb.depth(rect.x0, y);
+      const float* row = fb.depthRow(rect.x0, y);
       for (int x = 0; x < rect.x1 - rect.x0; x += kFloatsPerLine) __builtin_prefetch(row + x, 1);
     }
   }
@@ -869,23 +877,52 @@ inline bool depthFailsInRect(const SetupTriangle& t, const TileRect& rect, Depth
   return func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
 }
 
-// The largest stored depth of a rectangle whose width is a multiple of 8,
-// NaN depths left out (-infinity if every one is NaN). Takes the
-// framebuffer non-const for its row pointers (the const accessor returns
-// values).
+// The largest stored depth of a rectangle, NaN depths left out (-infinity
+// if every one is NaN). Takes the framebuffer non-const for its row
+// pointers (the const accessor returns values). In 4-float vectors: the
+// pipeline calls it from baseline code, where GCC splits FloatLanes' 8
+// lanes through the stack (a quarter of a front-to-back layer frame);
+// 16 bytes is one SSE register there and a part of one on every target.
 inline float storedDepthMax(Framebuffer& fb, const TileRect& rect) {
-  FloatLanes highest(-std::numeric_limits<float>::infinity());
+  using Float4 = float __attribute__((vector_size(16)));
+  constexpr float kLowest = -std::numeric_limits<float>::infinity();
+  const int width = rect.x1 - rect.x0, whole = width - width % 8;
+  Float4 highest[2] = {{kLowest, kLowest, kLowest, kLowest}, {kLowest, kLowest, kLowest, kLowest}};
+  float tail = kLowest;
   for (int y = rect.y0; y < rect.y1; ++y) {
-    const float* row = &fb.depth(rect.x0, y);
-    for (int x = 0; x < rect.x1 - rect.x0; x += kLanes) {
-      FloatLanes stored;
-      std::memcpy(&stored.v, row + x, sizeof stored.v);
-      highest = lanesMax(stored, highest);  // a NaN stored depth keeps `highest`
+    const float* row = fb.depthRow(rect.x0, y);
+    for (int x = 0; x < whole; x += 8) {
+      for (int h = 0; h < 2; ++h) {
+        Float4 stored;
+        std::memcpy(&stored, row + x + 4 * h, sizeof stored);
+        highest[h] = stored > highest[h] ? stored : highest[h];  // a NaN stored depth keeps `highest`
+      }
     }
+    for (int x = whole; x < width; ++x) tail = lanesMax(row[x], tail);
   }
-  float result = highest[0];
-  for (int l = 1; l < kLanes; ++l) result = lanesMax(highest[l], result);
+  float result = tail;
+  for (int h = 0; h < 2; ++h) {
+    for (int l = 0; l < 4; ++l) result = lanesMax(highest[h][l], result);
+  }
   return result;
+}
+
+// Whether every fragment of every triangle binned to the tile fails the
+// depth test (Less or LEqual) against stored depths whose largest is
+// `storedMax`, for sure, from the chunks' lowest vertex depths alone
+// (SetupChunk::lowestDepth): a covered pixel's exact depth is a convex
+// combination of its triangle's vertex depths, so at least their smallest,
+// and the computed one is within a factor 1 +- 2^-20 of it
+// (depthBoundsInRect, for depths >= 0; lowestDepth is -infinity
+// otherwise). A NaN `storedMax` answers false.
+inline bool chunksBehindInTile(const TileJob& job, float storedMax) {
+  for (const SetupChunk& chunk : job.chunks) {
+    if (chunk.bin(job.tile).empty()) continue;
+    const double lowest = double(chunk.lowestDepth) * (1.0 - 0x1p-20);
+    const bool behind = job.depth.func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
+    if (!behind) return false;
+  }
+  return true;
 }
 
 // Whether a tile's deferred clear can be left out: its only triangle (over
@@ -963,11 +1000,18 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
   // to back): one pass over its stored depths instead of a depth test per
   // packet.
   if constexpr (!kDepthPassesEverywhere) {
-    if (job.depth.test && (job.depth.func == DepthFunc::Less || job.depth.func == DepthFunc::LEqual) &&
-        depthFailsInRect(t, rect, job.depth.func, storedDepthMax(fb, rect))) {
-      return 0;
+    if (job.depth.test && (job.depth.func == DepthFunc::Less || job.depth.func == DepthFunc::LEqual)) {
+      const float storedMax =
+          job.storedDepthBound == job.storedDepthBound ? job.storedDepthBound : storedDepthMax(fb, rect);
+      if (depthFailsInRect(t, rect, job.depth.func, storedMax)) {
+        if (job.depthBoundOut != nullptr) *job.depthBoundOut = storedMax;  // nothing written
+        return 0;
+      }
     }
   }
+  // Every pixel of the tile is visited: the largest depth stored after the
+  // draw comes for one max per packet (job.depthBoundOut).
+  L depthHighest(-std::numeric_limits<float>::infinity());
   BasicFragmentContext<N> ctx;
   ctx.primitiveId = t.primitiveId;
   ctx.frontFacing = t.frontFacing;
@@ -992,18 +1036,23 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
       if constexpr (kDepthPassesEverywhere) {
         // Every fragment passes (tileWrittenWhole): depth is written, not read.
         const L z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
-        std::memcpy(&fb.depth(x, y), &z.v, sizeof z.v);
+        std::memcpy(fb.depthRow(x, y), &z.v, sizeof z.v);
+        depthHighest = lanesMax(z, depthHighest);
       } else if (job.depth.test) {
-        float* depthRow = &fb.depth(x, y);
+        float* depthRow = fb.depthRow(x, y);
         L stored;
         std::memcpy(&stored.v, depthRow, sizeof stored.v);
         const L z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
         const BasicBoolLanes<N> on = orderings.passes(z, stored);
         mask = bitsFromLanesOf(on);
-        if (mask == 0) continue;
+        if (mask == 0) {
+          depthHighest = lanesMax(stored, depthHighest);  // a NaN stored depth keeps `depthHighest`
+          continue;
+        }
         if (writeDepth) {
           const L updated = lanesSelect(on, z, stored);
           std::memcpy(depthRow, &updated.v, sizeof updated.v);
+          depthHighest = lanesMax(updated, depthHighest);
         }
       }
       ctx.mask = mask;
@@ -1019,6 +1068,11 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
       }
       shaded += std::uint64_t(std::popcount(mask));
     }
+  }
+  if (job.depthBoundOut != nullptr && writeDepth) {
+    float highest = depthHighest[0];
+    for (int l = 1; l < N; ++l) highest = lanesMax(depthHighest[l], highest);
+    *job.depthBoundOut = highest;
   }
   return shaded;
 }

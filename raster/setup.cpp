@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tessera::raster {
 
@@ -78,6 +79,10 @@ void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const 
     t.invW[k] = p[k].invW;
     t.zWindow[k] = p[k].zWindow;
   }
+  const float z0 = p[0].zWindow, z1 = p[1].zWindow, z2 = p[2].zWindow;
+  const float lowest = z0 >= 0.0f && z1 >= 0.0f && z2 >= 0.0f ? std::min({z0, z1, z2})
+                                                              : -std::numeric_limits<float>::infinity();
+  if (lowest < out.lowestDepth) out.lowestDepth = lowest;
   t.minX = int(minX);
   t.maxX = int(maxX);
   t.minY = int(minY);

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -94,8 +95,13 @@ struct alignas(64) SetupChunk {
   std::vector<std::size_t> binStart;
   std::vector<std::uint32_t> binTriangles;
   std::vector<std::size_t> binCursor;  // binChunk's working copy of binStart, kept for its capacity
+  // The smallest window depth of any vertex of `triangles`, or -infinity
+  // if one is negative or NaN (the depth bounds of rasterize.h,
+  // depthBoundsInRect, hold for depths >= 0 only); +infinity when empty.
+  float lowestDepth = std::numeric_limits<float>::infinity();
 
   void reset(int varyingFloatsPerVertex) {
+    lowestDepth = std::numeric_limits<float>::infinity();
     triangles.clear();
     varyings.clear();
     binStart.clear();

@@ -153,6 +153,7 @@ std::string statsJson(const StatsReport& report) {
   j["vertices_shaded"] = s.verticesShaded;
   j["triangles_rasterized"] = s.trianglesRasterized;
   j["fragments_shaded"] = s.fragmentsShaded;
+  j["tiles_behind"] = s.tilesBehind;
   j["ms_median"] = report.frames.msMedian;
   j["ms_min"] = report.frames.msMin;
   j["ms_per_stage"] = {

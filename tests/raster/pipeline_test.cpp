@@ -241,6 +241,162 @@ TEST(DeferredClear, TilesDrawnWholeSkipTheClearWithTheBytesOfAnEagerClear) {
   }
 }
 
+// A quad over the whole screen and beyond (two triangles) whose NDC depth
+// runs from zLeft at x = -1.1 to zRight at x = 1.1, over x in [xFrom, xTo].
+std::vector<AttrVertex<2>> layerQuad(float zLeft, float zRight, float a, float xFrom = -1.1f, float xTo = 1.1f) {
+  const auto corner = [&](float x, float y) {
+    AttrVertex<2> v;
+    const float z = zLeft + (zRight - zLeft) * (x + 1.1f) / 2.2f;
+    v.posClip = glm::vec4(x, y, z, 1.0f);
+    v.attr = {a, 1.0f - a};
+    return v;
+  };
+  return {corner(xFrom, -1.1f), corner(xTo, -1.1f), corner(xTo, 1.1f),
+          corner(xFrom, -1.1f), corner(xTo, 1.1f),   corner(xFrom, 1.1f)};
+}
+
+// Tile depth bounds (Framebuffer::tileDepthBounds, Renderer::rasterizeChunks):
+// a draw's tiles whose triangles all lie behind the tile's bound are left
+// out. Layers front to back, with a tilted layer and random triangles among
+// them, must give the bytes of drawing every tile, on both shading orders,
+// any threads and tile size, and the layers behind must have been left out
+// in every tile (an independent count: three constant layers behind the
+// first, every tile each).
+template <class FS>
+void expectLayersBehindLeftOut() {
+  const int w = 203, h = 149;
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const std::vector<std::vector<AttrVertex<2>>> draws = {
+      layerQuad(-0.6f, -0.6f, 0.1f), layerQuad(-0.2f, -0.2f, 0.2f), layerQuad(-0.9f, 0.9f, 0.3f),
+      layerQuad(0.2f, 0.2f, 0.4f),   randomScene(300, 17),          layerQuad(0.6f, 0.6f, 0.5f)};
+  for (raster::DepthFunc func : {raster::DepthFunc::Less, raster::DepthFunc::LEqual}) {
+    state.depth.func = func;
+    for (int threads : {1, 2}) {
+      for (int tile : {16, 64}) {
+        const std::string label = std::string(func == raster::DepthFunc::Less ? "less" : "lequal") + " threads " +
+                                  std::to_string(threads) + " tile " + std::to_string(tile);
+        Renderer withBounds({.threads = threads, .tileSize = tile});
+        Renderer without({.threads = threads, .tileSize = tile, .tileDepthBounds = false});
+        Framebuffer a(w, h), b(w, h);
+        withBounds.clear(a, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+        without.clearAtNextDraw(b, glm::vec4(0.1f, 0.2f, 0.3f, 1.0f));
+        std::uint32_t firstId = 0;
+        for (const std::vector<AttrVertex<2>>& draw : draws) {
+          drawList<2>(withBounds, a, state, std::span<const AttrVertex<2>>(draw), FS{}, firstId);
+          drawList<2>(without, b, state, std::span<const AttrVertex<2>>(draw), FS{}, firstId);
+          firstId += std::uint32_t(draw.size() / 3);
+        }
+        EXPECT_EQ(std::memcmp(a.colors().data(), b.colors().data(), a.colors().size() * sizeof(glm::vec4)), 0) << label;
+        EXPECT_EQ(std::memcmp(a.depths().data(), b.depths().data(), a.depths().size() * sizeof(float)), 0) << label;
+        EXPECT_EQ(a.primitiveIds(), b.primitiveIds()) << label;
+        EXPECT_EQ(withBounds.stats().fragmentsShaded, without.stats().fragmentsShaded) << label;
+        const std::uint64_t tiles = std::uint64_t((w + tile - 1) / tile) * std::uint64_t((h + tile - 1) / tile);
+        EXPECT_EQ(withBounds.stats().tilesBehind, 3 * tiles) << label;
+        EXPECT_EQ(without.stats().tilesBehind, 0u) << label;
+        // The front layer (window depth 0.2) or what the tilted one and the
+        // random triangles drew in front of it, everywhere.
+        for (float d : a.depths()) ASSERT_LE(d, 0.2f * (1.0f + 0x1p-20f)) << label;  // the interpolation's margin
+      }
+    }
+  }
+}
+
+TEST(TileDepthBounds, LayersBehindAreLeftOutWithTheBytesOfDrawingEveryTile) {
+  expectLayersBehindLeftOut<IdColourFS<2, false>>();
+  expectLayersBehindLeftOut<IdColourFS<2, true>>();
+}
+
+// A bound must never outlive the depths it bounds: a depth written through
+// Framebuffer::depth(x, y), a Framebuffer::clear, or a renderer with another
+// tile size (another grid) must not leave a tile out on a stale bound.
+TEST(TileDepthBounds, WritesOutsideTheRendererAndOtherGridsMakeThemUnknown) {
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const glm::vec4 background(0.1f, 0.2f, 0.3f, 1.0f);
+  const std::vector<AttrVertex<2>> nearLayer = layerQuad(-0.6f, -0.6f, 0.1f), farLayer = layerQuad(0.6f, 0.6f, 0.5f);
+  const auto draw = [&](Renderer& r, Framebuffer& fb, const std::vector<AttrVertex<2>>& v, std::uint32_t firstId) {
+    drawList<2>(r, fb, state, std::span<const AttrVertex<2>>(v), IdColourFS<2>{}, firstId);
+  };
+  {
+    const int w = 64, h = 48, tiles = 4 * 3;
+    Renderer renderer({.threads = 2, .tileSize = 16});
+    Framebuffer fb(w, h);
+    renderer.clear(fb, background, 1.0f);
+    draw(renderer, fb, nearLayer, 0);
+    draw(renderer, fb, farLayer, 2);  // behind everywhere: left out, bounds known
+    ASSERT_EQ(renderer.stats().tilesBehind, std::uint64_t(tiles));
+    fb.depth(5, 7) = 1.0f;  // the far layer is in front here now
+    draw(renderer, fb, farLayer, 4);
+    EXPECT_TRUE(fb.primitiveId(5, 7) == 4 || fb.primitiveId(5, 7) == 5) << fb.primitiveId(5, 7);
+    EXPECT_EQ(fb.primitiveId(6, 7), fb.primitiveId(0, 0));  // still the near layer
+    EXPECT_EQ(renderer.stats().tilesBehind, std::uint64_t(2 * tiles - 1));
+    fb.clear(background, 1.0f);  // not the renderer's clear: bounds unknown
+    draw(renderer, fb, farLayer, 6);
+    for (std::uint32_t id : fb.primitiveIds()) ASSERT_TRUE(id == 6 || id == 7) << id;
+  }
+  {
+    // 96 x 8 pixels: tiles of 48 and of 56 both make a 2 x 1 grid, with
+    // the boundary at x = 48 and at x = 56.
+    const int w = 96, h = 8;
+    Renderer tiles48({.threads = 1, .tileSize = 48}), tiles56({.threads = 1, .tileSize = 56});
+    Framebuffer fb(w, h);
+    tiles48.clear(fb, background, 1.0f);
+    draw(tiles48, fb, layerQuad(-0.6f, -0.6f, 0.1f, -1.1f, 0.0f), 0);  // x < 48: window depth 0.2
+    draw(tiles48, fb, farLayer, 2);                                       // x >= 48 only: 0.8
+    // Farther still (0.85; at the far layer's own depth the bound's margin
+    // could not tell): left out in both tiles, on bounds 0.2 (x < 48) and
+    // 0.8 (x >= 48).
+    draw(tiles48, fb, layerQuad(0.7f, 0.7f, 0.5f), 4);
+    ASSERT_EQ(tiles48.stats().tilesBehind, 1u + 2u);
+    // A middle layer (0.5): behind the near one at x < 48, in front of the
+    // far one at x >= 48. The 56-pixel grid's tile 0 holds x 48..55 too:
+    // the other grid's bound of its tile 0 (0.2) would leave them out.
+    draw(tiles56, fb, layerQuad(0.0f, 0.0f, 0.3f), 6);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::uint32_t id = fb.primitiveId(x, y);
+        if (x < 48) {
+          ASSERT_TRUE(id == 0 || id == 1) << x << "," << y << ": " << id;
+        } else {
+          ASSERT_TRUE(id == 6 || id == 7) << x << "," << y << ": " << id;
+        }
+      }
+    }
+  }
+  {
+    // A bound the kernel learned while drawing a tile its only triangle
+    // covers (shadeCoveredTile) must count the depths the draw kept where
+    // it failed. One 64 x 16 tile; window depths by pixel column px:
+    // A, a quad over px >= 48 at 0.572; then B, one triangle over the whole
+    // tile at 0.1 + 0.00984 px (NDC x = px / 32 - 1), 0.5674 at the centre
+    // of px 47 and 0.5772 at px 48, so it is drawn at px < 48 and kept out
+    // (whole 16-pixel packets) at px >= 48, where the largest depth, A's
+    // 0.572, stays. C at 0.5697, over px >= 48, is in front of it there.
+    const auto ndc = [](float window) { return 2.0f * window - 1.0f; };
+    const auto zOfX = [&](float x) { return ndc(0.1f + 0.00984f * 32.0f * (x + 1.0f)); };
+    std::vector<AttrVertex<2>> b(3);
+    const float bx[3] = {-1.1f, -1.1f, 1.5f}, by[3] = {-5.5f, 5.5f, 0.0f};
+    for (int k = 0; k < 3; ++k) b[k].posClip = glm::vec4(bx[k], by[k], zOfX(bx[k]), 1.0f);
+    Renderer renderer({.threads = 1, .tileSize = 64});
+    Framebuffer fb(64, 16);
+    renderer.clear(fb, background, 1.0f);
+    draw(renderer, fb, layerQuad(ndc(0.572f), ndc(0.572f), 0.1f, 0.5f, 1.1f), 0);
+    draw(renderer, fb, b, 2);
+    ASSERT_EQ(fb.primitiveId(47, 8), 2u);
+    ASSERT_NE(fb.primitiveId(48, 8), 2u);
+    draw(renderer, fb, layerQuad(ndc(0.5697f), ndc(0.5697f), 0.3f, 0.5f, 1.1f), 3);
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 48; x < 64; ++x) {
+        ASSERT_TRUE(fb.primitiveId(x, y) == 3 || fb.primitiveId(x, y) == 4) << x << "," << y;
+      }
+    }
+  }
+
+}
+
 // A deferred clear with no draw to carry it: an empty draw applies it, so
 // does applyPendingClear (and then nothing is pending); until then the bulk
 // readers refuse to show the stale planes.
