@@ -268,9 +268,18 @@ void expectLayersBehindLeftOut() {
   raster::RasterState state;
   state.cull = raster::CullMode::None;
   state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  // The second draw lies in the first one's plane but is cut into other
+  // triangles: its computed depths may round an ulp below the first's, so
+  // only the bound's margin keeps it from being left out under Less.
+  std::vector<AttrVertex<2>> samePlane(3);
+  const float tx[3] = {-1.1f, -1.1f, 1.5f}, ty[3] = {-5.5f, 5.5f, 0.0f};
+  for (int k = 0; k < 3; ++k) {
+    samePlane[k].posClip = glm::vec4(tx[k], ty[k], -0.6f, 1.0f);
+    samePlane[k].attr = {0.7f, 0.3f};
+  }
   const std::vector<std::vector<AttrVertex<2>>> draws = {
-      layerQuad(-0.6f, -0.6f, 0.1f), layerQuad(-0.2f, -0.2f, 0.2f), layerQuad(-0.9f, 0.9f, 0.3f),
-      layerQuad(0.2f, 0.2f, 0.4f),   randomScene(300, 17),          layerQuad(0.6f, 0.6f, 0.5f)};
+      layerQuad(-0.6f, -0.6f, 0.1f), samePlane,           layerQuad(-0.2f, -0.2f, 0.2f), layerQuad(-0.9f, 0.9f, 0.3f),
+      layerQuad(0.2f, 0.2f, 0.4f),   randomScene(300, 17), layerQuad(0.6f, 0.6f, 0.5f)};
   for (raster::DepthFunc func : {raster::DepthFunc::Less, raster::DepthFunc::LEqual}) {
     state.depth.func = func;
     for (int threads : {1, 2}) {
