@@ -2,18 +2,58 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "raster/stage_timer.h"
 #include "shading/lit_draw.h"
+#include "shading/prepared_mesh.h"
 
 namespace tessera::scenes {
 namespace {
 
 std::string sceneName(const Scene& scene) {
   return scene.file.empty() ? std::string("<default scene>") : scene.file.string();
+}
+
+// DrawOrder::FrontToBack's order, or std::nullopt where it would not be
+// the file order's bytes for sure (render.h says when).
+std::optional<std::vector<std::size_t>> frontToBackOrder(const Scene& scene, raster::Renderer& renderer,
+                                                         const raster::Framebuffer& fb) {
+  const raster::DepthState& depth = scene.raster.depth;
+  if (scene.objects.size() < 2 || !depth.test || !depth.write ||
+      (depth.func != raster::DepthFunc::Less && depth.func != raster::DepthFunc::LEqual)) {
+    return std::nullopt;
+  }
+  std::vector<shading::DepthInterval> intervals;
+  for (const SceneObject& object : scene.objects) {
+    if (!object.prepared || !object.prepared->matches(object.mesh) ||
+        object.surface.precision != shading::Precision::Float) {
+      return std::nullopt;
+    }
+    const std::optional<shading::DepthInterval> interval =
+        shading::windowDepthInterval(renderer, fb, scene.raster, *object.prepared, object.worldFromModel, scene.camera);
+    if (!interval) return std::nullopt;
+    intervals.push_back(*interval);
+  }
+  std::vector<std::size_t> order(scene.objects.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return intervals[a].lowest < intervals[b].lowest; });
+  // Fragments lie within [lowest (1 - 2^-20), highest (1 + 2^-20)] of their
+  // object's vertex depths (windowDepthInterval); 2^-18 leaves room for a
+  // few ulps should a target ever compute a vertex's depth differently.
+  constexpr double kMargin = 0x1p-18;
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (!(double(intervals[order[k]].lowest) * (1.0 - kMargin) > double(intervals[order[k - 1]].highest) * (1.0 + kMargin))) {
+      return std::nullopt;
+    }
+  }
+  return order;
 }
 
 }  // namespace
@@ -35,7 +75,7 @@ std::uint64_t triangleCount(const Scene& scene) {
   return n;
 }
 
-RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb) {
+RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb, DrawOrder order) {
   // kNoPrimitive is reserved for "no triangle", so the largest usable ID is
   // one below it.
   if (triangleCount(scene) >= std::uint64_t(raster::kNoPrimitive)) {
@@ -46,9 +86,22 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
   const auto start = std::chrono::steady_clock::now();
   // Deferred: the first draw clears each tile while it has it in cache.
   renderer.clearAtNextDraw(fb, scene.image.background, raster::clearDepth(scene.cameraSettings.depth));
+  std::vector<std::uint32_t> firstPrimitiveIds;  // per object, counted in the scene's order
   std::uint32_t firstPrimitiveId = 0;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+  for (const SceneObject& object : scene.objects) {
+    firstPrimitiveIds.push_back(firstPrimitiveId);
+    firstPrimitiveId += std::uint32_t(object.mesh.indices.size() / 3);
+  }
+  std::vector<std::size_t> drawOrder(scene.objects.size());
+  std::iota(drawOrder.begin(), drawOrder.end(), std::size_t(0));
+  if (order == DrawOrder::FrontToBack) {
+    raster::StageTimer timer;  // the vertex pass of windowDepthInterval: application-side work
+    if (std::optional<std::vector<std::size_t>> sorted = frontToBackOrder(scene, renderer, fb)) drawOrder = *sorted;
+    renderer.addApplicationMs(timer.lapMs());
+  }
+  for (const std::size_t i : drawOrder) {
     const SceneObject& object = scene.objects[i];
+    const std::uint32_t firstPrimitiveId = firstPrimitiveIds[i];
     try {
       // Double precision (the reference path) draws from the Mesh itself.
       if (object.prepared && object.prepared->matches(object.mesh) &&
@@ -64,7 +117,6 @@ RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster:
       throw InputError(sceneName(scene), "objects[" + std::to_string(i) + "]",
                        "cannot draw '" + object.name + "': " + e.what());
     }
-    firstPrimitiveId += std::uint32_t(object.mesh.indices.size() / 3);
   }
   renderer.applyPendingClear(fb);  // a scene with no objects: no draw applied it
   RenderResult result;

@@ -21,14 +21,29 @@ struct RenderResult {
   double msFrame = 0;        // wall time of the whole frame: clear plus every draw
 };
 
+// The order renderScene draws the objects in (`tessera render --draw-order`).
+// File: as the scene lists them. FrontToBack (the default): nearest first,
+// but only where that gives the bytes of the file order for sure: the depth
+// test is Less or LEqual with depth writes, every object is drawn in float
+// from a prepared mesh, every vertex needs no clipping and its window depth
+// is known (shading::windowDepthInterval), and the objects' depth
+// intervals, widened by the rasterizer's margin, do not overlap. Then at
+// every pixel each fragment of a nearer object is strictly in front of any
+// fragment of a farther one, so the same fragment wins in either order,
+// while the farther objects' tiles are left out unread (raster: tile depth
+// bounds) instead of shaded and overwritten. Otherwise the file order.
+enum class DrawOrder { File, FrontToBack };
+
 // Clears `fb` to the scene's background (depth 1, or 0 for reversed depth;
 // no primitive), then draws
-// each object with shading::drawLitMesh in scene order; object i's triangles
-// get primitive IDs starting at the number of triangles of objects 0..i-1.
+// each object with shading::drawLitMesh in `order`; object i's triangles
+// get primitive IDs starting at the number of triangles of objects 0..i-1
+// (in the scene's order, whatever the drawing order).
 // `fb` may have any size (the camera maps to the whole framebuffer).
 // Throws InputError (file, "objects[i]") when an object cannot be drawn, or
 // when the scene has too many triangles for 32-bit primitive IDs.
-RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb);
+RenderResult renderScene(const Scene& scene, raster::Renderer& renderer, raster::Framebuffer& fb,
+                         DrawOrder order = DrawOrder::FrontToBack);
 
 // Prepares every object's mesh for drawing (SceneObject::prepared), once per
 // scene: validated indices, the interleaved vertex arrays, face normals. An

@@ -57,7 +57,7 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
 // The words of a `tessera render` command line, before their checks.
 struct RenderWords {
   std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
-      pngCompression, precision, maxMemory;
+      pngCompression, precision, drawOrder, maxMemory;
 };
 
 // The render command's options, bound to `w` (values) and `r` (flags); its
@@ -115,6 +115,11 @@ std::unique_ptr<CLI::App> renderApp(RenderWords& w, RenderCommandOptions& r) {
                 "float (default) or double: the vertex and fragment\n"
                 "lighting of every path in double, same coverage;\n"
                 "varyings are still interpolated in float");
+  cli::addValue(*app, "--draw-order", w.drawOrder, "O",
+                "depth (default): the objects nearest first where that\n"
+                "gives the bytes of the file's order for sure (depth\n"
+                "intervals apart, nothing clipped), so the ones behind are\n"
+                "left out tile by tile; file: always as the scene lists them");
   cli::addValue(*app, "--max-memory", w.maxMemory, "SIZE",
                 "refuse a scene whose estimated memory (meshes, framebuffer,\n"
                 "bins, scratch, output) exceeds SIZE, e.g. 512M, 2G, 1.5G\n"
@@ -130,7 +135,7 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   RenderCommandOptions r;
   cli::parse(*renderApp(w, r), args);
   auto& [scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers, pngCompression,
-         precision, maxMemory] = w;
+         precision, drawOrder, maxMemory] = w;
 
   if (scene) r.scene = fs::path(*scene);
   if (output) r.output = fs::path(*output);
@@ -157,6 +162,15 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
       r.precision = shading::Precision::Double;
     } else {
       throw UsageError("--precision: '" + *precision + "' is not float or double");
+    }
+  }
+  if (drawOrder) {
+    if (*drawOrder == "depth") {
+      r.drawOrder = DrawOrder::FrontToBack;
+    } else if (*drawOrder == "file") {
+      r.drawOrder = DrawOrder::File;
+    } else {
+      throw UsageError("--draw-order: '" + *drawOrder + "' is not depth or file");
     }
   }
   if (maxMemory) {
@@ -283,7 +297,7 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
                         args.primitiveIds || args.exrLayers ? raster::PrimitiveIdPlane::Yes : raster::PrimitiveIdPlane::No,
                         eightBitColor ? raster::ColorPlane::Unorm8 : raster::ColorPlane::Float);
     frames.reserve(std::size_t(args.repeat));
-    for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, *renderer, *framebuffer));
+    for (int k = 0; k < args.repeat; ++k) frames.push_back(renderScene(scene, *renderer, *framebuffer, args.drawOrder));
   } catch (const std::bad_alloc&) {
     throw outOfMemory();
   }

@@ -20,6 +20,7 @@
 
 #include "raster/pipeline.h"
 #include "scenes/memory_budget.h"
+#include "scenes/render.h"
 #include "shading/lit_draw.h"
 
 namespace tessera::scenes {
@@ -44,6 +45,7 @@ struct RenderCommandOptions {
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
+  DrawOrder drawOrder = DrawOrder::FrontToBack;   // --draw-order file|depth (scenes/render.h)
   std::uint64_t maxMemory = defaultMaxMemory();   // --max-memory (scenes/memory_budget.h)
   bool help = false;
 };

@@ -5,7 +5,10 @@
 // Mesh overload of drawLitMesh prepares one per call).
 #include "shading/lit_draw.h"
 
+#include <algorithm>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -54,6 +57,16 @@ void dispatchTwoSided(bool twoSided, Fn&& fn) {
 // Application-side work per triangle, over the renderer's threads. The
 // grain keeps a task's work well above TBB's overhead.
 constexpr std::size_t kTrianglesPerApplicationTask = 2048;
+
+// The matrices of a draw; windowDepthInterval takes clipFromModel from here
+// too, so that its clip positions are the vertex shaders' bit for bit.
+DrawTransforms drawTransforms(const glm::mat4& worldFromModel, const Camera& camera) {
+  DrawTransforms transforms;
+  transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
+  transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
+  transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
+  return transforms;
+}
 
 }  // namespace
 
@@ -113,10 +126,7 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
     throw std::invalid_argument("double precision draws take the Mesh (not a PreparedMesh)");
   }
   raster::StageTimer timer;
-  DrawTransforms transforms;
-  transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
-  transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
-  transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
+  const DrawTransforms transforms = drawTransforms(worldFromModel, camera);
   const PreparedLighting prepared = prepareLighting(lighting, camera.eyeFromWorld, surface.front, surface.back);
   const std::span<const glm::vec3> positions = mesh.positions();
   const raster::ValidatedIndices& indices = mesh.indices();
@@ -190,6 +200,47 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
       }
     });
   });
+}
+
+std::optional<DepthInterval> windowDepthInterval(raster::Renderer& renderer, const raster::Framebuffer& fb,
+                                                 const raster::RasterState& state, const PreparedMesh& mesh,
+                                                 const glm::mat4& worldFromModel, const Camera& camera) {
+  const glm::mat4 clipFromModel = drawTransforms(worldFromModel, camera).clipFromModel;
+  const raster::Viewport viewport{fb.width(), fb.height(), state.clipDepth};
+  const raster::TrivialAccept inside(viewport);
+  const std::span<const glm::vec3> positions = mesh.positions();
+  if (positions.empty()) return std::nullopt;
+  // Per range of vertices: its interval, or none (a vertex outside).
+  constexpr std::size_t kVerticesPerRange = 1 << 14;
+  struct Partial {
+    bool inside = true;
+    float lowest = std::numeric_limits<float>::infinity(), highest = -std::numeric_limits<float>::infinity();
+  };
+  std::vector<Partial> partial((positions.size() + kVerticesPerRange - 1) / kVerticesPerRange);
+  renderer.parallelFor(partial.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      Partial& p = partial[r];
+      const std::size_t last = std::min(positions.size(), (r + 1) * kVerticesPerRange);
+      for (std::size_t i = r * kVerticesPerRange; i < last && p.inside; ++i) {
+        const glm::vec4 clip = clipFromModel * glm::vec4(positions[i], 1.0f);  // the vertex shaders' expression
+        const float v[4] = {clip.x, clip.y, clip.z, clip.w};
+        if (!inside.inside(v)) {
+          p.inside = false;
+          break;
+        }
+        const float z = raster::snapVertex(v, viewport).zWindow;
+        p.lowest = std::min(p.lowest, z);
+        p.highest = std::max(p.highest, z);
+      }
+    }
+  });
+  DepthInterval interval{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+  for (const Partial& p : partial) {
+    if (!p.inside) return std::nullopt;
+    interval.lowest = std::min(interval.lowest, p.lowest);
+    interval.highest = std::max(interval.highest, p.highest);
+  }
+  return interval;
 }
 
 }  // namespace tessera::shading

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -59,6 +60,22 @@ class PreparedMesh {
   mutable std::vector<glm::vec3> faceNormals_;  // empty until first needed (or for a mesh of no triangles)
   std::unique_ptr<FlatFrameOutputs> flat_;
 };
+
+// The window depths the rasterizer gives the vertices of `mesh` drawn
+// with these matrices into `fb` (raster::snapVertex of the clip position
+// every vertex shader computes, clipFromEye * eyeFromWorld * worldFromModel
+// times the position, in float), when every vertex is finite and inside the
+// guard band and between the near and far planes (raster::TrivialAccept):
+// then the draw clips nothing, and every fragment it writes has a depth in
+// [lowest (1 - 2^-20), highest (1 + 2^-20)] (raster/rasterize.h,
+// depthBoundsInRect). std::nullopt otherwise, or for an empty mesh. Runs
+// on the renderer's threads; vertices no triangle uses count too.
+struct DepthInterval {
+  float lowest, highest;
+};
+std::optional<DepthInterval> windowDepthInterval(raster::Renderer& renderer, const raster::Framebuffer& fb,
+                                                 const raster::RasterState& state, const PreparedMesh& mesh,
+                                                 const glm::mat4& worldFromModel, const Camera& camera);
 
 // Draws a prepared mesh (drawLitMesh's contract): per frame only the
 // matrices, the eye-space lighting, the flat paths' per-face lighting (in

@@ -72,6 +72,7 @@ TEST(RenderArguments, DefaultsAreTheDocumentedOnes) {
   EXPECT_FALSE(o.srgb);
   EXPECT_FALSE(o.pngCompression);
   EXPECT_EQ(o.precision, shading::Precision::Float);
+  EXPECT_EQ(o.drawOrder, DrawOrder::FrontToBack);
   EXPECT_FALSE(o.help);
 }
 
@@ -79,7 +80,7 @@ TEST(RenderArguments, EveryOptionInEverySpelling) {
   const RenderCommandOptions o = parseRenderArguments(std::vector<std::string>{
       "scene.json", "--output=out.png", "--threads", "3", "--tile-size=16", "--isa", "scalar", "--size", "48x32",
       "--repeat", "4", "--stats", "-", "--primitive-ids", "ids.exr", "--srgb", "--png-compression", "9",
-      "--precision=double"});
+      "--precision=double", "--draw-order", "file"});
   EXPECT_EQ(o.scene, fs::path("scene.json"));
   EXPECT_EQ(o.output, fs::path("out.png"));
   EXPECT_EQ(o.threads, 3);
@@ -92,6 +93,9 @@ TEST(RenderArguments, EveryOptionInEverySpelling) {
   EXPECT_TRUE(o.srgb);
   EXPECT_EQ(o.pngCompression, 9);
   EXPECT_EQ(o.precision, shading::Precision::Double);
+  EXPECT_EQ(o.drawOrder, DrawOrder::File);
+  EXPECT_EQ(parseRenderArguments(std::vector<std::string>{"-o", "x.png", "--draw-order=depth"}).drawOrder,
+            DrawOrder::FrontToBack);
   EXPECT_EQ(parseRenderArguments(std::vector<std::string>{"-oshort.png"}).output, fs::path("short.png"));
 }
 
@@ -110,7 +114,7 @@ TEST(RenderArguments, HelpListsEveryOption) {
   tessera::testing::expectHelpListsExactly(renderHelp(),
                                            {"-o", "--output", "--threads", "--tile-size", "--isa", "--size", "--repeat",
                                             "--stats", "--primitive-ids", "--depth", "--exr-layers", "--half", "--srgb",
-                                            "--png-compression", "--precision", "--max-memory", "-h", "--help"},
+                                            "--png-compression", "--precision", "--draw-order", "--max-memory", "-h", "--help"},
                                            usageError);
 }
 
@@ -132,6 +136,7 @@ TEST(RenderArguments, BadValuesAreUsageErrorsNamingTheOption) {
       {{"--repeat", "0"}, "--repeat"},
       {{"--png-compression", "10"}, "--png-compression"},
       {{"--precision", "quad"}, "--precision: 'quad' is not float or double"},
+      {{"--draw-order", "sideways"}, "--draw-order: 'sideways' is not depth or file"},
       {{"--frobnicate"}, "unknown option '--frobnicate' (see tessera render --help)"},
       {{"--threads"}, "--threads needs a value"},
       {{"a.json", "b.json"}, "unexpected argument 'b.json'"},

@@ -142,5 +142,72 @@ TEST(PrepareObjects, PreparedFramesEqualUnpreparedOnEveryPath) {
   EXPECT_FALSE(copy.prepared->matches(copy.mesh));
 }
 
+// DrawOrder::FrontToBack on the benchmark's eight layers drawn back to
+// front: the bytes of the file order on every path, and (independently of
+// it) the counters of drawing only the nearest layer's fragments, the seven
+// others left out in every tile.
+TEST(DrawOrder, FrontToBackGivesTheFileOrdersBytesAndShadesOnlyTheNearestLayer) {
+  const int w = 203, h = 149, tile = 16;
+  Scene scene = loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / "layers8-back-to-front.json");
+  setImageSize(scene, w, h);
+  ASSERT_EQ(scene.objects.size(), 8u);
+  for (shading::ShadingPath path : {shading::ShadingPath::FlatConstant, shading::ShadingPath::Flat,
+                                    shading::ShadingPath::Gouraud, shading::ShadingPath::Phong}) {
+    for (SceneObject& object : scene.objects) {
+      object.surface.path = path;
+      object.prepared.reset();
+    }
+    prepareObjects(scene);
+    raster::Renderer renderer(raster::RenderOptions{.threads = 2, .tileSize = tile});
+    raster::Framebuffer asWritten(w, h), nearestFirst(w, h);
+    const RenderResult file = renderScene(scene, renderer, asWritten, DrawOrder::File);
+    const RenderResult depth = renderScene(scene, renderer, nearestFirst, DrawOrder::FrontToBack);
+    EXPECT_TRUE(sameBytes(asWritten.colors(), nearestFirst.colors())) << int(path);
+    EXPECT_TRUE(sameBytes(asWritten.depths(), nearestFirst.depths())) << int(path);
+    EXPECT_TRUE(sameBytes(asWritten.primitiveIds(), nearestFirst.primitiveIds())) << int(path);
+    const std::uint64_t pixels = std::uint64_t(w) * h, tiles = std::uint64_t((w + tile - 1) / tile) * ((h + tile - 1) / tile);
+    EXPECT_EQ(file.stats.fragmentsShaded, 8 * pixels) << int(path);
+    EXPECT_EQ(file.stats.tilesBehind, 0u) << int(path);
+    EXPECT_EQ(depth.stats.fragmentsShaded, pixels) << int(path);
+    EXPECT_EQ(depth.stats.tilesBehind, 7 * tiles) << int(path);
+    // The last object of the file, the nearest, owns every pixel (its two
+    // triangles' IDs, 14 and 15).
+    for (std::uint32_t id : nearestFirst.primitiveIds()) ASSERT_TRUE(id == 14 || id == 15) << id;
+  }
+}
+
+// Depth intervals that touch keep the file order: here object B is nearer
+// than A (its lowest depth is smaller: a small quad in front) but also holds
+// A's plane exactly, so A (drawn first in the file) must win there under
+// Less; drawn nearest first, B would.
+TEST(DrawOrder, OverlappingDepthIntervalsKeepTheFileOrder) {
+  const int w = 96, h = 64;
+  Scene scene = loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / "layers8-back-to-front.json");
+  setImageSize(scene, w, h);
+  SceneObject a = scene.objects[6];  // the plane at z = -2
+  SceneObject b = a;
+  const std::uint32_t planeVertices = std::uint32_t(b.mesh.positions.size());
+  for (const glm::vec3& corner : {glm::vec3(-0.1f, -0.1f, 0.5f), glm::vec3(0.1f, -0.1f, 0.5f),
+                                  glm::vec3(0.1f, 0.1f, 0.5f), glm::vec3(-0.1f, 0.1f, 0.5f)}) {
+    b.mesh.positions.push_back(corner);  // a small quad 0.5 nearer, at the centre
+    if (!b.mesh.normals.empty()) b.mesh.normals.push_back({0.0f, 0.0f, 1.0f});
+  }
+  for (std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) b.mesh.indices.push_back(planeVertices + k);
+  const std::uint32_t aTriangles = std::uint32_t(a.mesh.indices.size() / 3);
+  scene.objects = {a, b};
+  for (SceneObject& object : scene.objects) object.prepared.reset();
+  prepareObjects(scene);
+  raster::Renderer renderer(raster::RenderOptions{.threads = 2, .tileSize = 16});
+  raster::Framebuffer asWritten(w, h), nearestFirst(w, h);
+  renderScene(scene, renderer, asWritten, DrawOrder::File);
+  renderScene(scene, renderer, nearestFirst, DrawOrder::FrontToBack);
+  EXPECT_TRUE(sameBytes(asWritten.colors(), nearestFirst.colors()));
+  EXPECT_TRUE(sameBytes(asWritten.primitiveIds(), nearestFirst.primitiveIds()));
+  // Independently: A's IDs in a corner (where B ties with it), B's small quad
+  // at the centre.
+  EXPECT_LT(nearestFirst.primitiveId(2, 2), aTriangles);
+  EXPECT_GE(nearestFirst.primitiveId(w / 2, h / 2), 2 * aTriangles);
+}
+
 }  // namespace
 }  // namespace tessera::scenes
