@@ -524,8 +524,8 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
   // depths: a layer under others drawn before it.
   std::span<float> depthBounds = fb.tileDepthBounds(grid.tileSize(), grid.tileCount());
   if (pendingClear) std::fill(depthBounds.begin(), depthBounds.end(), depthBoundOfUniform(pendingClear->depth));
-  const bool rejectsBehind =
-      tileDepthBounds_ && state.depth.test && (state.depth.func == DepthFunc::Less || state.depth.func == DepthFunc::LEqual);
+  const bool rejectsBehind = tileDepthBounds_ && state.depth.test &&
+                             (state.depth.func == DepthFunc::Less || state.depth.func == DepthFunc::LEqual);
   const bool writesDepth = state.depth.test && state.depth.write;
   if (pendingClear) {
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {

@@ -49,9 +49,8 @@ std::optional<std::vector<std::size_t>> frontToBackOrder(const Scene& scene, ras
   // few ulps should a target ever compute a vertex's depth differently.
   constexpr double kMargin = 0x1p-18;
   for (std::size_t k = 1; k < order.size(); ++k) {
-    if (!(double(intervals[order[k]].lowest) * (1.0 - kMargin) > double(intervals[order[k - 1]].highest) * (1.0 + kMargin))) {
-      return std::nullopt;
-    }
+    const double nearerHighest = double(intervals[order[k - 1]].highest) * (1.0 + kMargin);
+    if (!(double(intervals[order[k]].lowest) * (1.0 - kMargin) > nearerHighest)) return std::nullopt;
   }
   return order;
 }

@@ -142,13 +142,16 @@ TEST(PrepareObjects, PreparedFramesEqualUnpreparedOnEveryPath) {
   EXPECT_FALSE(copy.prepared->matches(copy.mesh));
 }
 
+const std::filesystem::path kLayersBackToFront =
+    std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / "layers8-back-to-front.json";
+
 // DrawOrder::FrontToBack on the benchmark's eight layers drawn back to
 // front: the bytes of the file order on every path, and (independently of
 // it) the counters of drawing only the nearest layer's fragments, the seven
 // others left out in every tile.
 TEST(DrawOrder, FrontToBackGivesTheFileOrdersBytesAndShadesOnlyTheNearestLayer) {
   const int w = 203, h = 149, tile = 16;
-  Scene scene = loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / "layers8-back-to-front.json");
+  Scene scene = loadSceneFile(kLayersBackToFront);
   setImageSize(scene, w, h);
   ASSERT_EQ(scene.objects.size(), 8u);
   for (shading::ShadingPath path : {shading::ShadingPath::FlatConstant, shading::ShadingPath::Flat,
@@ -165,7 +168,8 @@ TEST(DrawOrder, FrontToBackGivesTheFileOrdersBytesAndShadesOnlyTheNearestLayer) 
     EXPECT_TRUE(sameBytes(asWritten.colors(), nearestFirst.colors())) << int(path);
     EXPECT_TRUE(sameBytes(asWritten.depths(), nearestFirst.depths())) << int(path);
     EXPECT_TRUE(sameBytes(asWritten.primitiveIds(), nearestFirst.primitiveIds())) << int(path);
-    const std::uint64_t pixels = std::uint64_t(w) * h, tiles = std::uint64_t((w + tile - 1) / tile) * ((h + tile - 1) / tile);
+    const std::uint64_t pixels = std::uint64_t(w) * h;
+    const std::uint64_t tiles = std::uint64_t((w + tile - 1) / tile) * ((h + tile - 1) / tile);
     EXPECT_EQ(file.stats.fragmentsShaded, 8 * pixels) << int(path);
     EXPECT_EQ(file.stats.tilesBehind, 0u) << int(path);
     EXPECT_EQ(depth.stats.fragmentsShaded, pixels) << int(path);
@@ -182,7 +186,7 @@ TEST(DrawOrder, FrontToBackGivesTheFileOrdersBytesAndShadesOnlyTheNearestLayer) 
 // Less; drawn nearest first, B would.
 TEST(DrawOrder, OverlappingDepthIntervalsKeepTheFileOrder) {
   const int w = 96, h = 64;
-  Scene scene = loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / "layers8-back-to-front.json");
+  Scene scene = loadSceneFile(kLayersBackToFront);
   setImageSize(scene, w, h);
   SceneObject a = scene.objects[6];  // the plane at z = -2
   SceneObject b = a;
