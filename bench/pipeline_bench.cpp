@@ -71,11 +71,12 @@ std::optional<scenes::Scene> bunnyScene(int width, int height) {
   return scene;
 }
 
-void renderFrames(benchmark::State& state, const scenes::Scene& scene, int threads) {
+void renderFrames(benchmark::State& state, const scenes::Scene& scene, int threads,
+                  scenes::DrawOrder order = scenes::DrawOrder::FrontToBack) {
   raster::Renderer renderer(raster::RenderOptions{threads, raster::kDefaultTileSize});
   raster::Framebuffer fb(scene.image.width, scene.image.height);
   for (auto _ : state) {
-    scenes::RenderResult r = scenes::renderScene(scene, renderer, fb);
+    scenes::RenderResult r = scenes::renderScene(scene, renderer, fb, order);
     benchmark::DoNotOptimize(r);
     benchmark::DoNotOptimize(fb.colors().data());
     benchmark::ClobberMemory();
@@ -107,6 +108,23 @@ void BM_Render_Bunny(benchmark::State& state) {
 }
 BENCHMARK(BM_Render_Bunny)->ArgNames({"threads"})->Arg(1)->Arg(2)->Arg(4)->Arg(0)->UseRealTime()->Unit(
     benchmark::kMillisecond);
+
+// Args: threads, scene (0: bench/scenes/layers8-back-to-front.json drawn as
+// written, 1: the same in the default order, nearest first, 2:
+// layers8-front-to-back.json). Eight full-screen Phong layers at 1920x1080:
+// what the tile depth bounds and the draw order leave out (README, "Layers").
+void BM_Render_Layers(benchmark::State& state) {
+  const char* file = state.range(1) == 2 ? "layers8-front-to-back.json" : "layers8-back-to-front.json";
+  scenes::Scene scene = scenes::loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / file);
+  scenes::prepareObjects(scene);
+  renderFrames(state, scene, int(state.range(0)),
+               state.range(1) == 0 ? scenes::DrawOrder::File : scenes::DrawOrder::FrontToBack);
+}
+BENCHMARK(BM_Render_Layers)
+    ->ArgNames({"threads", "scene"})
+    ->ArgsProduct({{1, 0}, {0, 1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // One stage's wall time per frame, taken from the pipeline's own stage
 // timers (manual time), for the default scene at 1920x1080. Args: threads.
