@@ -21,5 +21,5 @@ for scene in bench/scenes/*.json; do
   "$tool" "$scene" --threads "$threads" --frames "$frames" $skip --markdown || echo "skipped $scene" >&2
 done
 echo
-echo "$threads thread(s) (and 1 for the scaling), $frames frames after 2 warm-up, medians; peak: VmHWM after Tessera's frames (in brackets: VmRSS at start, the libraries);" \
+echo "$threads thread(s) (and 1 for the scaling), $frames frames after 2 warm-up in 5 rounds alternating the renderers, medians; peak: VmHWM after Tessera's frames (in brackets: VmRSS at start, the libraries);" \
      "$(nproc) CPUs: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load average $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -3,11 +3,15 @@
 // llvmpipe through OSMesa with the GLSL shaders `tessera glsl` emits (the
 // same lighting equation), at the same size and thread count
 // (LP_NUM_THREADS = --threads), geometry uploaded once into buffer objects.
-// Timed: W warm-up frames, then K frames each; per frame the clear and every
-// draw, and for llvmpipe glFinish. Tessera also at 1 thread (the scaling
-// 1 -> N; --no-one-thread skips it), and its peak resident size: VmHWM of
-// this process after the scene is loaded and prepared and Tessera's N-thread
-// frames are drawn, before the 1-thread renderer and llvmpipe start. Tessera renders into its float RGBA
+// Timed: W warm-up frames each, then K frames each, per frame the clear and
+// every draw, and for llvmpipe glFinish; the K frames in R rounds (--rounds,
+// default 5) that alternate the renderers (in each round one more warm-up
+// frame and K/R timed frames of each, in turn), so that a phase of a shared
+// machine slows both sides alike instead of whichever ran in it. Tessera
+// also at 1 thread (the scaling 1 -> N; --no-one-thread skips it), and its
+// peak resident size: VmHWM of this process after the scene is loaded and
+// prepared and Tessera's N-thread warm-up frames are drawn, before the
+// 1-thread renderer and llvmpipe start. Tessera renders into its float RGBA
 // framebuffer, llvmpipe into an RGBA8 + 24-bit depth framebuffer object (what
 // an application would use). Then one more frame of each with primitive IDs
 // (llvmpipe: RGBA32F, 32-bit float depth) for the image difference.
@@ -36,16 +40,18 @@ namespace {
 using namespace tessera;
 
 constexpr const char* kHelp =
-    "usage: tessera-vs-llvmpipe SCENE.json [--threads N] [--frames K] [--warmup W] [--size WxH]\n"
+    "usage: tessera-vs-llvmpipe SCENE.json [--threads N] [--frames K] [--warmup W] [--rounds R] [--size WxH]\n"
     "                           [--no-one-thread] [--markdown [--header]] [--csv [--header]] [--label TEXT]\n"
     "\n"
     "Renders SCENE.json with Tessera and with Mesa llvmpipe (OSMesa, the emitted GLSL 330\n"
     "shaders, LP_NUM_THREADS = N) in the same run; prints the median and minimum frame time\n"
-    "of each over K frames (default 10) after W warm-up frames (default 2), the ratio\n"
+    "of each over K frames (default 10) after W warm-up frames (default 2), the K frames in\n"
+    "R rounds (default 5) that alternate the renderers (one more untimed frame of each per\n"
+    "round), so that both see the same phases of a shared machine; the ratio\n"
     "llvmpipe / Tessera of the medians, and the image difference over pixels covered in\n"
     "both (RMSE, max abs, PSNR) with the coverage-only-in-one counts; Tessera's median at\n"
     "1 thread and the scaling 1 -> N (median at 1 / median at N), and its peak resident\n"
-    "size (VmHWM after its N-thread frames, before llvmpipe starts).\n"
+    "size (VmHWM after its N-thread warm-up frames, before llvmpipe starts).\n"
     "  --threads N   Tessera threads and LP_NUM_THREADS (default: hardware threads)\n"
     "  --no-one-thread  skip the 1-thread frames (the slowest part on heavy scenes)\n"
     "  --markdown    one Markdown table row (--header: the header line first)\n"
@@ -72,18 +78,17 @@ Timing summarize(std::vector<double> ms) {
   return t;
 }
 
-// W warm-up frames, then the frame times of K frames, at `threads` threads,
-// into RGBA8 colour as llvmpipe's timed frames are (its GL_RGBA8 target
-// below; `tessera render -o x.png` draws into the same plane).
-std::vector<double> tesseraFrames(const scenes::Scene& scene, int threads, int warmup, int frames) {
-  raster::Renderer renderer({.threads = threads});
-  raster::Framebuffer fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No,
-                         raster::ColorPlane::Unorm8);
-  for (int k = 0; k < warmup; ++k) scenes::renderScene(scene, renderer, fb);
-  std::vector<double> ms;
-  for (int k = 0; k < frames; ++k) ms.push_back(scenes::renderScene(scene, renderer, fb).msFrame);
-  return ms;
-}
+// Tessera at `threads` threads, into RGBA8 colour as llvmpipe's timed
+// frames are (its GL_RGBA8 target below; `tessera render -o x.png` draws
+// into the same plane).
+struct TesseraSide {
+  raster::Renderer renderer;
+  raster::Framebuffer fb;
+  TesseraSide(const scenes::Scene& scene, int threads)
+      : renderer({.threads = threads}),
+        fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No, raster::ColorPlane::Unorm8) {}
+  double frame(const scenes::Scene& scene) { return scenes::renderScene(scene, renderer, fb).msFrame; }
+};
 
 // A size field of /proc/self/status in MiB: "VmHWM" (the peak resident
 // size so far) or "VmRSS" (now); 0 where it cannot be read (not Linux).
@@ -103,7 +108,7 @@ double statusMiB(const char* field) {
 int run(int argc, char** argv) {
   std::optional<std::string> sceneFile, label;
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  int frames = 10, warmup = 2;
+  int frames = 10, warmup = 2, rounds = 5;
   std::optional<std::pair<int, int>> size;
   bool markdown = false, csv = false, header = false, oneThread = true;
   for (int i = 1; i < argc; ++i) {
@@ -121,6 +126,8 @@ int run(int argc, char** argv) {
       frames = parsePositive(arg, value());
     } else if (arg == "--warmup") {
       warmup = parsePositive(arg, value());
+    } else if (arg == "--rounds") {
+      rounds = parsePositive(arg, value());
     } else if (arg == "--size") {
       const std::string_view text = value();
       const std::size_t x = text.find('x');
@@ -168,11 +175,16 @@ int run(int argc, char** argv) {
   scenes::prepareObjects(scene);
   const int width = scene.image.width, height = scene.image.height;
 
-  // Tessera first, so that its peak resident size holds none of llvmpipe's.
-  const std::vector<double> tesseraMs = tesseraFrames(scene, threads, warmup, frames);
+  // Tessera's warm-up first, so that its peak resident size holds none of
+  // llvmpipe's (its frames allocate nothing once warm).
+  TesseraSide tessera(scene, threads);
+  for (int k = 0; k < warmup; ++k) tessera.frame(scene);
   const double peakMiB = statusMiB("VmHWM");
-  std::optional<Timing> oneThreadTiming;
-  if (oneThread && threads > 1) oneThreadTiming = summarize(tesseraFrames(scene, 1, warmup, frames));
+  std::optional<TesseraSide> tesseraOneThread;
+  if (oneThread && threads > 1) {
+    tesseraOneThread.emplace(scene, 1);
+    for (int k = 0; k < warmup; ++k) tesseraOneThread->frame(scene);
+  }
 
   // llvmpipe: LP_NUM_THREADS is set by create(), before Mesa creates its screen.
   std::string why;
@@ -181,14 +193,33 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "tessera-vs-llvmpipe: %s\n", why.c_str());
     return 1;
   }
-  std::vector<double> llvmpipeMs;
   gl->prepare(scene, glsl::OsmesaTarget{.floatColor = false, .depthBits = 24, .primitiveIds = false});
-  for (int k = 0; k < warmup; ++k) gl->renderFrame();
-  for (int k = 0; k < frames; ++k) {
+  const auto llvmpipeFrame = [&] {
     const auto start = std::chrono::steady_clock::now();
     gl->renderFrame();  // ends with glFinish
-    llvmpipeMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  for (int k = 0; k < warmup; ++k) llvmpipeFrame();
+
+  // The timed frames, in rounds that alternate the renderers; each round
+  // starts each with one untimed frame (the other one's frames evicted its
+  // framebuffer and tables from the caches).
+  std::vector<double> tesseraMs, oneThreadFrameMs, llvmpipeMs;
+  const int perRound = (frames + rounds - 1) / rounds;
+  for (int r = 0; r < rounds; ++r) {
+    const int count = std::min(perRound, frames - r * perRound);
+    if (count <= 0) break;
+    tessera.frame(scene);
+    for (int k = 0; k < count; ++k) tesseraMs.push_back(tessera.frame(scene));
+    if (tesseraOneThread) {
+      tesseraOneThread->frame(scene);
+      for (int k = 0; k < count; ++k) oneThreadFrameMs.push_back(tesseraOneThread->frame(scene));
+    }
+    llvmpipeFrame();
+    for (int k = 0; k < count; ++k) llvmpipeMs.push_back(llvmpipeFrame());
   }
+  std::optional<Timing> oneThreadTiming;
+  if (tesseraOneThread) oneThreadTiming = summarize(oneThreadFrameMs);
 
   // The image difference, from one frame of each with primitive IDs.
   raster::Renderer renderer({.threads = threads});
