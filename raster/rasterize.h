@@ -826,6 +826,11 @@ inline bool triangleCoversRect(const SetupTriangle& t, const TileRect& rect) {
   return true;
 }
 
+// The relative margin of every depth bound below: a computed depth is
+// within a factor 1 +- kDepthRoundingMargin of the exact one (the argument
+// follows).
+inline constexpr double kDepthRoundingMargin = 0x1p-20;
+
 // Bounds on the window depths the rasterizer computes for a triangle inside
 // a rectangle it covers. A pixel's depth, z = fl(fl(fl(w0 z0) + fl(w1 z1)) +
 // fl(w2 z2)) with w_k = fl(fl(E_k) s) and s = fl(1 / 2A), is within a factor
@@ -850,8 +855,8 @@ inline bool depthBoundsInRect(const SetupTriangle& t, const TileRect& rect, doub
     lowest = z < lowest ? z : lowest;
     highest = z > highest ? z : highest;
   }
-  lowest *= 1.0 - 0x1p-20;
-  highest *= 1.0 + 0x1p-20;
+  lowest *= 1.0 - kDepthRoundingMargin;
+  highest *= 1.0 + kDepthRoundingMargin;
   return true;
 }
 
@@ -866,6 +871,13 @@ inline bool depthPassesInRect(const SetupTriangle& t, const TileRect& rect, Dept
   return func == DepthFunc::Less ? highest < double(stored) : highest <= double(stored);
 }
 
+// Whether fragments no nearer than `lowest` fail Less or LEqual against
+// stored depths whose largest is `storedMax` (NaN depths fail anyway): false
+// for a NaN `storedMax`.
+inline bool failsAgainstAll(DepthFunc func, double lowest, float storedMax) {
+  return func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
+}
+
 // Whether every fragment the triangle has in `rect` (which it covers) fails
 // `func` against stored depths whose largest is `storedMax` (NaN depths
 // fail Less and LEqual anyway) for certain. Only Less and LEqual can answer
@@ -874,7 +886,7 @@ inline bool depthFailsInRect(const SetupTriangle& t, const TileRect& rect, Depth
   if (func != DepthFunc::Less && func != DepthFunc::LEqual) return false;
   double lowest, highest;
   if (!depthBoundsInRect(t, rect, lowest, highest)) return false;
-  return func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
+  return failsAgainstAll(func, lowest, storedMax);
 }
 
 // The largest stored depth of a rectangle, NaN depths left out (-infinity
@@ -918,9 +930,9 @@ inline float storedDepthMax(Framebuffer& fb, const TileRect& rect) {
 inline bool chunksBehindInTile(const TileJob& job, float storedMax) {
   for (const SetupChunk& chunk : job.chunks) {
     if (chunk.bin(job.tile).empty()) continue;
-    const double lowest = double(chunk.lowestDepth) * (1.0 - 0x1p-20);
-    const bool behind = job.depth.func == DepthFunc::Less ? lowest >= double(storedMax) : lowest > double(storedMax);
-    if (!behind) return false;
+    if (!failsAgainstAll(job.depth.func, double(chunk.lowestDepth) * (1.0 - kDepthRoundingMargin), storedMax)) {
+      return false;
+    }
   }
   return true;
 }

@@ -45,9 +45,10 @@ std::optional<std::vector<std::size_t>> frontToBackOrder(const Scene& scene, ras
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return intervals[a].lowest < intervals[b].lowest; });
   // Fragments lie within [lowest (1 - 2^-20), highest (1 + 2^-20)] of their
-  // object's vertex depths (windowDepthInterval); 2^-18 leaves room for a
-  // few ulps should a target ever compute a vertex's depth differently.
-  constexpr double kMargin = 0x1p-18;
+  // object's vertex depths (windowDepthInterval, raster::kDepthRoundingMargin);
+  // 4x that, 2^-18, leaves room for a few ulps should a target ever compute
+  // a vertex's depth differently.
+  constexpr double kMargin = 4.0 * raster::kDepthRoundingMargin;
   for (std::size_t k = 1; k < order.size(); ++k) {
     const double nearerHighest = double(intervals[order[k - 1]].highest) * (1.0 + kMargin);
     if (!(double(intervals[order[k]].lowest) * (1.0 - kMargin) > nearerHighest)) return std::nullopt;
