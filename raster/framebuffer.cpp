@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -27,10 +28,34 @@ Framebuffer::Framebuffer(int width, int height, PrimitiveIdPlane ids, ColorPlane
   clear(glm::vec4(0.0f));
 }
 
+bool sameBits(const ClearValues& a, const ClearValues& b) {
+  const float fa[5] = {a.color.r, a.color.g, a.color.b, a.color.a, a.depth};
+  const float fb[5] = {b.color.r, b.color.g, b.color.b, b.color.a, b.depth};
+  return std::memcmp(fa, fb, sizeof fa) == 0;
+}
+
 void Framebuffer::clear(const glm::vec4& background, float depth) {
   pendingClear_.reset();
   tileDepthBoundsTileSize_ = 0;
+  dirtyBoxesTileSize_ = 0;
   clearRows(0, height_, background, depth);
+}
+
+std::span<PixelBox> Framebuffer::dirtyBoxesForClear(int tileSize, std::size_t tileCount, const ClearValues& values) {
+  if (dirtyBoxesTileSize_ != tileSize || dirtyBoxes_.size() != tileCount || !sameBits(dirtyBoxesClear_, values)) {
+    dirtyBoxes_.assign(tileCount, kEverywhereBox);
+    dirtyBoxesTileSize_ = tileSize;
+    dirtyBoxesClear_ = values;
+  }
+  return dirtyBoxes_;
+}
+
+std::span<PixelBox> Framebuffer::dirtyBoxesForDraw(int tileSize, std::size_t tileCount) {
+  if (dirtyBoxesTileSize_ != tileSize || dirtyBoxes_.size() != tileCount) {
+    dirtyBoxesTileSize_ = 0;
+    return {};
+  }
+  return dirtyBoxes_;
 }
 
 void Framebuffer::clearRows(int y0, int y1, const glm::vec4& background, float depth) {

@@ -68,6 +68,27 @@ inline float depthBoundOfUniform(float depth) {
   return depth == depth ? depth : -std::numeric_limits<float>::infinity();
 }
 
+// A rectangle of pixels [x0, x1) x [y0, y1), empty when x0 >= x1 or y0 >= y1
+// (Framebuffer::dirtyBoxesForClear).
+struct PixelBox {
+  int x0, y0, x1, y1;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+inline constexpr PixelBox kEmptyBox{0, 0, 0, 0};
+inline constexpr PixelBox kEverywhereBox{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+inline PixelBox intersect(const PixelBox& a, const PixelBox& b) {
+  return {a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0, a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1};
+}
+// The smallest box holding both (an empty one adds nothing).
+inline PixelBox unite(const PixelBox& a, const PixelBox& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {a.x0 < b.x0 ? a.x0 : b.x0, a.y0 < b.y0 ? a.y0 : b.y0, a.x1 > b.x1 ? a.x1 : b.x1, a.y1 > b.y1 ? a.y1 : b.y1};
+}
+
+// Whether two clears write the same bits (a NaN depth equals itself, -0 differs from +0).
+bool sameBits(const ClearValues& a, const ClearValues& b);
+
 struct Framebuffer {
   // Throws std::invalid_argument unless 1 <= width, height <= kMaxFramebufferDimension.
   // Without the primitive-ID plane, draws skip the ID write entirely (a frame
@@ -96,23 +117,38 @@ struct Framebuffer {
   const std::optional<ClearValues>& pendingClear() const { return pendingClear_; }
   void dropPendingClear() { pendingClear_.reset(); }
 
-  glm::vec4& color(int x, int y) { return color_[index(x, y)]; }
+  // A pixel written through these non-const accessors (or by clear) marks
+  // what the renderer tracks unknown: the tile depth bounds (a depth write),
+  // so that it never rejects a tile on a stale one, and the tiles' dirty
+  // boxes (any write), so that its next clear writes every pixel.
+  glm::vec4& color(int x, int y) {
+    dirtyBoxesTileSize_ = 0;
+    return color_[index(x, y)];
+  }
   const glm::vec4& color(int x, int y) const { return color_[index(x, y)]; }
-  std::uint32_t& rgba8(int x, int y) { return rgba8_[index(x, y)]; }
+  std::uint32_t& rgba8(int x, int y) {
+    dirtyBoxesTileSize_ = 0;
+    return rgba8_[index(x, y)];
+  }
   std::uint32_t rgba8(int x, int y) const { return rgba8_[index(x, y)]; }
-  // A depth written through this accessor (or by clear) marks the tile
-  // depth bounds unknown, so the renderer never rejects a tile on a stale one.
   float& depth(int x, int y) {
     tileDepthBoundsTileSize_ = 0;
+    dirtyBoxesTileSize_ = 0;
     return depth_[index(x, y)];
   }
   float depth(int x, int y) const { return depth_[index(x, y)]; }
-  // Pixel (x, y) of the depth plane for the renderer's kernels (rasterize.h):
-  // the pipeline keeps the tile depth bounds true for what they write.
-  // Anything else writes depth(x, y).
-  float* depthRow(int x, int y) { return &depth_[index(x, y)]; }
-  std::uint32_t& primitiveId(int x, int y) { return primitiveId_[index(x, y)]; }
+  std::uint32_t& primitiveId(int x, int y) {
+    dirtyBoxesTileSize_ = 0;
+    return primitiveId_[index(x, y)];
+  }
   std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
+  // Pixel (x, y) of each plane for the renderer's kernels (rasterize.h): the
+  // pipeline keeps the tile depth bounds and dirty boxes true for what they
+  // write. Anything else writes through the accessors above.
+  float* depthRow(int x, int y) { return &depth_[index(x, y)]; }
+  glm::vec4* colorRow(int x, int y) { return &color_[index(x, y)]; }
+  std::uint32_t* rgba8Row(int x, int y) { return &rgba8_[index(x, y)]; }
+  std::uint32_t* primitiveIdRow(int x, int y) { return &primitiveId_[index(x, y)]; }
 
   const std::vector<glm::vec4>& colors() const { return checkedRead(color_); }
   const std::vector<std::uint32_t>& rgba8Pixels() const { return checkedRead(rgba8_); }
@@ -123,11 +159,6 @@ struct Framebuffer {
   // The renderer's clears: they leave the tile depth bounds to it.
   friend class Renderer;
 
-// The tile depth bound (Framebuffer::tileDepthBounds) of a tile whose stored
-// depths all equal `depth`: NaN depths are left out of a bound.
-inline float depthBoundOfUniform(float depth) {
-  return depth == depth ? depth : -std::numeric_limits<float>::infinity();
-}
   // clear()'s planes for rows [y0, y1) only (Renderer::clear runs it in parallel).
   void clearRows(int y0, int y1, const glm::vec4& background, float depth = 1.0f);
   // The same for the rectangle [x0, x1) x [y0, y1) only (a deferred clear's tile).
@@ -151,6 +182,24 @@ inline float depthBoundOfUniform(float depth) {
     return tileDepthBounds_;
   }
 
+  // Per tile of the renderer's grid, a box holding every pixel that may
+  // differ from the values of the last clear the renderer applied (what a
+  // GPU's fast-clear metadata records, one box per tile): a clear with the
+  // same values need rewrite only the boxes, so the background tiles of a
+  // frame that the frame before left clear are not written again.
+  // dirtyBoxesForClear: the boxes for a clear with `values` on the grid of
+  // `tileSize` tiles; when they are unknown for that grid and values (the
+  // first clear, another grid's or other values' clear, a write outside the
+  // renderer since), every box is kEverywhereBox, and from now on they are
+  // kept for this grid and values. The caller clears the boxes and empties them.
+  std::span<PixelBox> dirtyBoxesForClear(int tileSize, std::size_t tileCount, const ClearValues& values);
+  // dirtyBoxesForDraw: the same boxes for a draw, which widens them by what
+  // it may write; empty when unknown for this grid (writes are then not
+  // tracked, and the next clear writes everything).
+  std::span<PixelBox> dirtyBoxesForDraw(int tileSize, std::size_t tileCount);
+  // The boxes unknown: the next clear writes every pixel.
+  void forgetDirtyBoxes() { dirtyBoxesTileSize_ = 0; }
+
   std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
   template <class Plane>
   const Plane& checkedRead(const Plane& plane) const {
@@ -170,6 +219,9 @@ inline float depthBoundOfUniform(float depth) {
   std::optional<ClearValues> pendingClear_;
   std::vector<float> tileDepthBounds_;
   int tileDepthBoundsTileSize_ = 0;  // 0: every bound unknown
+  std::vector<PixelBox> dirtyBoxes_;
+  ClearValues dirtyBoxesClear_{};    // the clear the boxes are relative to
+  int dirtyBoxesTileSize_ = 0;       // 0: unknown
 };
 
 }  // namespace tessera::raster

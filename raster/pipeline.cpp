@@ -7,6 +7,7 @@ Renderer::Renderer(RenderOptions options)
       tileSize_(options.tileSize),
       chunksPerBatch_(options.chunksPerBatch),
       tileDepthBounds_(options.tileDepthBounds),
+      clearOnlyDirtyBoxes_(options.clearOnlyDirtyBoxes),
       isa_(options.isa.value_or(defaultIsa())) {
   if (!cpuSupports(isa_)) {
     throw std::invalid_argument("this CPU does not support the " + std::string(isaName(isa_)) + " instruction set");
@@ -31,6 +32,13 @@ void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) 
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
   std::span<float> bounds = fb.tileDepthBounds(tileSize_, grid.tileCount());
   std::fill(bounds.begin(), bounds.end(), depthBoundOfUniform(depth));
+  // Every pixel now holds the clear values: every dirty box empty.
+  if (clearOnlyDirtyBoxes_) {
+    std::span<PixelBox> dirty = fb.dirtyBoxesForClear(tileSize_, grid.tileCount(), {background, depth});
+    std::fill(dirty.begin(), dirty.end(), kEmptyBox);
+  } else {
+    fb.forgetDirtyBoxes();
+  }
   stats_.msClear += timer.lapMs();
 }
 

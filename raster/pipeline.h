@@ -16,6 +16,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -62,6 +63,11 @@ struct RenderOptions {
   // bound (Framebuffer::tileDepthBounds); false draws every tile (the test
   // that both give the same bytes).
   bool tileDepthBounds = true;
+  // A deferred clear rewrites only the pixels that may differ from its
+  // values (Framebuffer::dirtyBoxesForClear): tiles the last frame left
+  // clear are not written again. false writes every pixel (the test that
+  // both give the same bytes).
+  bool clearOnlyDirtyBoxes = true;
 };
 
 // Counters and per-stage wall times, accumulated over draws until reset.
@@ -74,6 +80,8 @@ struct FrameStats {
                                           // (deferred order), or every depth-passing fragment (immediate)
   std::uint64_t tilesBehind = 0;          // tiles a draw (batch) left out, its triangles there all behind
                                           // the tile's depth bound (Framebuffer::tileDepthBounds)
+  std::uint64_t tilesClean = 0;           // tiles a deferred clear left unwritten: they held its
+                                          // values already (Framebuffer::dirtyBoxesForClear)
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
@@ -108,6 +116,26 @@ struct TrivialAccept {
     return inside(corners[0]) && inside(corners[1]) && inside(corners[2]);
   }
 };
+
+// A box holding every pixel of the tile that the job's triangles may write:
+// the union of their pixel bounding boxes (SetupTriangle::minX..maxY, which
+// hold every covered pixel centre) inside the tile. Past 64 triangles the
+// whole tile, so that a tile of a dense mesh costs a bounded walk (such a
+// tile is mostly covered anyway).
+inline PixelBox boxWrittenInTile(const TileJob& job) {
+  const PixelBox tile{job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1};
+  constexpr int kMaxTriangles = 64;
+  PixelBox box = kEmptyBox;
+  int visited = 0;
+  for (const SetupChunk& chunk : job.chunks) {
+    for (const std::uint32_t triangle : chunk.bin(job.tile)) {
+      if (++visited > kMaxTriangles) return tile;
+      const SetupTriangle& t = chunk.triangles[triangle];
+      box = unite(box, intersect(PixelBox{t.minX, t.minY, t.maxX + 1, t.maxY + 1}, tile));
+    }
+  }
+  return box;
+}
 
 class Renderer {
  public:
@@ -183,6 +211,7 @@ class Renderer {
   int tileSize_;
   int chunksPerBatch_;
   bool tileDepthBounds_;
+  bool clearOnlyDirtyBoxes_;
   Isa isa_;
   FrameStats stats_;
   // chunkRanges: the vertices each chunk of kTrianglesPerChunk triangles
@@ -233,6 +262,7 @@ class Renderer {
   std::vector<std::uint8_t> tileEmpty_;  // per tile: no triangle of the batch is binned to it
   std::vector<std::uint32_t> busyTiles_;  // the others, in increasing order
   std::vector<std::uint64_t> tilesBehindPerWorker_;  // FrameStats::tilesBehind of one batch, per worker
+  std::vector<std::uint64_t> tilesCleanPerWorker_;   // FrameStats::tilesClean of one batch's busy tiles, per worker
 };
 
 // ---------------------------------------------------------------------------
@@ -527,23 +557,61 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
   const bool rejectsBehind = tileDepthBounds_ && state.depth.test &&
                              (state.depth.func == DepthFunc::Less || state.depth.func == DepthFunc::LEqual);
   const bool writesDepth = state.depth.test && state.depth.write;
+  // Dirty boxes (Framebuffer::dirtyBoxesForClear): a deferred clear writes
+  // only each tile's box, then empties it; every tile this draw works on
+  // widens its box by what it may write. Empty span: not tracked (every
+  // clear writes whole tiles).
+  std::span<PixelBox> dirty;
+  if (!clearOnlyDirtyBoxes_) {
+    fb.forgetDirtyBoxes();
+  } else if (pendingClear) {
+    dirty = fb.dirtyBoxesForClear(grid.tileSize(), grid.tileCount(), *pendingClear);
+  } else {
+    dirty = fb.dirtyBoxesForDraw(grid.tileSize(), grid.tileCount());
+  }
+  // The part of tile `tile` that a clear must write.
+  auto boxToClear = [&](std::size_t tile) {
+    const TileRect r = grid.tileRect(tile);
+    const PixelBox whole{r.x0, r.y0, r.x1, r.y1};
+    return dirty.empty() ? whole : intersect(dirty[tile], whole);
+  };
   if (pendingClear) {
+    std::atomic<std::uint64_t> tilesClean{0};
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
       const std::size_t tilesX = std::size_t(grid.tilesX());
+      std::uint64_t clean = 0;
+      auto dirtyWhole = [&](std::size_t tile) {
+        const TileRect r = grid.tileRect(tile);
+        const PixelBox box = boxToClear(tile);
+        return box.x0 == r.x0 && box.y0 == r.y0 && box.x1 == r.x1 && box.y1 == r.y1;
+      };
       for (std::size_t ty = begin; ty < end; ++ty) {
         for (std::size_t tx = 0; tx < tilesX;) {
-          if (!tileEmpty[ty * tilesX + tx]) {
+          const std::size_t tile = ty * tilesX + tx;
+          if (!tileEmpty[tile]) {
             ++tx;
             continue;
           }
+          // Consecutive empty tiles dirty whole (every tile of a first
+          // frame) are cleared as one rectangle: long contiguous row
+          // segments, whole rows where a tile row is empty.
           std::size_t last = tx;
-          while (last + 1 < tilesX && tileEmpty[ty * tilesX + last + 1]) ++last;
-          const TileRect first = grid.tileRect(ty * tilesX + tx), final = grid.tileRect(ty * tilesX + last);
-          fb.clearRectStreaming(first.x0, first.y0, final.x1, final.y1, *pendingClear);
+          if (dirtyWhole(tile)) {
+            while (last + 1 < tilesX && tileEmpty[tile + last + 1 - tx] && dirtyWhole(tile + last + 1 - tx)) ++last;
+            const TileRect first = grid.tileRect(tile), final = grid.tileRect(ty * tilesX + last);
+            fb.clearRectStreaming(first.x0, first.y0, final.x1, final.y1, *pendingClear);
+          } else if (const PixelBox box = boxToClear(tile); !box.empty()) {
+            fb.clearRectStreaming(box.x0, box.y0, box.x1, box.y1, *pendingClear);
+          } else {
+            ++clean;
+          }
+          if (!dirty.empty()) std::fill(dirty.begin() + std::ptrdiff_t(tile), dirty.begin() + std::ptrdiff_t(ty * tilesX + last + 1), kEmptyBox);
           tx = last + 1;
         }
       }
+      tilesClean += clean;
     });
+    stats_.tilesClean += tilesClean.load();
     stats_.msClear += timer.lapMs();
   }
   // One task per tile that some triangle of the chunks touches: the only
@@ -554,9 +622,10 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
   const ShadeDeferredFn shade = shadeDeferredKernel<FS>(isa_);
   const std::uint32_t* const busy = busyTiles_.data();
   tilesBehindPerWorker_.assign(workers, 0);
+  tilesCleanPerWorker_.assign(workers, 0);
   arena_.parallelForWorkers(busyTiles_.size(), 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
     TileScratch& scratch = tileScratch_[worker];
-    std::uint64_t tilesBehind = 0;
+    std::uint64_t tilesBehind = 0, tilesClean = 0;
     for (std::size_t b = begin; b < end; ++b) {
       const std::size_t tile = busy[b];
       TileJob job{grid.tileRect(tile), tile, chunks, state.depth, fb.hasPrimitiveIds()};
@@ -564,7 +633,14 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         // A tile the draw writes whole is not cleared first (rasterize.h
         // tileWrittenWhole): its planes are written once instead of twice.
         if constexpr (!kShadesEveryFragment<FS>) job.depthPassesEverywhere = tileWrittenWhole(job, *pendingClear);
-        if (!job.depthPassesEverywhere) fb.clearRect(job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1, *pendingClear);
+        if (!job.depthPassesEverywhere) {
+          if (const PixelBox box = boxToClear(tile); !box.empty()) {
+            fb.clearRect(box.x0, box.y0, box.x1, box.y1, *pendingClear);
+          } else {
+            ++tilesClean;
+          }
+        }
+        if (!dirty.empty()) dirty[tile] = kEmptyBox;
       }
       if (rejectsBehind) {
         float& bound = depthBounds[tile];
@@ -586,6 +662,7 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         depthBounds[tile] = std::numeric_limits<float>::quiet_NaN();  // written: unknown, unless the kernel knows
         job.depthBoundOut = &depthBounds[tile];
       }
+      if (!dirty.empty()) dirty[tile] = unite(dirty[tile], boxWrittenInTile(job));
       if constexpr (kShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {
@@ -594,8 +671,10 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
       }
     }
     tilesBehindPerWorker_[worker] += tilesBehind;
+    tilesCleanPerWorker_[worker] += tilesClean;
   });
   for (std::uint64_t n : tilesBehindPerWorker_) stats_.tilesBehind += n;
+  for (std::uint64_t n : tilesCleanPerWorker_) stats_.tilesClean += n;
   fb.dropPendingClear();
   for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) stats_.fragmentsShaded += fragmentsPerTile[tile];
   stats_.msRaster += timer.lapMs();

@@ -741,12 +741,12 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
     if (!unorm8) {
       const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
                                  segmentLanes(rgba[3], s)};
-      storeRgbaRun(run, wholeRun ? &fb.color(x[0], y[0]) : pixels);
+      storeRgbaRun(run, wholeRun ? fb.colorRow(x[0], y[0]) : pixels);
     }
     if (wholeRun) {
-      if (unorm8) std::memcpy(&fb.rgba8(x[0], y[0]), bytes, kLanes * sizeof(std::uint32_t));
+      if (unorm8) std::memcpy(fb.rgba8Row(x[0], y[0]), bytes, kLanes * sizeof(std::uint32_t));
       if (writePrimitiveIds) {
-        std::uint32_t* ids = &fb.primitiveId(x[0], y[0]);
+        std::uint32_t* ids = fb.primitiveIdRow(x[0], y[0]);
         for (int l = 0; l < kLanes; ++l) ids[l] = laneIds ? laneIds[s * kLanes + l] : primitiveId;
       }
       continue;
@@ -754,11 +754,11 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
     for (LaneMask rest = mask; rest != 0; rest &= rest - 1) {
       const int l = std::countr_zero(rest);
       if (unorm8) {
-        fb.rgba8(x[l], y[l]) = bytes[l];
+        *fb.rgba8Row(x[l], y[l]) = bytes[l];
       } else {
-        fb.color(x[l], y[l]) = pixels[l];
+        *fb.colorRow(x[l], y[l]) = pixels[l];
       }
-      if (writePrimitiveIds) fb.primitiveId(x[l], y[l]) = laneIds ? laneIds[s * kLanes + l] : primitiveId;
+      if (writePrimitiveIds) *fb.primitiveIdRow(x[l], y[l]) = laneIds ? laneIds[s * kLanes + l] : primitiveId;
     }
   }
 }
@@ -964,17 +964,17 @@ inline void storeWholeRow(const BasicFloatLanes<N> (&rgba)[4], int x, int y, std
                           Framebuffer& fb, bool writePrimitiveIds) {
   if (fb.colorPlane() == ColorPlane::Unorm8) {
     const auto packed = lanesPackUnorm8<N>(rgba);
-    std::memcpy(&fb.rgba8(x, y), &packed, sizeof packed);
+    std::memcpy(fb.rgba8Row(x, y), &packed, sizeof packed);
   } else {
     for (int s = 0; s < N / kLanes; ++s) {
       const FloatLanes run[4] = {segmentLanes(rgba[0], s), segmentLanes(rgba[1], s), segmentLanes(rgba[2], s),
                                  segmentLanes(rgba[3], s)};
-      storeRgbaRun(run, &fb.color(x + s * kLanes, y));
+      storeRgbaRun(run, fb.colorRow(x + s * kLanes, y));
     }
   }
   if (writePrimitiveIds) {
     const MaskVector ids = MaskVector{} + std::int32_t(primitiveId);
-    for (int s = 0; s < N / kLanes; ++s) std::memcpy(&fb.primitiveId(x + s * kLanes, y), &ids, sizeof ids);
+    for (int s = 0; s < N / kLanes; ++s) std::memcpy(fb.primitiveIdRow(x + s * kLanes, y), &ids, sizeof ids);
   }
 }
 

@@ -206,6 +206,7 @@ std::string statsJson(const StatsReport& report) {
   j["triangles_rasterized"] = s.trianglesRasterized;
   j["fragments_shaded"] = s.fragmentsShaded;
   j["tiles_behind"] = s.tilesBehind;
+  j["tiles_clean"] = s.tilesClean;
   j["ms_median"] = report.frames.msMedian;
   j["ms_min"] = report.frames.msMin;
   j["ms_per_stage"] = {

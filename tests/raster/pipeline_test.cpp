@@ -406,6 +406,136 @@ TEST(TileDepthBounds, WritesOutsideTheRendererAndOtherGridsMakeThemUnknown) {
 
 }
 
+// A quad (two triangles) over the pixels [x0, x1) x [y0, y1) of a w x h
+// framebuffer (row 0 at NDC y = +1), at NDC depth z.
+std::vector<AttrVertex<2>> pixelQuad(int w, int h, int x0, int y0, int x1, int y1, float z, float a) {
+  const auto corner = [&](int x, int y) {
+    AttrVertex<2> v;
+    v.posClip = glm::vec4(2.0f * float(x) / float(w) - 1.0f, 1.0f - 2.0f * float(y) / float(h), z, 1.0f);
+    v.attr = {a, 1.0f - a};
+    return v;
+  };
+  return {corner(x0, y0), corner(x1, y0), corner(x1, y1), corner(x0, y0), corner(x1, y1), corner(x0, y1)};
+}
+
+// Dirty boxes (Framebuffer::dirtyBoxesForClear): a deferred clear rewrites
+// only what the frames since the last clear with the same values may have
+// written. Frame by frame against a renderer that clears every pixel (same
+// bytes, every plane), with the count of tiles left unwritten worked out by
+// hand, and the pixels an object left behind checked against the clear
+// values: an object that moves, a change of clear colour, writes outside
+// the renderer, a renderer with another tile size, Renderer::clear, a
+// many-batch draw.
+template <class FS>
+void expectDirtyBoxesClearWhatFramesDrew(raster::ColorPlane plane) {
+  const int w = 64, h = 48;  // 16-pixel tiles: 4 x 3
+  raster::RasterState state;
+  state.cull = raster::CullMode::None;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const glm::vec4 background0(0.1f, 0.2f, 0.3f, 1.0f), background1(0.7f, 0.6f, 0.5f, 1.0f);
+  // A over pixels [20, 40) x [4, 12): tiles (1, 0) and (2, 0); B over
+  // [4, 12) x [36, 44): tile (0, 2).
+  const std::vector<AttrVertex<2>> quadA = pixelQuad(w, h, 20, 4, 40, 12, 0.1f, 0.25f);
+  const std::vector<AttrVertex<2>> quadB = pixelQuad(w, h, 4, 36, 12, 44, 0.2f, 0.75f);
+  const std::vector<AttrVertex<2>> many = randomScene(9000, 5);  // 3 chunks: 3 batches of 1 below
+  Renderer tracked({.threads = 2, .tileSize = 16}), reference({.threads = 2, .tileSize = 16, .clearOnlyDirtyBoxes = false});
+  Renderer otherGrid({.threads = 2, .tileSize = 32});
+  Renderer batches({.threads = 2, .tileSize = 16, .chunksPerBatch = 1});
+  Framebuffer fb(w, h, raster::PrimitiveIdPlane::Yes, plane), expected(w, h, raster::PrimitiveIdPlane::Yes, plane);
+  const Framebuffer& view = fb;  // reads through const accessors (the others mark the boxes unknown)
+  int frame = 0;
+  const auto render = [&](Renderer& r, const glm::vec4& background, const std::vector<std::vector<AttrVertex<2>>>& draws) {
+    r.resetStats();
+    r.clearAtNextDraw(fb, background, 1.0f);
+    reference.clearAtNextDraw(expected, background, 1.0f);
+    std::uint32_t firstId = 0;
+    for (const std::vector<AttrVertex<2>>& d : draws) {
+      drawList<2>(r, fb, state, std::span<const AttrVertex<2>>(d), FS{}, firstId);
+      drawList<2>(reference, expected, state, std::span<const AttrVertex<2>>(d), FS{}, firstId);
+      firstId += std::uint32_t(d.size() / 3);
+    }
+    const std::string label = "frame " + std::to_string(frame++);
+    if (plane == raster::ColorPlane::Float) {
+      EXPECT_EQ(std::memcmp(view.colors().data(), expected.colors().data(), view.colors().size() * sizeof(glm::vec4)), 0) << label;
+    } else {
+      EXPECT_EQ(view.rgba8Pixels(), expected.rgba8Pixels()) << label;
+    }
+    EXPECT_EQ(std::memcmp(view.depths().data(), expected.depths().data(), view.depths().size() * sizeof(float)), 0) << label;
+    EXPECT_EQ(view.primitiveIds(), expected.primitiveIds()) << label;
+    return r.stats().tilesClean;
+  };
+  // What a pixel no draw of the frame covered must hold.
+  const auto expectCleared = [&](int x, int y, const glm::vec4& background) {
+    if (plane == raster::ColorPlane::Float) {
+      EXPECT_EQ(view.color(x, y), background) << x << "," << y;
+    } else {
+      EXPECT_EQ(view.rgba8(x, y), raster::packUnorm8(background)) << x << "," << y;
+    }
+    EXPECT_EQ(view.depth(x, y), 1.0f) << x << "," << y;
+    EXPECT_EQ(view.primitiveId(x, y), raster::kNoPrimitive) << x << "," << y;
+  };
+
+  EXPECT_EQ(render(tracked, background0, {quadA}), 0u);  // the first clear writes everything
+  ASSERT_TRUE(view.primitiveId(30, 8) == 0 || view.primitiveId(30, 8) == 1);  // A where expected
+  EXPECT_EQ(render(tracked, background0, {quadB}), 12u - 2u);  // only A's two tiles rewritten
+  expectCleared(30, 8, background0);
+  ASSERT_TRUE(view.primitiveId(8, 40) == 0 || view.primitiveId(8, 40) == 1);
+  EXPECT_EQ(render(tracked, background0, {quadB}), 12u - 1u);
+  EXPECT_EQ(render(tracked, background1, {quadB}), 0u);  // other clear values: everything
+  EXPECT_EQ(render(tracked, background1, {quadB}), 12u - 1u);
+  // One write outside the renderer (tile (3, 1)) per plane, the same into
+  // the reference: the next clear writes everything, and the frame after it
+  // only B's tile again.
+  for (int kind = 0; kind < 3; ++kind) {
+    if (kind == 0 && plane == raster::ColorPlane::Float) {
+      fb.color(50, 30) = glm::vec4(1.0f);
+      expected.color(50, 30) = glm::vec4(1.0f);
+    } else if (kind == 0) {
+      fb.rgba8(50, 30) = 0xFFFFFFFFu;
+      expected.rgba8(50, 30) = 0xFFFFFFFFu;
+    } else if (kind == 1) {
+      fb.depth(50, 30) = 0.5f;
+      expected.depth(50, 30) = 0.5f;
+    } else {
+      fb.primitiveId(50, 30) = 9;
+      expected.primitiveId(50, 30) = 9;
+    }
+    EXPECT_EQ(render(tracked, background1, {quadB}), 0u) << kind;
+    expectCleared(50, 30, background1);
+    EXPECT_EQ(render(tracked, background1, {quadB}), 12u - 1u) << kind;
+  }
+  fb.clear(glm::vec4(0.9f), 0.5f);  // Framebuffer::clear is outside the renderer too
+  expected.clear(glm::vec4(0.9f), 0.5f);
+  EXPECT_EQ(render(tracked, background1, {quadB}), 0u);
+  expectCleared(50, 30, background1);
+  EXPECT_EQ(render(otherGrid, background1, {quadA}), 0u);  // another grid: everything
+  EXPECT_EQ(render(tracked, background1, {quadB}), 0u);    // and back: everything
+  expectCleared(30, 8, background1);
+  // Renderer::clear writes every pixel: after it only what is drawn is dirty.
+  tracked.clear(fb, background1, 1.0f);
+  reference.clear(expected, background1, 1.0f);
+  drawList<2>(tracked, fb, state, std::span<const AttrVertex<2>>(quadA), FS{});
+  drawList<2>(reference, expected, state, std::span<const AttrVertex<2>>(quadA), FS{});
+  EXPECT_EQ(render(tracked, background1, {quadB}), 12u - 2u);
+  expectCleared(30, 8, background1);
+  // A draw in three batches (the later ones widen the boxes without a clear),
+  // then a frame of A alone: every tile the random triangles reached is rewritten.
+  render(batches, background1, {many, quadB});
+  render(batches, background1, {quadA});
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (x >= 20 && x < 40 && y >= 4 && y < 12) continue;
+      expectCleared(x, y, background1);
+    }
+  }
+}
+
+TEST(DirtyBoxes, FramesClearOnlyWhatTheFramesBeforeDrewWithTheBytesOfClearingEverything) {
+  expectDirtyBoxesClearWhatFramesDrew<IdColourFS<2, false>>(raster::ColorPlane::Float);
+  expectDirtyBoxesClearWhatFramesDrew<IdColourFS<2, true>>(raster::ColorPlane::Float);
+  expectDirtyBoxesClearWhatFramesDrew<IdColourFS<2, false>>(raster::ColorPlane::Unorm8);
+}
+
 // A deferred clear with no draw to carry it: an empty draw applies it, so
 // does applyPendingClear (and then nothing is pending); until then the bulk
 // readers refuse to show the stale planes.

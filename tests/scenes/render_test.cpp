@@ -92,7 +92,7 @@ TEST(StatsJson, HasDocumentedKeys) {
   report.output = "a \"quoted\" name.png";  // must survive JSON escaping
   const nlohmann::json j = nlohmann::json::parse(statsJson(report));
   for (const char* key : {"version", "scene", "objects", "width", "height", "threads", "tile_size", "frames",
-                          "triangles_in", "vertices_shaded", "triangles_rasterized", "fragments_shaded", "tiles_behind", "ms_median", "ms_min",
+                          "triangles_in", "vertices_shaded", "triangles_rasterized", "fragments_shaded", "tiles_behind", "tiles_clean", "ms_median", "ms_min",
                           "ms_per_stage", "output", "primitive_ids", "encoding"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
