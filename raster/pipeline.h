@@ -439,7 +439,11 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
           const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
           const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
           if (inside[i0] & inside[i1] & inside[i2]) {
-            // Trivially accepted: the clipper would return the corners unchanged.
+            // Trivially accepted: the clipper would return the corners
+            // unchanged. Setup's own rejection first, on the snapped corners
+            // in place: most triangles of a dense mesh are back faces or fall
+            // between pixel centres, and need no corner records.
+            if (!snappedTriangleKept(snapped[i0], snapped[i1], snapped[i2], viewport, state.cull)) continue;
             const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
             const float* const varyings[3] = {
                 cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,

@@ -19,10 +19,6 @@ EdgeFunction makeEdge(const Corner& i, const Corner& j) {
   return e;
 }
 
-// floor(v / 256) and ceil(v / 256) for signed v (>> is arithmetic in C++20).
-std::int64_t floorDivSubpixel(std::int64_t v) { return v >> kSubpixelBits; }
-std::int64_t ceilDivSubpixel(std::int64_t v) { return -((-v) >> kSubpixelBits); }
-
 }  // namespace
 
 SnappedVertex snapVertex(const float* v, const Viewport& viewport) {
@@ -45,6 +41,15 @@ void setupTriangle(const float* v0, const float* v1, const float* v2, int varyin
 
 void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const (&varyings)[3], int varyingFloats,
                           const Viewport& viewport, CullMode cull, std::uint32_t primitiveId, SetupChunk& out) {
+  // The tests of snappedTriangleKept, in its order (the pipeline may run it first).
+  const std::int64_t doubleArea = snappedDoubleArea(snapped[0], snapped[1], snapped[2]);
+  if (doubleArea == 0) return;  // degenerate after snapping: covers nothing
+  const bool frontFacing = doubleArea < 0;
+  if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing)) return;
+  const PixelCentreBox box = pixelCentreBox(snapped[0], snapped[1], snapped[2], viewport);
+  if (box.empty()) return;  // no pixel centre inside the extent
+  const std::int64_t minX = box.minX, maxX = box.maxX, minY = box.minY, maxY = box.maxY;
+
   struct Corner {
     std::int64_t x, y;
     float invW, zWindow;
@@ -52,23 +57,7 @@ void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const 
   };
   Corner p[3];
   for (int k = 0; k < 3; ++k) p[k] = {snapped[k].x, snapped[k].y, snapped[k].invW, snapped[k].zWindow, varyings[k]};
-
-  // Twice the signed area in y-down window coordinates. Negative means
-  // counter-clockwise on screen, i.e. counter-clockwise in NDC (y up): front.
-  const std::int64_t doubleArea = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
-  if (doubleArea == 0) return;  // degenerate after snapping: covers nothing
-  const bool frontFacing = doubleArea < 0;
-  if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing)) return;
   if (frontFacing) std::swap(p[1], p[2]);  // make E > 0 inside for every edge
-
-  // Bounding box of pixel centres X = px * 256 + 128 within the vertices' extent.
-  const std::int64_t minXf = std::min({p[0].x, p[1].x, p[2].x}), maxXf = std::max({p[0].x, p[1].x, p[2].x});
-  const std::int64_t minYf = std::min({p[0].y, p[1].y, p[2].y}), maxYf = std::max({p[0].y, p[1].y, p[2].y});
-  const std::int64_t minX = std::max<std::int64_t>(0, ceilDivSubpixel(minXf - kSubpixelHalf));
-  const std::int64_t maxX = std::min<std::int64_t>(viewport.width - 1, floorDivSubpixel(maxXf - kSubpixelHalf));
-  const std::int64_t minY = std::max<std::int64_t>(0, ceilDivSubpixel(minYf - kSubpixelHalf));
-  const std::int64_t maxY = std::min<std::int64_t>(viewport.height - 1, floorDivSubpixel(maxYf - kSubpixelHalf));
-  if (minX > maxX || minY > maxY) return;  // no pixel centre inside the extent
 
   SetupTriangle t;
   t.edge[0] = makeEdge(p[1], p[2]);

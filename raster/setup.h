@@ -21,6 +21,7 @@
 // Does not: rasterize (rasterize.h) or bin (bin.h).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -128,6 +129,47 @@ struct SnappedVertex {
   float invW, zWindow;
 };
 SnappedVertex snapVertex(const float* clipVertex, const Viewport& viewport);
+
+// floor(v / 256) and ceil(v / 256) for signed v (>> is arithmetic in C++20).
+inline std::int64_t floorDivSubpixel(std::int64_t v) { return v >> kSubpixelBits; }
+inline std::int64_t ceilDivSubpixel(std::int64_t v) { return -((-v) >> kSubpixelBits); }
+
+// Twice the signed area of a snapped triangle in y-down window coordinates,
+// exact in int64 (bit budget above). Negative means counter-clockwise on
+// screen, i.e. counter-clockwise in NDC (y up): front facing.
+inline std::int64_t snappedDoubleArea(const SnappedVertex& v0, const SnappedVertex& v1, const SnappedVertex& v2) {
+  const std::int64_t x0 = v0.x, y0 = v0.y;
+  return (v1.x - x0) * (std::int64_t(v2.y) - y0) - (v1.y - y0) * (std::int64_t(v2.x) - x0);
+}
+
+// The pixels whose centres X = px * 256 + 128 lie within the corners' extent,
+// inside the viewport, inclusive (empty when min > max).
+struct PixelCentreBox {
+  std::int64_t minX, maxX, minY, maxY;
+  bool empty() const { return minX > maxX || minY > maxY; }
+};
+inline PixelCentreBox pixelCentreBox(const SnappedVertex& v0, const SnappedVertex& v1, const SnappedVertex& v2,
+                                     const Viewport& viewport) {
+  const std::int64_t minXf = std::min({v0.x, v1.x, v2.x}), maxXf = std::max({v0.x, v1.x, v2.x});
+  const std::int64_t minYf = std::min({v0.y, v1.y, v2.y}), maxYf = std::max({v0.y, v1.y, v2.y});
+  return {std::max<std::int64_t>(0, ceilDivSubpixel(minXf - kSubpixelHalf)),
+          std::min<std::int64_t>(viewport.width - 1, floorDivSubpixel(maxXf - kSubpixelHalf)),
+          std::max<std::int64_t>(0, ceilDivSubpixel(minYf - kSubpixelHalf)),
+          std::min<std::int64_t>(viewport.height - 1, floorDivSubpixel(maxYf - kSubpixelHalf))};
+}
+
+// Whether setupSnappedTriangle appends a triangle for these corners: non-zero
+// area, not culled, some pixel centre inside the box. Cheap enough to run
+// before the call (Renderer::draw does): most triangles of a dense mesh are
+// culled or fall between pixel centres.
+inline bool snappedTriangleKept(const SnappedVertex& v0, const SnappedVertex& v1, const SnappedVertex& v2,
+                                const Viewport& viewport, CullMode cull) {
+  const std::int64_t doubleArea = snappedDoubleArea(v0, v1, v2);
+  if (doubleArea == 0) return false;
+  const bool frontFacing = doubleArea < 0;
+  if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing)) return false;
+  return !pixelCentreBox(v0, v1, v2, viewport).empty();
+}
 
 // Sets up one clipped triangle (vertices as laid out by clip.h) and appends
 // it to `out` unless it is culled, has zero area after snapping, or covers no

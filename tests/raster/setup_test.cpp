@@ -2,6 +2,7 @@
 // triangle setup stage, observed through Renderer::draw and checked against
 // hand-derived pixel sets and the independent reference rasterizer
 // (tests/support/reference_raster.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -448,6 +449,54 @@ TEST(Snapping, RoundHalfAwayFromZeroMatchesLlround) {
     values.push_back(double(grid(rng)) * 0.5);  // every one a tie or an integer
   }
   for (double v : values) ASSERT_EQ(roundHalfAwayFromZero(v), std::llround(v)) << v;
+}
+
+// The pipeline's rejection before setup (snappedTriangleKept) must drop
+// exactly the triangles setupSnappedTriangle drops: random snapped corners
+// (tiny ones near pixel centres, degenerate ones, ones off screen, large
+// ones), every cull mode, against what setup appends and against a brute
+// force of its rule (non-zero area, facing, a pixel centre 256 px + 128
+// inside the corners' extent in both axes).
+TEST(SetupRejection, SnappedTriangleKeptIsWhatSetupAppends) {
+  const raster::Viewport viewport{40, 24};
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::int32_t> coarse(-20 * 256, 60 * 256), fine(-300, 300), pick(0, 3);
+  int kept = 0, dropped = 0;
+  for (int i = 0; i < 60000; ++i) {
+    raster::SnappedVertex v[3];
+    const std::int32_t cx = coarse(rng), cy = coarse(rng);
+    const int kind = pick(rng);
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t spread = kind == 0 ? 1 : kind == 1 ? 8 : 64;  // sub-pixel, a pixel, large
+      v[k] = {cx + fine(rng) * spread / 8, cy + fine(rng) * spread / 8, 1.0f, 0.5f};
+    }
+    if (kind == 3) v[2] = v[1];  // degenerate
+    const std::int64_t area = (std::int64_t(v[1].x) - v[0].x) * (std::int64_t(v[2].y) - v[0].y) -
+                              (std::int64_t(v[1].y) - v[0].y) * (std::int64_t(v[2].x) - v[0].x);
+    const auto centreWithin = [](std::int32_t a, std::int32_t b, std::int32_t c, int size) {
+      const std::int32_t lo = std::min({a, b, c}), hi = std::max({a, b, c});
+      for (int p = 0; p < size; ++p) {
+        if (256 * p + 128 >= lo && 256 * p + 128 <= hi) return true;
+      }
+      return false;
+    };
+    const bool someCentre = centreWithin(v[0].x, v[1].x, v[2].x, viewport.width) &&
+                            centreWithin(v[0].y, v[1].y, v[2].y, viewport.height);
+    for (raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back, raster::CullMode::Front}) {
+      const bool facingKept = cull == raster::CullMode::None || (cull == raster::CullMode::Back) == (area < 0);
+      const bool expected = area != 0 && facingKept && someCentre;
+      raster::SetupChunk chunk;
+      chunk.reset(0);
+      const float* const varyings[3] = {nullptr, nullptr, nullptr};
+      raster::setupSnappedTriangle(v, varyings, 0, viewport, cull, 0, chunk);
+      const bool appended = chunk.triangles.size() == 1;
+      ASSERT_EQ(raster::snappedTriangleKept(v[0], v[1], v[2], viewport, cull), appended) << i;
+      ASSERT_EQ(appended, expected) << i;
+      (appended ? kept : dropped) += 1;
+    }
+  }
+  EXPECT_GT(kept, 10000);  // both outcomes well exercised
+  EXPECT_GT(dropped, 10000);
 }
 
 }  // namespace
