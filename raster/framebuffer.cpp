@@ -42,7 +42,7 @@ void Framebuffer::clear(const glm::vec4& background, float depth) {
 }
 
 std::span<PixelBox> Framebuffer::dirtyBoxesForClear(int tileSize, std::size_t tileCount, const ClearValues& values) {
-  if (dirtyBoxesTileSize_ != tileSize || dirtyBoxes_.size() != tileCount || !sameBits(dirtyBoxesClear_, values)) {
+  if (!dirtyBoxesKnown(tileSize, tileCount, values)) {
     dirtyBoxes_.assign(tileCount, kEverywhereBox);
     dirtyBoxesTileSize_ = tileSize;
     dirtyBoxesClear_ = values;

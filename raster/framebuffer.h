@@ -193,6 +193,10 @@ struct Framebuffer {
   // renderer since), every box is kEverywhereBox, and from now on they are
   // kept for this grid and values. The caller clears the boxes and empties them.
   std::span<PixelBox> dirtyBoxesForClear(int tileSize, std::size_t tileCount, const ClearValues& values);
+  // Whether dirtyBoxesForClear would return the boxes as they are (known for this grid and values).
+  bool dirtyBoxesKnown(int tileSize, std::size_t tileCount, const ClearValues& values) const {
+    return dirtyBoxesTileSize_ == tileSize && dirtyBoxes_.size() == tileCount && sameBits(dirtyBoxesClear_, values);
+  }
   // dirtyBoxesForDraw: the same boxes for a draw, which widens them by what
   // it may write; empty when unknown for this grid (writes are then not
   // tracked, and the next clear writes everything).

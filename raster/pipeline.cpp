@@ -1,5 +1,7 @@
 #include "raster/pipeline.h"
 
+#include <atomic>
+
 namespace tessera::raster {
 
 Renderer::Renderer(RenderOptions options)
@@ -24,21 +26,44 @@ Renderer::Renderer(RenderOptions options)
 
 void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) {
   StageTimer timer;
-  // 16 rows per range: large enough to stream, small enough to balance.
-  arena_.parallelFor(std::size_t(fb.height()), 16, [&](std::size_t begin, std::size_t end) {
-    fb.clearRows(int(begin), int(end), background, depth);
-  });
-  fb.dropPendingClear();
   const TileGrid grid(fb.width(), fb.height(), tileSize_);
-  std::span<float> bounds = fb.tileDepthBounds(tileSize_, grid.tileCount());
-  std::fill(bounds.begin(), bounds.end(), depthBoundOfUniform(depth));
-  // Every pixel now holds the clear values: every dirty box empty.
+  // Dirty boxes (Framebuffer::dirtyBoxesForClear): where they are known for
+  // these values, only each tile's box is written, one task per tile row;
+  // else every row, 16 per range (large enough to stream, small enough to
+  // balance), which writes what boxes that are all kEverywhereBox would, in
+  // long rows. Every box is empty after either.
+  const bool known = clearOnlyDirtyBoxes_ && fb.dirtyBoxesKnown(tileSize_, grid.tileCount(), {background, depth});
+  std::span<PixelBox> dirty;
   if (clearOnlyDirtyBoxes_) {
-    std::span<PixelBox> dirty = fb.dirtyBoxesForClear(tileSize_, grid.tileCount(), {background, depth});
-    std::fill(dirty.begin(), dirty.end(), kEmptyBox);
+    dirty = fb.dirtyBoxesForClear(tileSize_, grid.tileCount(), {background, depth});
   } else {
     fb.forgetDirtyBoxes();
   }
+  if (known) {
+    std::atomic<std::uint64_t> tilesClean{0};
+    arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
+      std::uint64_t clean = 0;
+      for (std::size_t tile = begin * std::size_t(grid.tilesX()); tile < end * std::size_t(grid.tilesX()); ++tile) {
+        const TileRect r = grid.tileRect(tile);
+        const PixelBox box = intersect(dirty[tile], PixelBox{r.x0, r.y0, r.x1, r.y1});
+        if (box.empty()) {
+          ++clean;
+        } else {
+          fb.clearRectStreaming(box.x0, box.y0, box.x1, box.y1, {background, depth});
+        }
+      }
+      tilesClean += clean;
+    });
+    stats_.tilesClean += tilesClean.load();
+  } else {
+    arena_.parallelFor(std::size_t(fb.height()), 16, [&](std::size_t begin, std::size_t end) {
+      fb.clearRows(int(begin), int(end), background, depth);
+    });
+  }
+  std::fill(dirty.begin(), dirty.end(), kEmptyBox);
+  fb.dropPendingClear();
+  std::span<float> bounds = fb.tileDepthBounds(tileSize_, grid.tileCount());
+  std::fill(bounds.begin(), bounds.end(), depthBoundOfUniform(depth));
   stats_.msClear += timer.lapMs();
 }
 

@@ -511,9 +511,18 @@ void expectDirtyBoxesClearWhatFramesDrew(raster::ColorPlane plane) {
   EXPECT_EQ(render(otherGrid, background1, {quadA}), 0u);  // another grid: everything
   EXPECT_EQ(render(tracked, background1, {quadB}), 0u);    // and back: everything
   expectCleared(30, 8, background1);
-  // Renderer::clear writes every pixel: after it only what is drawn is dirty.
+  // Renderer::clear takes the boxes too (B's tile only here), and after a
+  // write outside the renderer every pixel; after it only what is drawn is dirty.
+  tracked.resetStats();
   tracked.clear(fb, background1, 1.0f);
   reference.clear(expected, background1, 1.0f);
+  EXPECT_EQ(tracked.stats().tilesClean, 12u - 1u);
+  expectCleared(8, 40, background1);
+  fb.depth(50, 30) = 0.5f;
+  tracked.resetStats();
+  tracked.clear(fb, background1, 1.0f);
+  EXPECT_EQ(tracked.stats().tilesClean, 0u);
+  expectCleared(50, 30, background1);
   drawList<2>(tracked, fb, state, std::span<const AttrVertex<2>>(quadA), FS{});
   drawList<2>(reference, expected, state, std::span<const AttrVertex<2>>(quadA), FS{});
   EXPECT_EQ(render(tracked, background1, {quadB}), 12u - 2u);
