@@ -63,9 +63,9 @@ struct RenderOptions {
   // bound (Framebuffer::tileDepthBounds); false draws every tile (the test
   // that both give the same bytes).
   bool tileDepthBounds = true;
-  // A deferred clear rewrites only the pixels that may differ from its
-  // values (Framebuffer::dirtyBoxesForClear): tiles the last frame left
-  // clear are not written again. false writes every pixel (the test that
+  // A clear (deferred, or Renderer::clear) rewrites only the pixels that
+  // may differ from its values (Framebuffer::dirtyBoxesForClear): tiles the
+  // last frame left clear are not written again. false writes every pixel (the test that
   // both give the same bytes).
   bool clearOnlyDirtyBoxes = true;
 };
@@ -80,8 +80,8 @@ struct FrameStats {
                                           // (deferred order), or every depth-passing fragment (immediate)
   std::uint64_t tilesBehind = 0;          // tiles a draw (batch) left out, its triangles there all behind
                                           // the tile's depth bound (Framebuffer::tileDepthBounds)
-  std::uint64_t tilesClean = 0;           // tiles a deferred clear left unwritten: they held its
-                                          // values already (Framebuffer::dirtyBoxesForClear)
+  std::uint64_t tilesClean = 0;           // tiles a clear left unwritten: they held its values
+                                          // already (Framebuffer::dirtyBoxesForClear)
   double msVertex = 0;                    // vertex stage
   double msSetup = 0;                     // assembly + clip + setup + binning
   double msRaster = 0;                    // rasterization + depth + shading
@@ -590,8 +590,9 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         return box.x0 == r.x0 && box.y0 == r.y0 && box.x1 == r.x1 && box.y1 == r.y1;
       };
       for (std::size_t ty = begin; ty < end; ++ty) {
+        const std::size_t row = ty * tilesX;  // the tile row's first tile
         for (std::size_t tx = 0; tx < tilesX;) {
-          const std::size_t tile = ty * tilesX + tx;
+          const std::size_t tile = row + tx;
           if (!tileEmpty[tile]) {
             ++tx;
             continue;
@@ -601,15 +602,17 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
           // segments, whole rows where a tile row is empty.
           std::size_t last = tx;
           if (dirtyWhole(tile)) {
-            while (last + 1 < tilesX && tileEmpty[tile + last + 1 - tx] && dirtyWhole(tile + last + 1 - tx)) ++last;
-            const TileRect first = grid.tileRect(tile), final = grid.tileRect(ty * tilesX + last);
+            while (last + 1 < tilesX && tileEmpty[row + last + 1] && dirtyWhole(row + last + 1)) ++last;
+            const TileRect first = grid.tileRect(tile), final = grid.tileRect(row + last);
             fb.clearRectStreaming(first.x0, first.y0, final.x1, final.y1, *pendingClear);
           } else if (const PixelBox box = boxToClear(tile); !box.empty()) {
             fb.clearRectStreaming(box.x0, box.y0, box.x1, box.y1, *pendingClear);
           } else {
             ++clean;
           }
-          if (!dirty.empty()) std::fill(dirty.begin() + std::ptrdiff_t(tile), dirty.begin() + std::ptrdiff_t(ty * tilesX + last + 1), kEmptyBox);
+          if (!dirty.empty()) {
+            std::fill(dirty.begin() + std::ptrdiff_t(tile), dirty.begin() + std::ptrdiff_t(row + last + 1), kEmptyBox);
+          }
           tx = last + 1;
         }
       }
