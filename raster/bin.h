@@ -9,14 +9,13 @@
 
 #include <cstddef>
 
+#include "raster/pixel_box.h"
 #include "raster/setup.h"
 
 namespace tessera::raster {
 
-// A pixel rectangle [x0, x1) x [y0, y1).
-struct TileRect {
-  int x0, y0, x1, y1;
-};
+// A tile's pixels [x0, x1) x [y0, y1).
+using TileRect = PixelBox;
 
 class TileGrid {
  public:

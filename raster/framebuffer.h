@@ -17,6 +17,8 @@
 
 #include <glm/vec4.hpp>
 
+#include "raster/pixel_box.h"
+
 namespace tessera::raster {
 
 // Largest accepted width or height. Together with the guard band this bounds
@@ -66,24 +68,6 @@ class Renderer;
 // depths all equal `depth`: NaN depths are left out of a bound.
 inline float depthBoundOfUniform(float depth) {
   return depth == depth ? depth : -std::numeric_limits<float>::infinity();
-}
-
-// A rectangle of pixels [x0, x1) x [y0, y1), empty when x0 >= x1 or y0 >= y1
-// (Framebuffer::dirtyBoxesForClear).
-struct PixelBox {
-  int x0, y0, x1, y1;
-  bool empty() const { return x0 >= x1 || y0 >= y1; }
-};
-inline constexpr PixelBox kEmptyBox{0, 0, 0, 0};
-inline constexpr PixelBox kEverywhereBox{0, 0, std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
-inline PixelBox intersect(const PixelBox& a, const PixelBox& b) {
-  return {a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0, a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1};
-}
-// The smallest box holding both (an empty one adds nothing).
-inline PixelBox unite(const PixelBox& a, const PixelBox& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {a.x0 < b.x0 ? a.x0 : b.x0, a.y0 < b.y0 ? a.y0 : b.y0, a.x1 > b.x1 ? a.x1 : b.x1, a.y1 > b.y1 ? a.y1 : b.y1};
 }
 
 // Whether two clears write the same bits (a NaN depth equals itself, -0 differs from +0).

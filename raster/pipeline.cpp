@@ -44,8 +44,7 @@ void Renderer::clear(Framebuffer& fb, const glm::vec4& background, float depth) 
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
       std::uint64_t clean = 0;
       for (std::size_t tile = begin * std::size_t(grid.tilesX()); tile < end * std::size_t(grid.tilesX()); ++tile) {
-        const TileRect r = grid.tileRect(tile);
-        const PixelBox box = intersect(dirty[tile], PixelBox{r.x0, r.y0, r.x1, r.y1});
+        const PixelBox box = intersect(dirty[tile], grid.tileRect(tile));
         if (box.empty()) {
           ++clean;
         } else {

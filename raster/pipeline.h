@@ -123,7 +123,7 @@ struct TrivialAccept {
 // whole tile, so that a tile of a dense mesh costs a bounded walk (such a
 // tile is mostly covered anyway).
 inline PixelBox boxWrittenInTile(const TileJob& job) {
-  const PixelBox tile{job.rect.x0, job.rect.y0, job.rect.x1, job.rect.y1};
+  const PixelBox& tile = job.rect;
   constexpr int kMaxTriangles = 64;
   PixelBox box = kEmptyBox;
   int visited = 0;
@@ -575,8 +575,7 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
   }
   // The part of tile `tile` that a clear must write.
   auto boxToClear = [&](std::size_t tile) {
-    const TileRect r = grid.tileRect(tile);
-    const PixelBox whole{r.x0, r.y0, r.x1, r.y1};
+    const TileRect whole = grid.tileRect(tile);
     return dirty.empty() ? whole : intersect(dirty[tile], whole);
   };
   if (pendingClear) {
@@ -584,11 +583,7 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
     arena_.parallelFor(std::size_t(grid.tilesY()), 1, [&](std::size_t begin, std::size_t end) {
       const std::size_t tilesX = std::size_t(grid.tilesX());
       std::uint64_t clean = 0;
-      auto dirtyWhole = [&](std::size_t tile) {
-        const TileRect r = grid.tileRect(tile);
-        const PixelBox box = boxToClear(tile);
-        return box.x0 == r.x0 && box.y0 == r.y0 && box.x1 == r.x1 && box.y1 == r.y1;
-      };
+      auto dirtyWhole = [&](std::size_t tile) { return boxToClear(tile) == grid.tileRect(tile); };
       for (std::size_t ty = begin; ty < end; ++ty) {
         const std::size_t row = ty * tilesX;  // the tile row's first tile
         for (std::size_t tx = 0; tx < tilesX;) {
