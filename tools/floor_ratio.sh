@@ -1,28 +1,33 @@
 #!/bin/sh
-# Issue 6's full-screen ratio, alternated: ROUNDS rounds (default 7) of the
-# raster stage of bench/scenes/fullscreen-phong-1080p.json (--stats
-# ms_per_stage.raster, median of REPEAT frames) and then the pure-shading
-# floor (../shared/tools/phong_floor.cpp, its 2-thread median), so that both
-# see the same minutes of this shared machine; prints every round, the
-# median of each and the ratio of the medians. The floor alone moves by 1.5x
-# from one minute to the next here, which is why a ratio of two separate
-# runs means little.
+# The full-screen layer against the shading floor, alternated: ROUNDS rounds
+# (default 7) of the raster stage of bench/scenes/fullscreen-phong-1080p.json
+# (--stats ms_per_stage.raster, median of REPEAT frames) and then the
+# shading floor (bench/shading_floor_bench.cpp, target
+# tessera_shading_floor_bench: its median of 15 frames at THREADS threads),
+# so that both see the same minutes of this shared machine; prints every
+# round, the median of each and the ratio of the medians. The floor alone
+# moves by 1.5x from one minute to the next here, which is why a ratio of two
+# separate runs means little. Builds the floor benchmark in BUILD_DIR if it
+# is not there.
 # Usage, from the repository root: tools/floor_ratio.sh [BUILD_DIR]
 set -eu
 build=${1:-build}
 rounds=${ROUNDS:-7}
 repeat=${REPEAT:-10}
 threads=${THREADS:-2}
-floor_src=../shared/tools/phong_floor.cpp
-[ -f "$floor_src" ] || { echo "floor_ratio.sh: $floor_src not found" >&2; exit 1; }
+floor_bin="$build/bin/tessera_shading_floor_bench"
+[ -x "$floor_bin" ] || cmake --build "$build" --target tessera_shading_floor_bench >/dev/null
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-g++ -O3 -march=native -ffast-math -fopenmp-simd "$floor_src" -lmvec -lpthread -o "$out/phong_floor"
+floor_ms() {  # -> the floor's median ms per frame at $threads threads
+  "$floor_bin" --benchmark_filter="/threads:$threads/" --benchmark_format=json 2>/dev/null |
+    python3 -c "import json,sys; print('%.2f' % [b for b in json.load(sys.stdin)['benchmarks'] if b.get('aggregate_name') == 'median'][0]['real_time'])"
+}
 for i in $(seq "$rounds"); do
   "$build/bin/tessera" render bench/scenes/fullscreen-phong-1080p.json -o "$out/img.png" --repeat "$repeat" \
     --threads "$threads" --stats "$out/s.json" >/dev/null 2>&1
   raster=$(python3 -c "import json; print('%.2f' % json.load(open('$out/s.json'))['ms_per_stage']['raster'])")
-  floor=$("$out/phong_floor" | sed -n "s/^threads=$threads .*median \([0-9.]*\) ms.*/\1/p")
+  floor=$(floor_ms)
   echo "round $i: raster $raster ms, floor $floor ms"
 done | tee "$out/rounds.txt"
 python3 - "$out/rounds.txt" <<'PY'

@@ -1,9 +1,11 @@
 #!/bin/sh
-# The issue-6 back-end figures in one run: the raster stage (--stats
+# The back end per instruction set in one run: the raster stage (--stats
 # ms_per_stage.raster, median of REPEAT frames) of the bunny in Phong at
 # 1080p and 2160p and of one full-screen 1080p Phong layer, per instruction
-# set, 2 threads; then the pure-shading floor (../shared/tools/phong_floor.cpp
-# if present). Usage, from the repository root: tools/measure_backend.sh [BUILD_DIR]
+# set, THREADS threads (default 2); then the shading floor
+# (bench/shading_floor_bench.cpp, target tessera_shading_floor_bench, built
+# in BUILD_DIR if it is not there), its 2-thread median.
+# Usage, from the repository root: tools/measure_backend.sh [BUILD_DIR]
 set -eu
 build=${1:-build}
 repeat=${REPEAT:-10}
@@ -29,9 +31,8 @@ for scene in bench/scenes/bunny-phong.json bench/scenes/bunny-phong-2160p.json b
   for isa in $isas; do row="$row $(raster_ms "$scene" "$isa") |"; done
   echo "$row"
 done
-floor=../shared/tools/phong_floor.cpp
-if [ -f "$floor" ]; then
-  g++ -O3 -march=native -ffast-math -fopenmp-simd "$floor" -lmvec -lpthread -o "$out/phong_floor"
-  "$out/phong_floor" | grep 'threads=2'
-fi
+floor_bin="$build/bin/tessera_shading_floor_bench"
+[ -x "$floor_bin" ] || cmake --build "$build" --target tessera_shading_floor_bench >/dev/null
+"$floor_bin" --benchmark_filter='/threads:2/' --benchmark_format=json 2>/dev/null |
+  python3 -c "import json,sys; a={b.get('aggregate_name'): b['real_time'] for b in json.load(sys.stdin)['benchmarks']}; print('shading floor, 2 threads: median %.2f ms, min %.2f ms' % (a['median'], a['min']))"
 echo "raster stage, ms, median of $repeat frames, $threads threads; $(nproc) CPUs: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load $(cut -d' ' -f1-3 /proc/loadavg)"
