@@ -24,7 +24,7 @@
 #include "raster/bin.h"
 #include "raster/framebuffer.h"
 #include "raster/isa.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "raster/setup.h"
 #include "raster/tile_kernels.h"
 #include "scenes/render.h"
@@ -72,9 +72,9 @@ void coverScreen(benchmark::State& state, raster::Isa isa, double pixels, bool d
     fb.clear(glm::vec4(0.0f));
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
       // Both passes on every tile: a tile with one triangle would otherwise
-      // leave its coverage to pass 2 (rasterize.h coverDeferredBody).
-      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, false, /*fuseSingleTriangle=*/false};
-      cover(job, fb, scratch);
+      // leave its coverage to pass 2 (cover_pass.h coverDeferredBody).
+      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, false};
+      cover(job, fb, scratch, raster::TilePaths{.fuseSingleTriangle = false});
     }
     benchmark::DoNotOptimize(scratch.owner.data());
   }

@@ -14,7 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/image_io.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"

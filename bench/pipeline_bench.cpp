@@ -14,7 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/default_scene.h"
 #include "scenes/mesh_loader.h"
 #include "scenes/render.h"

@@ -10,7 +10,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/draw.h"
 #include "raster/shader_api.h"
 
 namespace {

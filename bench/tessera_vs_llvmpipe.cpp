@@ -31,7 +31,7 @@
 #include "glsl/cross_check.h"
 #include "glsl/osmesa_renderer.h"
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 

@@ -2,7 +2,7 @@
 # install rules and the package config that find_package(Tessera) reads.
 #
 #   cmake --install build --prefix P   puts
-#     P/include/tessera/<room>/*.h      headers, included as "raster/pipeline.h"
+#     P/include/tessera/<room>/*.h      headers, included as "raster/renderer.h"
 #                                       (P/include/tessera is the targets' include directory)
 #     P/lib/libtessera_<room>.a         static libraries
 #     P/lib/tessera/libtessera_image_codec.so   the image module (OpenImageIO), dlopen'ed on

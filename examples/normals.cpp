@@ -8,7 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "raster/pipeline.h"    // Renderer, Framebuffer, the shader contract (raster/shader_api.h)
+#include "raster/draw.h"    // Renderer, Framebuffer, the shader contract (raster/shader_api.h)
 #include "scenes/image_io.h"    // writeImage
 #include "scenes/shapes.h"      // makeSphere
 

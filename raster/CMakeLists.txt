@@ -1,18 +1,19 @@
 # tessera_raster: the pipeline. Knows nothing of lights, scene files or images.
 add_library(tessera_raster
   bin.cpp
+  clear.cpp
   clip.cpp
   depth_convention.cpp
   framebuffer.cpp
   index_validation.cpp
   isa.cpp
   parallel.cpp
-  pipeline.cpp
+  renderer.cpp
   setup.cpp
   tile_kernels.cpp
   tile_kernels_scalar.cpp
 )
-# Headers are included as "raster/pipeline.h"; installed under include/tessera/.
+# Headers are included as "raster/renderer.h"; installed under include/tessera/.
 target_include_directories(tessera_raster PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
 target_link_libraries(tessera_raster PUBLIC glm::glm PRIVATE TBB::tbb tessera_warnings)

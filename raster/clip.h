@@ -12,6 +12,7 @@
 // the perspective divide. Does not: clip against user planes.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "raster/raster_state.h"
@@ -63,5 +64,31 @@ void clipTriangle(const float* const corners[3], const Viewport& viewport, ClipS
   const int n = clipToPolygon(corners, viewport, scratch, polygon);
   for (int i = 1; i + 1 < n; ++i) emit(polygon[0], polygon[i], polygon[i + 1]);
 }
+
+// Whether a triangle may skip the clipper: every corner finite, with w > 0,
+// between the near and far planes and inside the x/y guard band (clip.h's
+// planes, evaluated with the same float expressions). For such a triangle
+// clipToPolygon returns the three corners unchanged, so setting it up
+// directly gives the same bits; this only saves the call and the copies.
+struct TrivialAccept {
+  float gx, gy;  // guard-band factors, as clip.cpp computes them
+  float nearW;    // the near plane is nearW * w + z >= 0: 1 for z >= -w, 0 for z >= 0 (ClipDepthRange)
+  explicit TrivialAccept(const Viewport& viewport)
+      : gx(2.0f * float(kGuardBandPixels) / float(viewport.width)),
+        gy(2.0f * float(kGuardBandPixels) / float(viewport.height)),
+        nearW(viewport.depthRange == ClipDepthRange::ZeroToOne ? 0.0f : 1.0f) {}
+  bool inside(const float* v) const {
+    const float x = v[0], y = v[1], z = v[2], w = v[3];
+    // Non-finite values fail: NaN compares false, and an infinite w or
+    // coordinate makes some difference infinite of the wrong sign or NaN;
+    // the explicit w < inf check covers the rest (finite x, y, z, w = +inf).
+    // nearW * w + z is exactly clip.cpp's w + z (nearW = 1) or z (nearW = 0, w finite).
+    return w > 0.0f && w < std::numeric_limits<float>::infinity() && nearW * w + z >= 0.0f && w - z >= 0.0f &&
+           gx * w - x >= 0.0f && gx * w + x >= 0.0f && gy * w - y >= 0.0f && gy * w + y >= 0.0f;
+  }
+  bool operator()(const float* const corners[3]) const {
+    return inside(corners[0]) && inside(corners[1]) && inside(corners[2]);
+  }
+};
 
 }  // namespace tessera::raster

@@ -44,7 +44,7 @@ enum class ColorPlane { Float, Unorm8 };
 // x = 255 c has at most 32 significant bits and is exact in double; x + 0.5
 // spans at most 40 - e bits for x in [2^e, 2^(e+1)), exact for e >= -13,
 // and below that (x < 2^-12) it truncates to 0 however it rounds. The same
-// expression runs in every lane of the kernels' store (rasterize.h) and in
+// expression runs in every lane of the kernels' store (fragment_store.h) and in
 // the PNG writer's linear quantization (scenes/image_io.cpp).
 inline std::uint8_t quantizeUnorm8(float c) {
   const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
@@ -126,7 +126,7 @@ struct Framebuffer {
     return primitiveId_[index(x, y)];
   }
   std::uint32_t primitiveId(int x, int y) const { return primitiveId_[index(x, y)]; }
-  // Pixel (x, y) of each plane for the renderer's kernels (rasterize.h): the
+  // Pixel (x, y) of each plane for the renderer's kernels (the back end, tile_job.h): the
   // pipeline keeps the tile depth bounds and dirty boxes true for what they
   // write. Anything else writes through the accessors above.
   float* depthRow(int x, int y) { return &depth_[index(x, y)]; }

@@ -11,13 +11,13 @@
 
 namespace tessera::raster {
 
-// Triangles per front-end chunk (pipeline.h): also the unit of the index
+// Triangles per front-end chunk (front_end.h): also the unit of the index
 // ranges below. Fixed, never derived from the thread count.
 inline constexpr std::size_t kTrianglesPerChunk = 4096;
 
 // The vertices a run of triangles indexes: every index i of the run has
 // begin <= i < end (begin == end for a run of no triangles). A draw shades
-// only the vertices of the batch of chunks it is setting up (pipeline.h).
+// only the vertices of the batch of chunks it is setting up (front_end.h).
 struct IndexRange {
   std::size_t begin = 0, end = 0;
 };

@@ -18,7 +18,7 @@
 // centre exactly on an edge belongs to the triangle only if that edge is a top
 // edge (exactly horizontal, triangle below it) or a left edge. So an edge
 // shared by two triangles covers each centre on it exactly once.
-// Does not: rasterize (rasterize.h) or bin (bin.h).
+// Does not: rasterize (coverage.h) or bin (bin.h).
 #pragma once
 
 #include <algorithm>
@@ -74,7 +74,7 @@ struct SetupTriangle {
   std::uint32_t primitiveId;
   bool frontFacing;  // counter-clockwise in NDC
   // Every edge has |a| + |b| < kBlockEdgeLimit32, so block-relative edge
-  // values fit in 32 bits (bit budget in rasterize.h, "Coverage").
+  // values fit in 32 bits (bit budget in coverage.h).
   bool blockEdges32;
 };
 
@@ -86,7 +86,7 @@ inline constexpr std::int64_t kBlockEdgeLimit32 = std::int64_t(1) << 19;
 // triangles in submission order, their vertices' varyings, and their bins.
 // One cache line at least each (alignas): chunks lie side by side in one
 // vector and are set up by different threads, each push_back writing its
-// vector's end pointer (TileScratch in rasterize.h says what sharing cost).
+// vector's end pointer (TileScratch in tile_job.h says what sharing cost).
 struct alignas(64) SetupChunk {
   std::vector<SetupTriangle> triangles;
   std::vector<float> varyings;  // 3 * varyingFloats per triangle, vertex order as in edge[]
@@ -97,7 +97,7 @@ struct alignas(64) SetupChunk {
   std::vector<std::uint32_t> binTriangles;
   std::vector<std::size_t> binCursor;  // binChunk's working copy of binStart, kept for its capacity
   // The smallest window depth of any vertex of `triangles`, or -infinity
-  // if one is negative or NaN (the depth bounds of rasterize.h,
+  // if one is negative or NaN (the depth bounds of depth_bounds.h,
   // depthBoundsInRect, hold for depths >= 0 only); +infinity when empty.
   float lowestDepth = std::numeric_limits<float>::infinity();
 

@@ -36,7 +36,7 @@ struct ShadedVertex {
 };
 
 // Per-packet facts the fragment stage may use. All lanes of a packet belong
-// to one triangle; they need not be adjacent pixels (see rasterize.h).
+// to one triangle; they need not be adjacent pixels (see shade_pass.h).
 template <int N>
 struct BasicFragmentContext {
   std::uint32_t primitiveId;  // input triangle index, counted across the frame's draws
@@ -47,7 +47,7 @@ struct BasicFragmentContext {
 using FragmentContext = BasicFragmentContext<kLanes>;
 
 // A fragment shader normally sees only the fragments that end up visible
-// (rasterize.h shades after the tile's depth test is resolved). One that must
+// (shade_pass.h shades after the tile's depth test is resolved). One that must
 // observe every fragment passing the depth test, in submission order, declares
 //   static constexpr bool kShadeEveryFragment = true;
 template <class FS>
@@ -58,7 +58,7 @@ inline constexpr bool kShadesEveryFragment = requires { requires FS::kShadeEvery
 // on other lanes) declares
 //   static constexpr bool kPacketsMayMixTriangles = true;
 // The deferred pass 2 may then shade the pixels of several small triangles of
-// one facing in one packet (rasterize.h, MixedPacketQueue); ctx.primitiveId is
+// one facing in one packet (mixed_packets.h); ctx.primitiveId is
 // then that of the packet's first lane.
 template <class FS>
 inline constexpr bool kPacketsMayMixTriangles = requires { requires FS::kPacketsMayMixTriangles; };

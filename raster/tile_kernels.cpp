@@ -3,22 +3,25 @@
 // tile_kernels_scalar.cpp (compiled without auto-vectorization).
 #include "raster/tile_kernels.h"
 
+#include "raster/cover_pass.h"
+#include "raster/kernel_targets.h"
+
 namespace tessera::raster {
 
 namespace scalar {
-void coverDeferred(const TileJob& job, Framebuffer& fb, TileScratch& scratch);
+void coverDeferred(const TileJob& job, Framebuffer& fb, TileScratch& scratch, const TilePaths& paths);
 }
 
 namespace {
 
-TESSERA_TARGET_SSE4 void coverDeferredSse4(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
-  coverDeferredBody(job, fb, scratch);
+TESSERA_TARGET_SSE4 void coverDeferredSse4(const TileJob& job, Framebuffer& fb, TileScratch& scratch, const TilePaths& paths) {
+  coverDeferredBody(job, fb, scratch, paths);
 }
-TESSERA_TARGET_AVX2 void coverDeferredAvx2(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
-  coverDeferredBody(job, fb, scratch);
+TESSERA_TARGET_AVX2 void coverDeferredAvx2(const TileJob& job, Framebuffer& fb, TileScratch& scratch, const TilePaths& paths) {
+  coverDeferredBody(job, fb, scratch, paths);
 }
-TESSERA_TARGET_AVX512 void coverDeferredAvx512(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
-  coverDeferredBody(job, fb, scratch);
+TESSERA_TARGET_AVX512 void coverDeferredAvx512(const TileJob& job, Framebuffer& fb, TileScratch& scratch, const TilePaths& paths) {
+  coverDeferredBody(job, fb, scratch, paths);
 }
 
 }  // namespace

@@ -4,10 +4,13 @@
 // pixel per instruction.
 #include "raster/tile_kernels.h"
 
+#include "raster/cover_pass.h"
+#include "raster/kernel_targets.h"
+
 namespace tessera::raster::scalar {
 
-TESSERA_TARGET_SCALAR void coverDeferred(const TileJob& job, Framebuffer& fb, TileScratch& scratch) {
-  coverDeferredBody(job, fb, scratch);
+TESSERA_TARGET_SCALAR void coverDeferred(const TileJob& job, Framebuffer& fb, TileScratch& scratch, const TilePaths& paths) {
+  coverDeferredBody(job, fb, scratch, paths);
 }
 
 }  // namespace tessera::raster::scalar

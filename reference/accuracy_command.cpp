@@ -23,7 +23,7 @@
 #include "compare/image_compare.h"
 #include "raster/framebuffer.h"
 #include "raster/parallel.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "reference/truth_renderer.h"
 #include "scenes/cli_args.h"
 #include "scenes/render.h"

@@ -55,7 +55,7 @@ bool culled(raster::CullMode cull, bool front) {
   return (cull == raster::CullMode::Back && !front) || (cull == raster::CullMode::Front && front);
 }
 
-// The framebuffer write's clamp (raster/rasterize.h clampUnit): [0, 1], NaN -> 0.
+// The framebuffer write's clamp (raster/interpolation.h clampUnit): [0, 1], NaN -> 0.
 float clampUnit(double v) { return float(v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0); }
 
 }  // namespace

@@ -18,7 +18,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/bin.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "raster/setup.h"
 #include "scenes/scene.h"
 #include "shading/draw_transforms.h"
@@ -35,7 +35,7 @@ constexpr std::uint64_t kMaxVaryingFloats = 8;
 // raster::Renderer's vertex outputs: clip position (4 floats) plus the
 // varyings, the snapped vertex and the guard-band flag. A draw holds those of
 // one chunk's vertex range per worker, or of every vertex when the ranges
-// overlap too much (pipeline.h): the estimate takes every vertex.
+// overlap too much (raster/front_end.h): the estimate takes every vertex.
 constexpr std::uint64_t kVertexOutputBytes = sizeof(float) * (4 + kMaxVaryingFloats) + sizeof(raster::SnappedVertex) + 1;
 // A bin entry (a uint32 triangle index) per tile a triangle touches. Most
 // triangles of a dense mesh touch one tile; 2 per triangle on average leaves

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "raster/depth_bounds.h"
 #include "raster/stage_timer.h"
 #include "shading/lit_draw.h"
 #include "shading/prepared_mesh.h"

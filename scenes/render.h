@@ -11,7 +11,7 @@
 #include <string>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/scene.h"
 
 namespace tessera::scenes {

@@ -18,7 +18,7 @@
 #include <string_view>
 #include <utility>
 
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/memory_budget.h"
 #include "scenes/render.h"
 #include "shading/lit_draw.h"

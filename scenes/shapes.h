@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "shading/lit_draw.h"
+#include "shading/draw_inputs.h"
 
 namespace tessera::scenes {
 

@@ -1,12 +1,17 @@
 // builtin_shaders.h — the list of fragment shader types that are compiled
-// once per instruction set (fragment_kernels_*.cpp), and the per-target
-// tables of their deferred pass-2 kernels.
+// once per instruction set (fragment_kernels_*.cpp), and how a target's
+// table of their deferred pass-2 kernels is built.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
+#include "raster/framebuffer.h"
+#include "raster/shade_pass.h"
+#include "raster/shader_api.h"
+#include "raster/tile_job.h"
 #include "raster/tile_kernels.h"
 #include "shading/color_varyings.h"
 #include "shading/flat_constant_shader.h"
@@ -56,27 +61,27 @@ constexpr std::size_t typeListIndex(TypeList<T...>) {
 
 using ShadeKernelTable = std::array<raster::ShadeDeferredFn, kBuiltinFragmentShaderCount>;
 
-// Defines `const ShadeKernelTable& shadeKernels()` in namespace NS whose
-// entries run the portable pass-2 body under the target attribute TARGET.
-#define TESSERA_DEFINE_SHADE_KERNELS(NS, TARGET, WIDTH)                                                    \
-  namespace tessera::shading::NS {                                                                         \
-  namespace {                                                                                              \
-  template <class FS>                                                                                      \
-  TARGET std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch, const void* fs, \
-                             raster::Framebuffer& fb) {                                                    \
-    constexpr int kWidth = raster::WideFragmentShader<FS> ? (WIDTH) : raster::kLanes;                      \
-    return raster::shadeDeferredBody<FS, kWidth>(job, scratch, *static_cast<const FS*>(fs), fb);           \
-  }                                                                                                        \
-  template <class... FS>                                                                                   \
-  constexpr ShadeKernelTable table(TypeList<FS...>) {                                                      \
-    return {&shade<FS>...};                                                                                \
-  }                                                                                                        \
-  }                                                                                                        \
-  const ShadeKernelTable& shadeKernels() {                                                                 \
-    static constexpr ShadeKernelTable kTable = table(BuiltinFragmentShaders{});                            \
-    return kTable;                                                                                         \
-  }                                                                                                        \
-  }
+// Pass 2 of the built-in shader FS for one target: shadeDeferredBody at
+// the target's packet width (kWideWidth for shaders that take 16 lanes,
+// WideFragmentShader; 8 otherwise). Called from a per-target entry
+// (fragment_kernels_<target>.cpp), which carries the target attribute and
+// `flatten`, so this body and everything it calls is compiled for it.
+template <class FS, int kWideWidth>
+std::uint64_t shadeBuiltin(const raster::TileJob& job, const raster::TileScratch& scratch, const void* fs,
+                           raster::Framebuffer& fb) {
+  constexpr int kWidth = raster::WideFragmentShader<FS> ? kWideWidth : raster::kLanes;
+  return raster::shadeDeferredBody<FS, kWidth>(job, scratch, *static_cast<const FS*>(fs), fb);
+}
+
+// The table of one target's entries, in BuiltinFragmentShaders' order:
+// Target (one per fragment_kernels_<target>.cpp) has a static member
+// template `shade<FS>` declared with the target's attribute. A template
+// rather than a macro: the attribute must be written on the entry itself,
+// which is the only line a target's file repeats.
+template <class Target, class... FS>
+constexpr ShadeKernelTable shadeKernelTable(TypeList<FS...>) {
+  return {&Target::template shade<FS>...};
+}
 
 namespace scalar { const ShadeKernelTable& shadeKernels(); }
 namespace sse4 { const ShadeKernelTable& shadeKernels(); }

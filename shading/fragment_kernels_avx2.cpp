@@ -1,4 +1,23 @@
 // The built-in fragment shaders' deferred pass 2 for the avx2 target.
+#include <cstdint>
+
+#include "raster/kernel_targets.h"
 #include "shading/builtin_shaders.h"
 
-TESSERA_DEFINE_SHADE_KERNELS(avx2, TESSERA_TARGET_AVX2, raster::kLanes)
+namespace tessera::shading::avx2 {
+namespace {
+struct Avx2 {
+  template <class FS>
+  TESSERA_TARGET_AVX2 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
+                                    const void* fs, raster::Framebuffer& fb) {
+    return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
+  }
+};
+}  // namespace
+
+const ShadeKernelTable& shadeKernels() {
+  static constexpr ShadeKernelTable kTable = shadeKernelTable<Avx2>(BuiltinFragmentShaders{});
+  return kTable;
+}
+
+}  // namespace tessera::shading::avx2

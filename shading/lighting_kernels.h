@@ -11,7 +11,7 @@
 // instantiation at any width (lighting.h), so a point's colour does not depend
 // on the target, the packet it lands in or its lane; the tail packet repeats
 // the last point in its unused lanes, which are never stored.
-// The entries are defined with raster/tile_kernels.h's target attributes in
+// The entries are defined with raster/kernel_targets.h's target attributes in
 // lighting_kernels_<target>.cpp, as the fragment kernels are.
 // Does not: transform or normalize (the caller does, in scalar float, exactly
 // as the per-vertex shaders do).
@@ -25,7 +25,7 @@
 
 #include "raster/isa.h"
 #include "raster/lanes.h"
-#include "raster/tile_kernels.h"
+#include "raster/kernel_targets.h"
 #include "shading/lighting.h"
 
 namespace tessera::shading {

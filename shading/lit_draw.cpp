@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "raster/draw.h"
 #include "raster/index_validation.h"
 #include "raster/stage_timer.h"
 #include "shading/color_varyings.h"

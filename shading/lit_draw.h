@@ -4,44 +4,16 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
-#include <vector>
 
 #include <glm/mat4x4.hpp>
-#include <glm/vec3.hpp>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
 #include "raster/raster_state.h"
+#include "raster/renderer.h"
+#include "shading/draw_inputs.h"
 #include "shading/light.h"
 
 namespace tessera::shading {
-
-// An indexed triangle mesh in its model frame. `normals` is empty or has one
-// unit normal per position (smooth or analytic); flat paths ignore it and use
-// face normals.
-struct Mesh {
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;
-  std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise = front
-};
-
-struct Camera {
-  glm::mat4 eyeFromWorld{1.0f};  // view matrix
-  glm::mat4 clipFromEye{1.0f};   // projection matrix (OpenGL clip conventions)
-};
-
-// The arithmetic of the shading (`tessera render --precision`). Double: the
-// vertex and fragment lighting of every path in double (shading/double_shaders.h),
-// with the same coverage; interpolation of varyings stays float.
-enum class Precision { Float, Double };
-
-struct Surface {
-  Material front;
-  std::optional<Material> back;  // set: two-sided lighting with this back material
-  ShadingPath path = ShadingPath::Phong;
-  Precision precision = Precision::Float;
-};
 
 // Throws std::invalid_argument on a mesh whose normals do not match its
 // positions, or on index errors. Prepares the mesh for this call only (a

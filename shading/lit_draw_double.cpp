@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "raster/draw.h"
 #include "shading/double_shaders.h"
 #include "shading/flat_constant_shader.h"
 #include "shading/lit_draw.h"

@@ -67,7 +67,7 @@ class PreparedMesh {
 // times the position, in float), when every vertex is finite and inside the
 // guard band and between the near and far planes (raster::TrivialAccept):
 // then the draw clips nothing, and every fragment it writes has a depth in
-// [lowest (1 - 2^-20), highest (1 + 2^-20)] (raster/rasterize.h,
+// [lowest (1 - 2^-20), highest (1 + 2^-20)] (raster/depth_bounds.h,
 // depthBoundsInRect). std::nullopt otherwise, or for an empty mesh. Runs
 // on the renderer's threads; vertices no triangle uses count too.
 struct DepthInterval {

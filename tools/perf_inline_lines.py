@@ -5,13 +5,13 @@ The back end's kernels are single functions with everything inlined (the
 `flatten` entries of raster/tile_kernels.h), so `perf report` puts all their
 samples on one symbol. This maps each sampled address back through its
 inlining chain (`addr2line -i`) and sums the samples per source line of the
-outermost frame in FILE (default rasterize.h), or, with --group, per category
+outermost frame in FILE (default shade_pass.h), or, with --group, per category
 (pow, lighting, shader, weights, store, shadePacket, scan).
 
 Build with -g (e.g. cmake -S . -B build-prof -DCMAKE_BUILD_TYPE=Release
 -DCMAKE_CXX_FLAGS=-g), then:
   perf record -o p.data build-prof/bin/tessera render SCENE -o x.png --threads 1 --repeat 40
-  tools/perf_inline_lines.py p.data build-prof/bin/tessera 'SYMBOL SUBSTRING' [--file rasterize.h] [--group]
+  tools/perf_inline_lines.py p.data build-prof/bin/tessera 'SYMBOL SUBSTRING' [--file shade_pass.h] [--group]
 Caveat: without precise events (this VM has no hardware counters) a sample
 lands on the instruction after a stall, e.g. the one waiting on a division.
 """
@@ -23,7 +23,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument("data")
 parser.add_argument("binary")
 parser.add_argument("symbol", help="substring of the demangled symbol, e.g. 'shade<tessera::shading::PhongFragmentShader'")
-parser.add_argument("--file", default="rasterize.h")
+parser.add_argument("--file", default="shade_pass.h")
 parser.add_argument("--group", action="store_true")
 args = parser.parse_args()
 

@@ -137,7 +137,7 @@ file(WRITE ${shared}/plugin.cpp [=[
 #include "compare/image_compare.h"
 #include "glsl/emitter.h"
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "reference/truth_renderer.h"
 #include "scenes/default_scene.h"
 #include "scenes/render.h"

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/reference_interpolation.h"
 #include "tests/support/reference_raster.h"
@@ -330,7 +330,7 @@ TEST(Clipping, NonFiniteVerticesAreDroppedWithoutCrash) {
   EXPECT_FALSE(anyNan(fb));
 }
 
-// The pipeline's trivial accept (raster/pipeline.h) skips the clipper only
+// The pipeline's trivial accept (raster/clip.h) skips the clipper only
 // where the clipper would return the three corners unchanged: random corners
 // around the near and far planes and the guard band (where rounding decides),
 // with NaN and infinities mixed in.

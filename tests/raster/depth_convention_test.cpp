@@ -18,7 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/depth_convention.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/test_shaders.h"
 

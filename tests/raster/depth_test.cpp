@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/test_shaders.h"
 

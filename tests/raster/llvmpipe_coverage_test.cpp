@@ -28,7 +28,7 @@
 
 #include <gtest/gtest.h>
 
-#include "raster/pipeline.h"
+#include "raster/draw.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/reference_raster.h"
 #include "tests/support/test_shaders.h"

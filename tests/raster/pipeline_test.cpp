@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "raster/pipeline.h"
+#include "raster/draw.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/reference_raster.h"
 #include "tests/support/test_shaders.h"
@@ -164,7 +164,7 @@ TEST(DeferredClear, GivesTheBytesOfAnEagerClear) {
 }
 
 // A tile whose only triangle covers it and passes the depth test against the
-// clear value for sure is not cleared (rasterize.h tileWrittenWhole): the
+// clear value for sure is not cleared (depth_bounds.h tileWrittenWhole): the
 // draw writes its planes whole. The bytes must be those of an eager clear
 // followed by the same draws, for both colour planes, threads, tile sizes
 // and two widths (one whose last tile column is not a multiple of 16 wide:

@@ -15,9 +15,13 @@
 #include <gtest/gtest.h>
 
 #include "raster/bin.h"
+#include "raster/cover_pass.h"
+#include "raster/depth_bounds.h"
+#include "raster/draw.h"
+#include "raster/immediate.h"
 #include "raster/isa.h"
-#include "raster/pipeline.h"
 #include "raster/setup.h"
+#include "raster/shade_pass.h"
 #include "raster/tile_kernels.h"
 #include "tests/support/raster_harness.h"
 #include "tests/support/reference_interpolation.h"
@@ -292,7 +296,7 @@ void expectSameBytes(const Framebuffer& a, const Framebuffer& b, const std::stri
   EXPECT_EQ(a.primitiveIds(), b.primitiveIds()) << label;
 }
 
-// Packets that mix the visible pixels of several small triangles (rasterize.h
+// Packets that mix the visible pixels of several small triangles (mixed_packets.h
 // MixedPacketQueue) give the colour, depth and primitive-ID bytes of packets
 // per triangle, for 8- and 16-lane packets and both colour planes, on a tile
 // grid of many small triangles of both facings that hide parts of each other
@@ -357,7 +361,7 @@ TEST(DeferredShading, MixedPacketsGiveTheBytesOfPacketsPerTriangle) {
 }
 
 // Pass 1's run-per-row path for triangles whose box in the tile is at most
-// 8 pixels wide (rasterize.h coverSmallTriangleOwners) against the block walk
+// 8 pixels wide (cover_pass.h coverSmallTriangleOwners) against the block walk
 // for every triangle: the same owner array and depth after pass 1, and the
 // same colour, depth and ID bytes after pass 2, for every depth function,
 // with and without depth writes and with the test off. The framebuffer's
@@ -437,10 +441,9 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     std::uint64_t fragments[2] = {0, 0};
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
       raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
-      job.fuseSingleTriangle = false;
-      raster::coverDeferredBody(job, fbSmall, small);
-      job.smallTrianglePath = false;
-      raster::coverDeferredBody(job, fbWalk, walk);
+      raster::coverDeferredBody(job, fbSmall, small, raster::TilePaths{.fuseSingleTriangle = false});
+      raster::coverDeferredBody(job, fbWalk, walk,
+                                raster::TilePaths{.fuseSingleTriangle = false, .smallTriangles = false});
       ASSERT_EQ(small.owner, walk.owner) << label << ", tile " << tile;
       fragments[0] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, small, fs, fbSmall);
       fragments[1] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, walk, fs, fbWalk);
@@ -452,8 +455,8 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
 }
 
 // A tile binned one triangle is rasterized and shaded in one pass
-// (rasterize.h shadeSingleTriangle); every other tile, and every tile with
-// fuseSingleTriangle off, takes the two deferred passes. Both must give the
+// (tile_fast_paths.h shadeSingleTriangle); every other tile, and every tile with
+// TilePaths::fuseSingleTriangle off, takes the two deferred passes. Both must give the
 // same colour, depth and primitive-ID bytes on every instruction set, and
 // the colour of the immediate order (every fragment shaded), which is the
 // definition the deferred order reproduces.
@@ -511,9 +514,9 @@ TEST(DeferredShading, OneTrianglePassGivesTheSameBytesAsTwoPasses) {
     std::uint64_t fusedFragments = 0, splitFragments = 0;
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
       for (bool fuse : {true, false}) {
-        const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true, fuse};
+        const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
         Framebuffer& fb = fuse ? fused : split;
-        cover(job, fb, scratch);
+        cover(job, fb, scratch, raster::TilePaths{.fuseSingleTriangle = fuse});
         (fuse ? fusedFragments : splitFragments) += shade(job, scratch, &deferred, fb);
       }
       const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
@@ -531,7 +534,7 @@ TEST(DeferredShading, OneTrianglePassGivesTheSameBytesAsTwoPasses) {
 }
 
 // A tile whose only triangle covers all of it is shaded in rows of packets
-// (rasterize.h shadeCoveredTile) instead of the block walk: the same colour,
+// (tile_fast_paths.h shadeCoveredTile) instead of the block walk: the same colour,
 // depth and ID bytes and fragment counts for 8- and 16-lane packets, both
 // colour planes and every depth function (with writes, without, test off).
 // The stored depths are the triangle's own at two pixels in three (so Equal
@@ -583,10 +586,10 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
       const AttrFacingFS<false> fs{&packets};
       raster::TileScratch scratch;
       for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
-        raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, true};
-        job.coveredTilePath = false;
-        raster::coverDeferredBody(job, prefilled, scratch);
-        raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, prefilled);
+        const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, true};
+        const raster::TilePaths walkOnly{.coveredTile = false};
+        raster::coverDeferredBody(job, prefilled, scratch, walkOnly);
+        raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, prefilled, walkOnly);
       }
     }
     std::mt19937 rng(29);
@@ -640,14 +643,15 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
         raster::TileScratch scratch;
         std::uint64_t fragments[2] = {0, 0};
         for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
-          raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
+          const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, depth, true};
           for (int walk = 0; walk < 2; ++walk) {
-            job.coveredTilePath = walk == 0;
+            const raster::TilePaths paths{.coveredTile = walk == 0};
             Framebuffer& fb = walk == 0 ? fbCovered : fbWalk;
-            raster::coverDeferredBody(job, fb, scratch);
-            fragments[walk] += lanes == raster::kLanes
-                                   ? raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb)
-                                   : raster::shadeDeferredBody<AttrFacingFS<false>, raster::kWideLanes>(job, scratch, fs, fb);
+            raster::coverDeferredBody(job, fb, scratch, paths);
+            fragments[walk] +=
+                lanes == raster::kLanes
+                    ? raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb, paths)
+                    : raster::shadeDeferredBody<AttrFacingFS<false>, raster::kWideLanes>(job, scratch, fs, fb, paths);
           }
         }
         EXPECT_EQ(fragments[0], fragments[1]) << label;
@@ -666,7 +670,7 @@ TEST(DeferredShading, CoveredTilePathGivesTheBytesOfTheBlockWalk) {
   }
 }
 
-// depthPassesInRect's and depthFailsInRect's bounds (rasterize.h): wherever
+// depthPassesInRect's and depthFailsInRect's bounds (depth_bounds.h): wherever
 // they answer that every fragment of a covered tile passes (fails) Less or
 // LEqual against a stored depth, every depth the rasterizer computes there
 // (drawn here with Always) does; and they are not so loose that they refuse
@@ -703,10 +707,10 @@ TEST(DeferredShading, DepthPassesAndFailsInRectHoldAtEveryPixelOfTheTile) {
     const AttrFacingFS<false> fs{&packets};
     raster::TileScratch scratch;
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
-      raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, false};
-      job.coveredTilePath = false;
-      raster::coverDeferredBody(job, fb, scratch);
-      raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb);
+      const raster::TileJob job{grid.tileRect(tile), tile, {&chunk, 1}, always, false};
+      const raster::TilePaths walkOnly{.coveredTile = false};
+      raster::coverDeferredBody(job, fb, scratch, walkOnly);
+      raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, scratch, fs, fb, walkOnly);
     }
     for (std::size_t tile = 0; tile < grid.tileCount(); ++tile) {
       const raster::TileRect rect = grid.tileRect(tile);

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "reference/truth_renderer.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/mesh_loader.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"

@@ -12,7 +12,7 @@
 
 #include "raster/framebuffer.h"
 #include "raster/isa.h"
-#include "raster/pipeline.h"
+#include "raster/renderer.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"

@@ -13,7 +13,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/draw.h"
 #include "shading/lit_draw.h"
 
 namespace tessera::testing {

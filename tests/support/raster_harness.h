@@ -15,7 +15,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/framebuffer.h"
-#include "raster/pipeline.h"
+#include "raster/draw.h"
 #include "raster/raster_state.h"
 #include "tests/support/reference_raster.h"
 #include "tests/support/test_shaders.h"

@@ -1,0 +1,253 @@
+// front_end.h — the draw calls and their front end (Renderer::draw,
+// drawWithCornerVaryings, drawValidated): index validation, the choice of
+// the vertex stage's grain, and per batch of chunks the primitive assembly,
+// culling, clipping, triangle setup and binning of each chunk on the
+// renderer's threads, before the batch's tile pass (tile_pass.h).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "raster/bin.h"
+#include "raster/clip.h"
+#include "raster/index_validation.h"
+#include "raster/renderer.h"
+#include "raster/setup.h"
+#include "raster/shader_api.h"
+#include "raster/stage_timer.h"
+#include "raster/tile_pass.h"
+#include "raster/vertex_stage.h"
+
+namespace tessera::raster {
+
+template <VertexShader VS, FragmentShader FS>
+  requires ShaderPair<VS, FS>
+void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                    std::span<const std::uint32_t> indices, const VS& vs, const FS& fs,
+                    std::uint32_t firstPrimitiveId) {
+  // Validate at the API boundary; nothing below checks again.
+  validateTriangleIndices(indices, vertices.size(), chunkRanges_);
+  drawValidated(fb, state, vertices, indices, chunkRanges_, vs, fs, firstPrimitiveId);
+}
+
+template <VertexShader VS, FragmentShader FS>
+  requires ShaderPair<VS, FS>
+void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                    const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId) {
+  indices.checkVertexCount(vertices.size());
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId);
+}
+
+template <VertexShader VS, FragmentShader FS>
+  requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
+void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
+                                      std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
+                                      std::span<const float> cornerVaryings, const VS& vs, const FS& fs,
+                                      std::uint32_t firstPrimitiveId) {
+  constexpr std::size_t kVaryings = std::size_t(kVaryingFloats<typename FS::template Varyings<float>>);
+  indices.checkVertexCount(vertices.size());
+  if (cornerVaryings.size() != indices.indices().size() * kVaryings) {
+    throw std::invalid_argument(std::to_string(cornerVaryings.size()) + " corner varyings for " +
+                                std::to_string(indices.indices().size()) + " corners of " + std::to_string(kVaryings) +
+                                " floats each");
+  }
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId,
+                cornerVaryings.data());
+}
+
+template <VertexShader VS, FragmentShader FS>
+void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                             std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges,
+                             const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings) {
+  // The vertex stage writes the vertex shader's varyings (none for a draw
+  // with corner varyings); setup and shading use the fragment shader's.
+  constexpr int kVertexVaryings = kVaryingFloats<typename VS::template Varyings<float>>;
+  constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
+  static_assert(kVertexVaryings == kVaryings || kVertexVaryings == 0);
+
+  const std::size_t triangleCount = indices.size() / 3;
+  stats_.trianglesIn += triangleCount;
+  if (triangleCount == 0) {
+    applyPendingClear(fb);  // no tile pass to fold it into
+    return;
+  }
+
+  // Batches of chunksPerBatch_ chunks: each batch's triangles are set up and
+  // binned, and the batch is rasterized before the next batch starts, so the
+  // front end holds one batch's triangles, not the mesh's. The bytes do not
+  // depend on the batching: a batch draws over the earlier ones through the
+  // depth (and ID) planes exactly as its triangles would in one pass, each
+  // pixel keeping the values of the last fragment that passed the test in
+  // submission order (the deferred order shades that fragment, shade_pass.h).
+  const std::size_t chunkCount = chunkRanges.size();  // ceil(triangleCount / kTrianglesPerChunk)
+  const std::size_t batchChunks = std::size_t(chunksPerBatch_);
+  const std::size_t batchCount = (chunkCount + batchChunks - 1) / batchChunks;
+  // 1. Vertex stage, where the index order allows, over the vertices each
+  // chunk (or else each batch) indexes, so a draw holds those of one chunk
+  // per worker (or of one batch), not the mesh's. A vertex in two ranges is
+  // shaded twice, to the same values (shading and snapping depend on the
+  // vertex alone). The finest grain whose ranges do not shade the vertices
+  // more than 1.25 times over in all is taken:
+  // - per chunk: each chunk's task shades its range just before setting up
+  //   its triangles, so the outputs are read by the core that wrote them
+  //   (written by one core and read by another they cost a 69k-triangle
+  //   mesh's setup 1.6x its one-thread time at 2 threads);
+  // - per batch, on all threads, before the batch's setup: a grid mesh whose
+  //   rows are about a chunk long (a sphere's rings) has chunks overlapping
+  //   by half, its batches by a thirty-second;
+  // - else (an index order without locality) every vertex once, before the
+  //   first batch.
+  std::size_t chunkTotal = 0, chunkLargest = 0;
+  for (const IndexRange& range : chunkRanges) {
+    chunkTotal += range.end - range.begin;
+    chunkLargest = std::max(chunkLargest, range.end - range.begin);
+  }
+  batchRanges_.resize(batchCount);
+  std::size_t batchTotal = 0, batchLargest = 0;
+  for (std::size_t b = 0; b < batchCount; ++b) {
+    IndexRange range = chunkRanges[b * batchChunks];
+    for (std::size_t c = b * batchChunks + 1; c < std::min(chunkCount, (b + 1) * batchChunks); ++c) {
+      range.begin = std::min(range.begin, chunkRanges[c].begin);
+      range.end = std::max(range.end, chunkRanges[c].end);
+    }
+    batchRanges_[b] = range;
+    batchTotal += range.end - range.begin;
+    batchLargest = std::max(batchLargest, range.end - range.begin);
+  }
+  const std::size_t tolerated = vertices.size() + vertices.size() / 4;
+  enum class VertexGrain { Chunk, Batch, All };
+  const VertexGrain grain = chunkTotal <= tolerated   ? VertexGrain::Chunk
+                            : batchTotal <= tolerated ? VertexGrain::Batch
+                                                      : VertexGrain::All;
+  StageTimer timer;
+  constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
+  const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
+  const std::size_t workers = std::size_t(arena_.threads());
+  // The vertex stage of [first, last) on all threads, into sharedVertices_.
+  auto shadeShared = [&](std::size_t first, std::size_t last) {
+    arena_.parallelFor(last - first, 1024, [&](std::size_t begin, std::size_t end) {
+      shadeVertexRangeAt(vertices, first + begin, first + end, vs, viewport,
+                         sharedVertices_.outputs.data() + begin * kStride, sharedVertices_.snapped.data() + begin,
+                         sharedVertices_.inside.data() + begin);
+    });
+    stats_.verticesShaded += last - first;
+    stats_.msVertex += timer.lapMs();
+  };
+  if (grain == VertexGrain::Chunk) {
+    if (chunkVertices_.size() != workers) chunkVertices_.resize(workers);
+    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(chunkLargest, kStride);
+    stats_.verticesShaded += chunkTotal;
+  } else if (grain == VertexGrain::Batch) {
+    sharedVertices_.resize(batchLargest, kStride);
+  } else {
+    sharedVertices_.resize(vertices.size(), kStride);
+    shadeShared(0, vertices.size());
+  }
+
+  const TileGrid grid(fb.width(), fb.height(), tileSize_);
+  if (chunks_.size() < std::min(batchChunks, chunkCount)) chunks_.resize(std::min(batchChunks, chunkCount));
+  constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
+  if (clipScratch_.size() != workers || clipScratch_.front().stride() != int(kClipStride)) {
+    clipScratch_.assign(workers, ClipScratch(kVaryings));
+  }
+  for (std::size_t b = 0; b < batchCount; ++b) {
+    const std::size_t firstChunk = b * batchChunks, batchChunkCount = std::min(chunkCount - firstChunk, batchChunks);
+    if (grain == VertexGrain::Batch) shadeShared(batchRanges_[b].begin, batchRanges_[b].end);
+    const std::size_t sharedBase = grain == VertexGrain::Batch ? batchRanges_[b].begin : 0;
+
+    // 2. Assembly, clipping, setup and binning, per chunk of triangles (with
+    // the chunk's vertex stage first when it has its own). The section's
+    // wall time is split between msVertex and msSetup in the ratio of the
+    // two parts' summed task times.
+    vertexTaskMs_.assign(workers, 0.0);
+    setupTaskMs_.assign(workers, 0.0);
+    arena_.parallelForWorkers(batchChunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
+      ClipScratch& scratch = clipScratch_[worker];
+      double rangeVertexMs = 0, rangeSetupMs = 0;  // added to the per-worker sums once, at the end
+      for (std::size_t c = begin; c < end; ++c) {
+        SetupChunk& chunk = chunks_[c];
+        chunk.reset(kVaryings);
+        StageTimer taskTimer;
+        const float* outputs = sharedVertices_.outputs.data();
+        const SnappedVertex* snapped = sharedVertices_.snapped.data();
+        const std::uint8_t* inside = sharedVertices_.inside.data();
+        std::size_t base = sharedBase;  // vertex i is at i - base
+        if (grain == VertexGrain::Chunk) {
+          const IndexRange range = chunkRanges[firstChunk + c];
+          VertexStageBuffers& own = chunkVertices_[worker];
+          shadeVertexRangeAt(vertices, range.begin, range.end, vs, viewport, own.outputs.data(), own.snapped.data(),
+                             own.inside.data());
+          outputs = own.outputs.data();
+          snapped = own.snapped.data();
+          inside = own.inside.data();
+          base = range.begin;
+          rangeVertexMs += taskTimer.lapMs();
+        }
+        const std::size_t t0 = (firstChunk + c) * kTrianglesPerChunk;
+        const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
+        for (std::size_t t = t0; t < t1; ++t) {
+          const std::size_t i0 = indices[3 * t] - base, i1 = indices[3 * t + 1] - base, i2 = indices[3 * t + 2] - base;
+          const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
+          const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
+          const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
+          if (inside[i0] & inside[i1] & inside[i2]) {
+            // Trivially accepted: the clipper would return the corners
+            // unchanged. Setup's own rejection first, on the snapped corners
+            // in place: most triangles of a dense mesh are back faces or fall
+            // between pixel centres, and need no corner records.
+            if (!snappedTriangleKept(snapped[i0], snapped[i1], snapped[i2], viewport, state.cull)) continue;
+            const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
+            const float* const varyings[3] = {
+                cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
+                cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
+            setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
+            continue;
+          }
+          auto setup = [&](const float* a, const float* b, const float* d) {
+            setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
+          };
+          if (cornerOwn) {
+            // The clipper takes [x, y, z, w, varyings...] per corner: assembled
+            // from the shared position and the corner's own varyings.
+            float assembled[3][kClipStride];
+            const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
+            for (int k = 0; k < 3; ++k) {
+              std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
+              std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings,
+                          sizeof(float) * std::size_t(kVaryings));
+            }
+            clipTriangle(assembledCorners, viewport, scratch, setup);
+          } else {
+            clipTriangle(corners, viewport, scratch, setup);
+          }
+        }
+        binChunk(grid, chunk);
+        rangeSetupMs += taskTimer.lapMs();
+      }
+      vertexTaskMs_[worker] += rangeVertexMs;
+      setupTaskMs_[worker] += rangeSetupMs;
+    });
+    for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
+    const double sectionMs = timer.lapMs();
+    double vertexSum = 0, setupSum = 0;
+    for (std::size_t w = 0; w < workers; ++w) {
+      vertexSum += vertexTaskMs_[w];
+      setupSum += setupTaskMs_[w];
+    }
+    const double vertexShare = vertexSum + setupSum > 0 ? vertexSum / (vertexSum + setupSum) : 0.0;
+    stats_.msVertex += sectionMs * vertexShare;
+    stats_.msSetup += sectionMs * (1.0 - vertexShare);
+
+    // 3. Rasterization and shading of the batch.
+    rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), b == 0,
+                    timer);
+  }
+}
+
+}  // namespace tessera::raster

@@ -1,0 +1,32 @@
+// kernel_targets.h — the GCC `target` attributes of the per-instruction-set
+// kernel entries (isa.h says why one body serves every target), for the
+// back end's (raster/tile_kernels.cpp) and the shading's
+// (shading/fragment_kernels_*.cpp, shading/lighting_kernels_*.cpp).
+//
+// A kernel entry is a function whose body is one of the back end's portable
+// bodies, declared with one of these attributes and `flatten`: everything it
+// calls is inlined into it and compiled for that target, while the
+// out-of-line copies of the same inline functions stay baseline code (so
+// the linker can never hand an AVX-512 copy to the baseline path). The
+// scalar entries live in translation units compiled without
+// auto-vectorization.
+#pragma once
+
+// Target attributes of the kernel entries. No "fma": SSE4 has none, so FMA
+// on wider targets alone would break bit identity (and -ffp-contract=off
+// keeps the compiler from forming it where AVX-512F makes it available).
+// Sanitizer builds leave out `flatten`: inlining every shader into each
+// entry under ASan takes GCC more than ten minutes per file, and without it
+// the entries call the same (baseline-compiled) code, so results are the same.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TESSERA_KERNEL_FLATTEN
+#else
+#define TESSERA_KERNEL_FLATTEN flatten
+#endif
+#define TESSERA_TARGET_SSE4 __attribute__((target("sse4.2,popcnt"), TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX512                                                                         \
+  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
+                        "prefer-vector-width=512"),                                                   \
+                 TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_SCALAR __attribute__((TESSERA_KERNEL_FLATTEN))

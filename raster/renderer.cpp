@@ -1,0 +1,29 @@
+// renderer.cpp — the Renderer's construction: its options checked once.
+#include "raster/renderer.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace tessera::raster {
+
+Renderer::Renderer(RenderOptions options)
+    : arena_(options.threads),
+      tileSize_(options.tileSize),
+      chunksPerBatch_(options.chunksPerBatch),
+      tileDepthBounds_(options.tileDepthBounds),
+      clearOnlyDirtyBoxes_(options.clearOnlyDirtyBoxes),
+      isa_(options.isa.value_or(defaultIsa())) {
+  if (!cpuSupports(isa_)) {
+    throw std::invalid_argument("this CPU does not support the " + std::string(isaName(isa_)) + " instruction set");
+  }
+  if (options.tileSize < kLanes || options.tileSize > 1024 || options.tileSize % kLanes != 0) {
+    throw std::invalid_argument("tile size " + std::to_string(options.tileSize) + " must be a multiple of " +
+                                std::to_string(kLanes) + " in " + std::to_string(kLanes) + "..1024");
+  }
+  if (options.chunksPerBatch < 1 || options.chunksPerBatch > kMaxChunksPerBatch) {
+    throw std::invalid_argument("chunks per batch " + std::to_string(options.chunksPerBatch) + " must be in 1.." +
+                                std::to_string(kMaxChunksPerBatch));
+  }
+}
+
+}  // namespace tessera::raster
