@@ -2,8 +2,11 @@ cmake_minimum_required(VERSION 3.22)
 project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 
 # Tessera: a tiled, deterministic CPU triangle rasterizer with pluggable shaders.
+# Rooms (top-level directories), from the bottom up; a room includes headers
+# of rooms below it only (cmake/CheckLayering.cmake, a test, checks it):
+#   cli -> raster -> shading -> image -> compare -> scenes -> reference -> glsl -> app
 # Targets and their one-way dependencies (arrows point at dependencies):
-#   tessera (CLI) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
+#   tessera (app/) -> tessera_app (the render command) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
 #   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
 #   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
@@ -58,13 +61,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_subdirectory(cli)
-add_subdirectory(codec)
+add_subdirectory(image)
 add_subdirectory(raster)
 add_subdirectory(shading)
 add_subdirectory(scenes)
 add_subdirectory(reference)
 add_subdirectory(compare)
 add_subdirectory(glsl)
+add_subdirectory(app)
 # cmake --install: headers, libraries, the CLI and the Tessera package config
 # (find_package(Tessera) gives Tessera::raster, Tessera::shading, ...).
 include(cmake/TesseraPackage.cmake)

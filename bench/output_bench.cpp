@@ -15,7 +15,7 @@
 
 #include "raster/framebuffer.h"
 #include "raster/renderer.h"
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 
@@ -37,22 +37,22 @@ std::filesystem::path benchFile(const std::string& ext) {
   return std::filesystem::temp_directory_path() / ("tessera_bench_" + std::to_string(::getpid()) + ext);
 }
 
-void BM_Output_Image(benchmark::State& state, const std::string& ext, scenes::ColorEncoding encoding) {
+void BM_Output_Image(benchmark::State& state, const std::string& ext, image::ColorEncoding encoding) {
   const raster::Framebuffer fb = gradient(1920, 1080);
   const std::filesystem::path file = benchFile(ext);
-  for (auto _ : state) scenes::writeImage(fb, file, encoding);
+  for (auto _ : state) image::writeImage(fb, file, encoding);
   std::filesystem::remove(file);
   state.SetItemsProcessed(state.iterations() * std::int64_t(fb.width()) * fb.height());
 }
-BENCHMARK_CAPTURE(BM_Output_Image, png_linear, ".png", scenes::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Output_Image, png_srgb, ".png", scenes::ColorEncoding::Srgb)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Output_Image, exr_float, ".exr", scenes::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Output_Image, tiff_float, ".tif", scenes::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_Image, png_linear, ".png", image::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_Image, png_srgb, ".png", image::ColorEncoding::Srgb)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_Image, exr_float, ".exr", image::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Output_Image, tiff_float, ".tif", image::ColorEncoding::Linear)->Unit(benchmark::kMillisecond);
 
 void BM_Output_PrimitiveIds(benchmark::State& state, const std::string& ext) {
   const raster::Framebuffer fb = gradient(1920, 1080);
   const std::filesystem::path file = benchFile(ext);
-  for (auto _ : state) scenes::writePrimitiveIds(fb, file);
+  for (auto _ : state) image::writePrimitiveIds(fb, file);
   std::filesystem::remove(file);
   state.SetItemsProcessed(state.iterations() * std::int64_t(fb.width()) * fb.height());
 }
@@ -83,7 +83,7 @@ void BM_Output_RenderedPng(benchmark::State& state, const std::string& scene) {
     return;
   }
   const std::filesystem::path file = benchFile("_" + scene + ".png");
-  for (auto _ : state) scenes::writeImage(*fb, file, scenes::ColorEncoding::Linear, level);
+  for (auto _ : state) image::writeImage(*fb, file, image::ColorEncoding::Linear, level);
   state.counters["bytes"] = double(std::filesystem::file_size(file));
   std::filesystem::remove(file);
   state.SetItemsProcessed(state.iterations() * std::int64_t(fb->width()) * fb->height());

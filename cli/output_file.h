@@ -7,7 +7,7 @@
 // was. Also: the check that no output names an input or another output.
 // Used by every command that writes files (render, diff, accuracy, glsl),
 // so it lives in cli/, the lowest room they all share.
-// Does not: encode images (scenes/image_io.h) or pick formats.
+// Does not: encode images (image/image_io.h) or pick formats.
 #pragma once
 
 #include <filesystem>

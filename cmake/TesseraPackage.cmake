@@ -6,7 +6,7 @@
 #                                       (P/include/tessera is the targets' include directory)
 #     P/lib/libtessera_<room>.a         static libraries
 #     P/lib/tessera/libtessera_image_codec.so   the image module (OpenImageIO), dlopen'ed on
-#                                       first use (codec/image_codec.h says where it is looked for)
+#                                       first use (image/image_codec.h says where it is looked for)
 #     P/bin/tessera                     the command-line tool (Tessera::tessera)
 #     P/lib/cmake/Tessera/              TesseraConfig.cmake, its version file, the export
 #
@@ -36,7 +36,7 @@ include(CMakePackageConfigHelpers)
 # difference in the whole frame (README, "Use it as a library").
 # TESSERA_PIC=OFF drops it for a build that only runs the tessera command.
 option(TESSERA_PIC "Build the installed static libraries as position-independent code (-fPIC)" ON)
-set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_codec tessera_scenes tessera_compare tessera_reference tessera_glsl)
+set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_codec tessera_image tessera_scenes tessera_compare tessera_reference tessera_glsl)
 foreach(library IN LISTS TESSERA_LIBRARIES)
   string(REPLACE "tessera_" "" name ${library})
   set_target_properties(${library} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ${TESSERA_PIC})
@@ -70,7 +70,7 @@ target_link_options(tessera_codec INTERFACE
 install(DIRECTORY
     ${PROJECT_SOURCE_DIR}/raster ${PROJECT_SOURCE_DIR}/shading ${PROJECT_SOURCE_DIR}/scenes
     ${PROJECT_SOURCE_DIR}/compare ${PROJECT_SOURCE_DIR}/reference ${PROJECT_SOURCE_DIR}/glsl
-    ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/codec
+    ${PROJECT_SOURCE_DIR}/cli ${PROJECT_SOURCE_DIR}/image
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera
   FILES_MATCHING PATTERN "*.h"
   PATTERN "osmesa_renderer.h" EXCLUDE

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "codec/image_codec.h"
+#include "image/image_codec.h"
 
 namespace tessera::compare {
 namespace {

@@ -2,14 +2,14 @@
 
 #include <utility>
 
-#include "codec/image_codec.h"
+#include "image/image_codec.h"
 
 namespace tessera::compare {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The image module (codec/image_codec.h), loaded on first use; its absence
+// The image module (image/image_codec.h), loaded on first use; its absence
 // is an error naming the file being read or written.
 const codec::Codec& codecFor(const fs::path& file) { return codec::imageCodecFor<FileError>(file); }
 
@@ -69,7 +69,7 @@ IdImage readIdFile(const fs::path& file) {
 // Encoded into memory when the writer can (PNG, TIFF, EXR can) and the bytes
 // written by StagedFile::write, which checks every write(), fsync() and
 // close(): OpenImageIO 2.4's PNG writer does not report a failed write()
-// (EFBIG on a full disk; see scenes/image_io.cpp). A heat map is 3 bytes a
+// (EFBIG on a full disk; see image/image_io.cpp). A heat map is 3 bytes a
 // pixel, so the copy in memory is affordable. A writer without an in-memory
 // mode writes the temporary itself, and StagedFile::sync checks the rest.
 void stageRgb8Image(cli::StagedFile& out, const Rgb8Image& image) {

@@ -9,7 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "raster/draw.h"    // Renderer, Framebuffer, the shader contract (raster/shader_api.h)
-#include "scenes/image_io.h"    // writeImage
+#include "image/image_io.h"    // writeImage
 #include "scenes/shapes.h"      // makeSphere
 
 using tessera::raster::FloatLanes;
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     renderer.clear(fb, glm::vec4(0, 0, 0, 0));  // transparent black where nothing is drawn
     renderer.draw(fb, tessera::raster::RasterState{}, std::span<const SphereVertex>(vertices),
                   std::span<const std::uint32_t>(sphere.indices), vs, NormalFragmentShader{});
-    tessera::scenes::writeImage(fb, argv[1]);
+    tessera::image::writeImage(fb, argv[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tessera-example-normals: %s\n", e.what());
     return 1;

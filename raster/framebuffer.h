@@ -45,7 +45,7 @@ enum class ColorPlane { Float, Unorm8 };
 // spans at most 40 - e bits for x in [2^e, 2^(e+1)), exact for e >= -13,
 // and below that (x < 2^-12) it truncates to 0 however it rounds. The same
 // expression runs in every lane of the kernels' store (fragment_store.h) and in
-// the PNG writer's linear quantization (scenes/image_io.cpp).
+// the PNG writer's linear quantization (image/image_io.cpp).
 inline std::uint8_t quantizeUnorm8(float c) {
   const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
   return std::uint8_t(int(double(clamped) * 255.0 + 0.5));

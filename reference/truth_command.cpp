@@ -15,7 +15,7 @@
 #include "reference/truth_renderer.h"
 #include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 
@@ -71,8 +71,8 @@ TruthOptions parseTruthArguments(std::span<const std::string> args) {
   if (r.help) return r;
   if (!r.output) throw UsageError("missing -o OUT (the image file to write)");
   try {
-    scenes::imageFormatFor(*r.output);  // check the extension before the render
-  } catch (const scenes::ImageError& e) {
+    image::imageFormatFor(*r.output);  // check the extension before the render
+  } catch (const image::ImageError& e) {
     throw UsageError(e.what());
   }
   return r;
@@ -88,7 +88,7 @@ int render(const TruthOptions& args, std::ostream& err) {
   raster::Framebuffer fb(scene.image.width, scene.image.height);
   truth.render(fb, args.threads);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  scenes::writeImage(fb, *args.output);
+  image::writeImage(fb, *args.output);
   std::size_t covered = 0;
   for (const glm::vec4& c : fb.colors()) covered += c.a > 0.5f ? 1 : 0;
   char line[256];

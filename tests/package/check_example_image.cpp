@@ -10,7 +10,7 @@
 #include <exception>
 #include <numbers>
 
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 namespace {
 
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const tessera::scenes::Image image = tessera::scenes::readImage(argv[1]);
+    const tessera::image::Image image = tessera::image::readImage(argv[1]);
     if (image.width != kWidth || image.height != kHeight || image.channels != 4) {
       std::fprintf(stderr, "%s: %dx%d with %d channels, expected %dx%d RGBA\n", argv[1], image.width, image.height,
                    image.channels, kWidth, kHeight);

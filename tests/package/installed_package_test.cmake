@@ -94,7 +94,7 @@ if(rc EQUAL 0 OR NOT out MATCHES "unknown component 'rastr'")
 endif()
 
 # The installed tool finds the image module in PREFIX/lib*/tessera/ (beside
-# its bin/: codec/image_codec.h), with the build tree out of the picture.
+# its bin/: image/image_codec.h), with the build tree out of the picture.
 file(GLOB module ${prefix}/lib*/tessera/libtessera_image_codec.so)
 if(NOT module)
   message(FATAL_ERROR "no libtessera_image_codec.so under ${prefix}/lib*/tessera")

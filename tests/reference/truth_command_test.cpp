@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 #include "tests/support/help_check.h"
 #include "tests/support/in_process.h"
@@ -49,7 +49,7 @@ TEST(TruthCommand, WritesTheTruthWithCoverageInAlpha) {
   const Result r = run({(dir / "scene.json").string(), "-o", out.string(), "--size", "33x25", "--threads", "2"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("ground truth 33x25"), std::string::npos) << r.err;
-  const scenes::Image image = scenes::readImage(out);
+  const image::Image image = image::readImage(out);
   ASSERT_EQ(image.width, 33);
   ASSERT_EQ(image.height, 25);
   ASSERT_EQ(image.channels, 4);

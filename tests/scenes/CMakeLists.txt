@@ -1,5 +1,5 @@
-# tessera_scenes_tests: scene files, mesh loading, shapes, image I/O, the
-# render loop and the `tessera` command end to end (TESSERA_CLI).
+# tessera_scenes_tests: scene files, mesh loading, shapes, image I/O and the
+# render loop (some run the `tessera` binary, TESSERA_CLI).
 file(GLOB TESSERA_SCENES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(tessera_scenes_tests ${TESSERA_SCENES_TEST_SOURCES})
 target_link_libraries(tessera_scenes_tests PRIVATE

@@ -1,7 +1,7 @@
 // Image output round trips through OpenImageIO, checked against encodings
 // computed independently here (byte quantization, the IEC 61966-2-1 sRGB
 // curve in double precision), plus the no-half-written-file guarantees.
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 #include <unistd.h>
 
@@ -25,6 +25,8 @@
 
 namespace tessera::scenes {
 namespace {
+
+using namespace image;
 
 namespace fs = std::filesystem;
 

@@ -1,5 +1,5 @@
 // image_module_test.cpp — OpenImageIO only in the image module
-// (codec/image_codec.h), loaded on first use: the `tessera` binary does not
+// (image/image_codec.h), loaded on first use: the `tessera` binary does not
 // load OpenImageIO at start-up (ld.so's own list of what it loads), answers
 // --version and renders PNG without the module, says clearly that the
 // module is missing when another image format is to be written (and writes
@@ -61,7 +61,7 @@ TEST(ImageModule, MissingModuleIsAClearErrorAndFoundNextToTheBinary) {
   EXPECT_EQ(version.exitCode, 0) << version.err;
   EXPECT_TRUE(version.out.starts_with("tessera ")) << version.out;
 
-  // PNG is encoded without the module (scenes/png_encoder.h).
+  // PNG is encoded without the module (image/png_encoder.h).
   const CliResult png = runIn(dir, "", binary, "render -o out.png --size 16x16");
   EXPECT_EQ(png.exitCode, 0) << png.err;
   EXPECT_GT(fs::file_size(dir / "out.png"), 0u);

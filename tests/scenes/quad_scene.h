@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 #include "tests/support/temp_dir.h"
 
@@ -98,7 +98,7 @@ inline std::uint32_t expectedId(int px, int row, int width, int height, double x
 }
 
 inline void expectIds(const fs::path& file, int width, int height, double xMin, double xMax) {
-  const PrimitiveIdImage ids = readPrimitiveIds(file);
+  const image::PrimitiveIdImage ids = image::readPrimitiveIds(file);
   ASSERT_EQ(ids.width, width);
   ASSERT_EQ(ids.height, height);
   int covered = 0;

@@ -1,4 +1,4 @@
-// The PNG encoder (scenes/png_encoder.h) against the PNG specification,
+// The PNG encoder (image/png_encoder.h) against the PNG specification,
 // decoded here independently: the chunk layout and CRCs recomputed, the
 // IDAT data inflated as one zlib stream by zlib's uncompress (which checks
 // the stream's Adler-32 and that the deflate blocks of all bands form one
@@ -16,9 +16,9 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/png_encoder.h"
+#include "image/png_encoder.h"
 
-namespace tessera::scenes {
+namespace tessera::image {
 namespace {
 
 std::uint32_t bigEndian32(const std::uint8_t* p) {
@@ -154,4 +154,4 @@ TEST(PngEncoder, RejectsBadSizesAndLevels) {
 }
 
 }  // namespace
-}  // namespace tessera::scenes
+}  // namespace tessera::image

@@ -22,7 +22,7 @@
 #include <functional>
 #include <vector>
 
-namespace tessera::scenes {
+namespace tessera::image {
 
 inline constexpr int kPngBandRows = 64;
 
@@ -41,4 +41,4 @@ using PngRowSource = std::function<const std::uint8_t*(int y, std::uint8_t* scra
 // outside 0..9, std::runtime_error if zlib fails.
 std::vector<std::uint8_t> encodePng(int width, int height, const PngRowSource& rows, const PngOptions& options);
 
-}  // namespace tessera::scenes
+}  // namespace tessera::image

@@ -1,4 +1,4 @@
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 #include <algorithm>
 #include <bit>
@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "codec/image_codec.h"
-#include "scenes/png_encoder.h"
+#include "image/image_codec.h"
+#include "image/png_encoder.h"
 
-namespace tessera::scenes {
+namespace tessera::image {
 namespace {
 
 namespace fs = std::filesystem;
@@ -21,7 +21,7 @@ using codec::ImageDescription;
 using codec::PixelType;
 
 
-// The image module (codec/image_codec.h), loaded on first use; its absence
+// The image module (image/image_codec.h), loaded on first use; its absence
 // is an error naming the file being read or written.
 const codec::Codec& codecFor(const fs::path& file) { return codec::imageCodecFor<ImageError>(file); }
 
@@ -299,4 +299,4 @@ PrimitiveIdImage readPrimitiveIds(const fs::path& file) {
   return image;
 }
 
-}  // namespace tessera::scenes
+}  // namespace tessera::image

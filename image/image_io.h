@@ -17,7 +17,7 @@
 #include "raster/framebuffer.h"
 #include "cli/output_file.h"
 
-namespace tessera::scenes {
+namespace tessera::image {
 
 // The staged-output protocol of every command (cli/output_file.h), under the
 // names scenes/ has always used.
@@ -67,7 +67,7 @@ ImageFormat imageFormatFor(const std::filesystem::path& file);
 // True when the format stores 8-bit values (where ColorEncoding matters).
 bool isEightBit(ImageFormat format);
 
-// Loads the image module (codec/image_codec.h) now if writing `forFile`
+// Loads the image module (image/image_codec.h) now if writing `forFile`
 // needs it (every format but PNG, which png_encoder.h encodes), which the
 // first image read or write would otherwise do: `tessera render` calls it
 // for each output after the frames, so that the output stage's time does not
@@ -155,4 +155,4 @@ struct PrimitiveIdImage {
 // ImageError naming `file` if it is not one.
 PrimitiveIdImage readPrimitiveIds(const std::filesystem::path& file);
 
-}  // namespace tessera::scenes
+}  // namespace tessera::image

@@ -15,17 +15,20 @@
 
 #include "raster/framebuffer.h"
 #include "scenes/cli_args.h"
-#include "scenes/image_io.h"
-#include "scenes/render_command.h"
+#include "image/image_io.h"
+#include "app/render_command.h"
 
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/temp_dir.h"
 
-namespace tessera::scenes {
+namespace tessera::app {
 namespace {
 
+using namespace scenes;
+using namespace image;
+
 namespace fs = std::filesystem;
-using namespace quad_scene;
+using namespace scenes::quad_scene;
 using tessera::testing::TempDir;
 
 struct Result {
@@ -260,4 +263,4 @@ TEST(RenderOutputs, FailingDepthOrLayersReplaceNoOtherOutput) {
 }
 
 }  // namespace
-}  // namespace tessera::scenes
+}  // namespace tessera::app

@@ -13,7 +13,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
-#include "codec/image_codec.h"
+#include "image/image_codec.h"
 
 namespace tessera::codec {
 namespace {

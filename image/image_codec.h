@@ -1,6 +1,6 @@
 // image_codec.h — image file encoding, decoding and ImageBufAlgo's compare,
 // behind a table of functions that lives in a shared module
-// (libtessera_image_codec.so, codec/oiio_codec.cpp) loaded with dlopen on
+// (libtessera_image_codec.so, image/oiio_codec.cpp) loaded with dlopen on
 // first use. Only that module links OpenImageIO, whose ~260 shared libraries
 // took ~97 % of `tessera --version`'s 0.4-0.7 s for the dynamic loader
 // (docs/robustness.md, "Start-up"): now only a command that reads or writes
@@ -56,7 +56,7 @@ struct WriteRequest {
   PixelType dataType = PixelType::Float;  // of `pixels`, interleaved, rows top to bottom
   const void* pixels = nullptr;
   // Instead of `pixels`, when bandRows > 0: the rows in bands, so that the
-  // caller converts each band while it is in cache (scenes/image_io.cpp's
+  // caller converts each band while it is in cache (image/image_io.cpp's
   // PNG): band(y0, y1) returns rows [y0, y1) of dataType, valid until the
   // next call; called for y0 = 0, bandRows, 2 bandRows, ... in order.
   int bandRows = 0;
@@ -124,7 +124,7 @@ const Codec& imageCodec();
 
 // imageCodec(), or Error(file, message) thrown when the module cannot be
 // loaded: the error names the image file being read or written
-// (scenes::FileError, compare::FileError).
+// (image::FileError, compare::FileError).
 template <class Error>
 const Codec& imageCodecFor(const std::filesystem::path& file) {
   try {

@@ -1,4 +1,6 @@
-# codec/: image files through OpenImageIO, in a module loaded on first use.
+# image/: image files. tessera_image (static): the PNG encoder and image I/O
+# (writing a Framebuffer's planes, reading images back); the OpenImageIO
+# formats (EXR, TIFF) through the codec module, loaded on first use:
 #   tessera_image_codec  MODULE libtessera_image_codec.so (oiio_codec.cpp): the
 #                        only target that links OpenImageIO; links no other
 #                        Tessera library (so it needs no position-independent
@@ -29,3 +31,6 @@ target_compile_definitions(tessera_codec PRIVATE
   TESSERA_CODEC_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tessera")
 # Whatever links the loader gets the module built too.
 add_dependencies(tessera_codec tessera_image_codec)
+
+add_library(tessera_image image_io.cpp png_encoder.cpp)
+target_link_libraries(tessera_image PUBLIC tessera_raster tessera_cli PRIVATE tessera_codec ZLIB::ZLIB tessera_warnings)

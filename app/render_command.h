@@ -23,7 +23,7 @@
 #include "scenes/render.h"
 #include "shading/lit_draw.h"
 
-namespace tessera::scenes {
+namespace tessera::app {
 
 inline constexpr int kMaxRepeat = 100000;  // a typo guard: a day of frames at ~1 s each is not a benchmark
 
@@ -45,8 +45,8 @@ struct RenderCommandOptions {
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
-  DrawOrder drawOrder = DrawOrder::FrontToBack;   // --draw-order file|depth (scenes/render.h)
-  std::uint64_t maxMemory = defaultMaxMemory();   // --max-memory (scenes/memory_budget.h)
+  scenes::DrawOrder drawOrder = scenes::DrawOrder::FrontToBack;   // --draw-order file|depth (scenes/render.h)
+  std::uint64_t maxMemory = scenes::defaultMaxMemory();   // --max-memory (scenes/memory_budget.h)
   bool help = false;
 };
 
@@ -69,4 +69,4 @@ int renderCommand(std::span<const std::string> args, std::ostream& out, std::ost
 // `tessera render --help`, generated from the declared options (cli/help.h).
 std::string renderHelp();
 
-}  // namespace tessera::scenes
+}  // namespace tessera::app

@@ -1,6 +1,6 @@
 // codec_loader.cpp — finds and loads libtessera_image_codec.so once; see
 // image_codec.h for the search order.
-#include "codec/image_codec.h"
+#include "image/image_codec.h"
 
 #include <dlfcn.h>
 

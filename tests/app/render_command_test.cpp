@@ -3,7 +3,7 @@
 // renderCommand (exit status, messages, output files and statistics —
 // primitive IDs against pixels computed by hand from quad_scene.h's
 // orthographic scene). The end-to-end process tests are in cli_test.cpp.
-#include "scenes/render_command.h"
+#include "app/render_command.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,17 +18,20 @@
 
 #include "raster/isa.h"
 #include "scenes/cli_args.h"
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
 
-namespace tessera::scenes {
+namespace tessera::app {
 namespace {
 
+using namespace scenes;
+using namespace image;
+
 namespace fs = std::filesystem;
-using namespace quad_scene;
+using namespace scenes::quad_scene;
 using tessera::testing::TempDir;
 
 struct Result {
@@ -425,4 +428,4 @@ TEST(RenderCommand, IsaOptionIsReportedAndEveryTargetWritesTheSameImage) {
 }
 
 }  // namespace
-}  // namespace tessera::scenes
+}  // namespace tessera::app

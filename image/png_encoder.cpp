@@ -1,4 +1,4 @@
-#include "scenes/png_encoder.h"
+#include "image/png_encoder.h"
 
 #include <zlib.h>
 
@@ -12,7 +12,7 @@
 
 #include "raster/parallel.h"
 
-namespace tessera::scenes {
+namespace tessera::image {
 namespace {
 
 void appendBigEndian32(std::vector<std::uint8_t>& out, std::uint32_t v) {
@@ -172,4 +172,4 @@ std::vector<std::uint8_t> encodePng(int width, int height, const PngRowSource& r
   return file;
 }
 
-}  // namespace tessera::scenes
+}  // namespace tessera::image

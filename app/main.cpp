@@ -1,7 +1,7 @@
 // main.cpp — the `tessera` command: lists its subcommands for cli::dispatch
 // (cli/dispatch.h), which parses the top level through CLI11 (--help,
 // --version, the command's name) and hands every later word to the command
-// (render: scenes/render_command.h; truth, accuracy: reference/; diff:
+// (render: app/render_command.h; truth, accuracy: reference/; diff:
 // compare/; glsl: glsl/), each of which parses its own options with its own
 // CLI11 App and generates its own help from them (cli/help.h).
 // Exit status: 0 success; 1 an input or output error (scene file, mesh,
@@ -21,7 +21,7 @@
 #include "glsl/glsl_command.h"
 #include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
-#include "scenes/render_command.h"
+#include "app/render_command.h"
 
 namespace {
 
@@ -29,8 +29,8 @@ using namespace tessera;
 
 int run(int argc, char** argv) {
   const std::vector<cli::Subcommand> commands = {
-      {"render", "render a scene (or the built-in lit sphere) to an image", scenes::renderHelp,
-       scenes::renderCommand},
+      {"render", "render a scene (or the built-in lit sphere) to an image", app::renderHelp,
+       app::renderCommand},
       {"truth", "the analytic ground truth (exact shapes, lighting in double)", reference::truthHelp,
        reference::runTruthCommand},
       {"accuracy", "error against the truth, and run time, case by case",

@@ -1,5 +1,5 @@
 // render_command.cpp — `tessera render`; see render_command.h.
-#include "scenes/render_command.h"
+#include "app/render_command.h"
 
 #include <algorithm>
 #include <chrono>
@@ -22,13 +22,18 @@
 #include "raster/parallel.h"
 #include "scenes/cli_args.h"
 #include "scenes/default_scene.h"
-#include "scenes/image_io.h"
+#include "image/image_io.h"
 #include "scenes/memory_budget.h"
 #include "scenes/render.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"
 
-namespace tessera::scenes {
+namespace tessera::app {
+
+// The render command wires the scenes room together: its names are used unqualified.
+using namespace scenes;
+using namespace image;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -397,4 +402,4 @@ std::string renderHelp() {
   return renderApp(words, unused)->help();
 }
 
-}  // namespace tessera::scenes
+}  // namespace tessera::app

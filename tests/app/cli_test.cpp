@@ -14,18 +14,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "scenes/image_io.h"
-#include "scenes/render_command.h"
+#include "image/image_io.h"
+#include "app/render_command.h"
 
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/cli_process.h"
 #include "tests/support/temp_dir.h"
 
-namespace tessera::scenes {
+namespace tessera::app {
 namespace {
 
+using namespace scenes;
+using namespace image;
+
 namespace fs = std::filesystem;
-using namespace quad_scene;
+using namespace scenes::quad_scene;
 using tessera::testing::CliResult;
 using tessera::testing::runCli;
 using tessera::testing::runCliWithFileSizeLimit;
@@ -243,4 +246,4 @@ TEST(Cli, ManyMaximalSpheresAreRefusedNamingTheObjectNotBadAlloc) {
 }
 
 }  // namespace
-}  // namespace tessera::scenes
+}  // namespace tessera::app
