@@ -3,7 +3,7 @@
 // file and rename included. Items are pixels.
 // BM_Output_Image: a fixed gradient. BM_Output_RenderedPng: a rendered
 // frame of a bench scene at each --png-compression level, with the file's
-// size as the counter "bytes" (README, Performance: the PNG table).
+// size as the counter "bytes" (docs/performance.md, "PNG output").
 #include <unistd.h>
 
 #include <filesystem>

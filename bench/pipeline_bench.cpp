@@ -112,7 +112,7 @@ BENCHMARK(BM_Render_Bunny)->ArgNames({"threads"})->Arg(1)->Arg(2)->Arg(4)->Arg(0
 // Args: threads, scene (0: bench/scenes/layers8-back-to-front.json drawn as
 // written, 1: the same in the default order, nearest first, 2:
 // layers8-front-to-back.json). Eight full-screen Phong layers at 1920x1080:
-// what the tile depth bounds and the draw order leave out (README, "Layers").
+// what the tile depth bounds and the draw order leave out (docs/performance.md, "Layers and clears").
 void BM_Render_Layers(benchmark::State& state) {
   const char* file = state.range(1) == 2 ? "layers8-front-to-back.json" : "layers8-back-to-front.json";
   scenes::Scene scene = scenes::loadSceneFile(std::filesystem::path(TESSERA_SOURCE_DIR) / "bench" / "scenes" / file);

@@ -33,7 +33,7 @@ include(CMakePackageConfigHelpers)
 # compiles PIE (-fPIE) by default already, so -fPIC only adds symbol
 # interposition; measured on the bunny's raster stage (1080p, Phong, 2
 # threads, loaded machine): 55.0 against 53.7 ms, about 2.5 %, and no
-# difference in the whole frame (README, "Use it as a library").
+# difference in the whole frame (docs/performance.md, "Build options").
 # TESSERA_PIC=OFF drops it for a build that only runs the tessera command.
 option(TESSERA_PIC "Build the installed static libraries as position-independent code (-fPIC)" ON)
 set(TESSERA_LIBRARIES tessera_raster tessera_shading tessera_cli tessera_codec tessera_image tessera_scenes tessera_compare tessera_reference tessera_glsl)

@@ -524,7 +524,7 @@ std::unique_ptr<CLI::App> diffApp(DiffWords& w, DiffOptions& o) {
                 "  fuzzy:E             dEQP fuzzyCompare error <= E (dEQP\n"
                 "                      suggests 0.02..0.05); RGB(A) only;\n"
                 "                      deterministic: every pixel, fixed\n"
-                "                      sample grid (see README)\n"
+                "                      sample grid (see docs/diff.md)\n"
                 "  psnr:DB             overall PSNR >= DB decibels\n"
                 "  exact               every value equal (the only test,\n"
                 "                      and the default, for ID images)\n"

@@ -541,15 +541,11 @@ VertexData buildVertexData(const scenes::SceneObject& object, const GlslProgram&
   const shading::Mesh& mesh = object.mesh;
   VertexData data;
   if (program.layout.indexed) {
-    // As shading/lit_draw.cpp litVertices: the mesh's normals, or smooth ones.
-    const std::vector<glm::vec3> normals =
-        mesh.normals.empty() ? shading::smoothNormals(mesh.positions, mesh.indices) : mesh.normals;
-    if (normals.size() != mesh.positions.size()) throw std::invalid_argument("mesh normals do not match its positions");
-    data.vertices.reserve(mesh.positions.size() * 6);
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-      const glm::vec3& p = mesh.positions[i];
-      const glm::vec3& n = normals[i];
-      data.vertices.insert(data.vertices.end(), {p.x, p.y, p.z, n.x, n.y, n.z});
+    // The vertex array the Gouraud and Phong draws take (shading::litVertices).
+    const std::vector<shading::LitVertex> vertices = shading::litVertices(mesh);
+    data.vertices.reserve(vertices.size() * 6);
+    for (const shading::LitVertex& v : vertices) {
+      data.vertices.insert(data.vertices.end(), {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z});
     }
     data.indices = mesh.indices;
     return data;

@@ -37,25 +37,21 @@ double srgbEncodeExact(double c) {
   return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
 }
 
-// Clamps to [0, 1]; NaN goes to 0 (the comparisons are false for NaN), so no
-// input can produce an out-of-range byte.
-double clamp01(double c) { return c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0; }
-
 // round(clamp(c, 0, 1) * 255) with ties away from zero, std::lround's
 // rounding, without its libm call (lround was a third of a 1080p PNG's
-// time). Exact: v = clamp01(c) is a float, m 2^-k with m < 2^24, so
+// time). Exact: v = clampUnit(c) is a float, m 2^-k with m < 2^24, so
 // x = 255 v has at most 32 significant bits and is exact in double. The sum
 // x + 0.5 < 256.5 is rounded by at most 2^-45, so truncating it can differ
 // from floor(x + 1/2) only if x lies within 2^-45 of some n - 1/2 without
 // equalling it; but x - (n - 1/2) = (510 m - (2n - 1) 2^k) 2^-(k+1), and
 // x >= 1/2 needs v >= 2^-9, so k <= 33 and a non-zero difference is at
 // least 2^-34. An exact tie gives x + 0.5 = n exactly: n, as lround.
-// It is raster::quantizeUnorm8 (clamp01 of a float is that float, clamped),
+// It is raster::quantizeUnorm8 (raster::clampUnit of a float),
 // so a ColorPlane::Unorm8 framebuffer holds the bytes this gives.
 std::uint8_t quantizeLinear8(float c) { return raster::quantizeUnorm8(c); }
 
 // sRGB: the encoded value is a general double, so lround rounds it.
-std::uint8_t quantizeSrgb8(float c) { return std::uint8_t(std::lround(clamp01(srgbEncodeExact(clamp01(c))) * 255.0)); }
+std::uint8_t quantizeSrgb8(float c) { return std::uint8_t(std::lround(raster::clampUnit(srgbEncodeExact(raster::clampUnit(c))) * 255.0)); }
 
 // `pixels` colours as 8-bit RGBA into `bytes` (4 per pixel): colour linear
 // or sRGB-encoded, alpha always linear (coverage-like, never encoded).

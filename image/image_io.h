@@ -81,7 +81,7 @@ float srgbEncode(float c);
 
 // PNG encoding (png_encoder.h): the zlib level (0 = stored; 1 = fastest,
 // with zlib's run-length strategy Z_RLE; 2 .. 9 = zlib's LZ77 levels, 9
-// smallest) and the row filter, always "up" (README "Performance").
+// smallest) and the row filter, always "up" (docs/performance.md, "PNG output").
 inline constexpr int kDefaultPngCompression = 1;
 inline constexpr int kMaxPngCompression = 9;
 

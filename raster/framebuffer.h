@@ -39,6 +39,14 @@ enum class PrimitiveIdPlane { Yes, No };
 // and needs no conversion pass at output.
 enum class ColorPlane { Float, Unorm8 };
 
+// Clamp to [0, 1] for the framebuffer write and the 8-bit encoders; NaN maps
+// to 0 (both comparisons are false), so nothing in the framebuffer is ever
+// NaN and no input gives an out-of-range byte. (The SIMD lanes' version is
+// in interpolation.h.)
+inline float clampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
+inline double clampUnit(double v) { return v > 0.0 ? (v < 1.0 ? v : 1.0) : 0.0; }
+
+
 // round(clamp(c, 0, 1) * 255), halves up; NaN gives 0. Exactly
 // floor(255 c + 1/2): a float c in [0, 1] is m 2^-k with m < 2^24, so
 // x = 255 c has at most 32 significant bits and is exact in double; x + 0.5
@@ -47,8 +55,7 @@ enum class ColorPlane { Float, Unorm8 };
 // expression runs in every lane of the kernels' store (fragment_store.h) and in
 // the PNG writer's linear quantization (image/image_io.cpp).
 inline std::uint8_t quantizeUnorm8(float c) {
-  const float clamped = c > 0.0f ? (c < 1.0f ? c : 1.0f) : 0.0f;
-  return std::uint8_t(int(double(clamped) * 255.0 + 0.5));
+  return std::uint8_t(int(double(clampUnit(c)) * 255.0 + 0.5));
 }
 // The four channels packed as ColorPlane::Unorm8 stores them.
 inline std::uint32_t packUnorm8(const glm::vec4& c) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "raster/framebuffer.h"
 #include "raster/lane_masks.h"
 #include "raster/lanes.h"
 #include "raster/lane_vec.h"
@@ -14,9 +15,7 @@
 
 namespace tessera::raster {
 
-// Clamp to [0, 1] for the framebuffer write; NaN maps to 0 (both comparisons
-// are false), so nothing in the framebuffer is ever NaN.
-inline float clampUnit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
+// clampUnit (framebuffer.h) in every lane: NaN maps to 0.
 template <int N>
 inline BasicFloatLanes<N> clampUnit(const BasicFloatLanes<N>& v) {
   using L = BasicFloatLanes<N>;

@@ -16,7 +16,7 @@
 //   sse4    SSE4.2 + POPCNT (4 float lanes per register)
 //   avx2    AVX2 + BMI1/2 + LZCNT + F16C, deliberately without FMA (8 lanes)
 //   avx512  AVX-512 F/BW/DQ/VL on top of avx2 (16 lanes; packets stay 8
-//           pixels wide, see README "SIMD back end")
+//           pixels wide, see docs/simd.md)
 #pragma once
 
 #include <optional>

@@ -1,5 +1,8 @@
-// renderer.cpp — the Renderer's construction: its options checked once.
+// renderer.cpp — the Renderer's construction (its options checked once) and
+// destruction (here, where the per-worker TileScratch type is complete).
 #include "raster/renderer.h"
+
+#include "raster/tile_job.h"
 
 #include <stdexcept>
 #include <string>
@@ -25,5 +28,7 @@ Renderer::Renderer(RenderOptions options)
                                 std::to_string(kMaxChunksPerBatch));
   }
 }
+
+Renderer::~Renderer() = default;
 
 }  // namespace tessera::raster

@@ -39,9 +39,10 @@
 #include "raster/setup.h"
 #include "raster/shader_api.h"
 #include "raster/stage_timer.h"
-#include "raster/tile_job.h"
 
 namespace tessera::raster {
+
+struct TileScratch;  // tile_job.h: complete in the draw (tile_pass.h) and renderer.cpp only
 
 // Default tile edge in pixels; chosen by measurement (docs/performance.md).
 inline constexpr int kDefaultTileSize = 64;
@@ -97,6 +98,9 @@ class Renderer {
   // Throws std::invalid_argument for a bad thread count or tile size, or
   // an instruction set this CPU lacks (or a bad TESSERA_ISA when unset).
   explicit Renderer(RenderOptions options = {});
+  ~Renderer();  // out of line: TileScratch is complete only in renderer.cpp
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
 
   int threads() const { return arena_.threads(); }
   int tileSize() const { return tileSize_; }

@@ -102,7 +102,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     if (x0 > x1 || y0 > y1) continue;
     const int bx0 = x0 - x0 % kBlockSize;
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
-    if constexpr (kPacketsMayMixTriangles<FS>) {
+    if constexpr (PacketsMayMixTriangles<FS>) {
       if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
         // The triangle's visible pixels first, in scan order and packed
         // (a row of a thin triangle has 1 to 3 of them), then weighted and
@@ -219,7 +219,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     if (runCount > 0) flushRuns();
     if (gathered > 0) flushGathered(gathered);
   }
-  if constexpr (kPacketsMayMixTriangles<FS>) {
+  if constexpr (PacketsMayMixTriangles<FS>) {
     for (int facing = 0; facing < 2; ++facing) {
       if (queues[facing].count > 0) {
         shaded += shadeQueuedPacket<FS>(queues[facing], queues[facing].count, facing == 1, fs, fb, job.writePrimitiveIds);

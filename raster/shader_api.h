@@ -50,8 +50,9 @@ using FragmentContext = BasicFragmentContext<kLanes>;
 // (shade_pass.h shades after the tile's depth test is resolved). One that must
 // observe every fragment passing the depth test, in submission order, declares
 //   static constexpr bool kShadeEveryFragment = true;
+// and the pipeline asks with the concept ShadesEveryFragment<FS>.
 template <class FS>
-inline constexpr bool kShadesEveryFragment = requires { requires FS::kShadeEveryFragment; };
+concept ShadesEveryFragment = requires { requires FS::kShadeEveryFragment; };
 
 // A fragment shader whose colour for a lane depends only on that lane's
 // varyings and pixel and on ctx.frontFacing (not on ctx.primitiveId, and not
@@ -59,9 +60,10 @@ inline constexpr bool kShadesEveryFragment = requires { requires FS::kShadeEvery
 //   static constexpr bool kPacketsMayMixTriangles = true;
 // The deferred pass 2 may then shade the pixels of several small triangles of
 // one facing in one packet (mixed_packets.h); ctx.primitiveId is
-// then that of the packet's first lane.
+// then that of the packet's first lane. The pipeline asks with the concept
+// PacketsMayMixTriangles<FS>.
 template <class FS>
-inline constexpr bool kPacketsMayMixTriangles = requires { requires FS::kPacketsMayMixTriangles; };
+concept PacketsMayMixTriangles = requires { requires FS::kPacketsMayMixTriangles; };
 
 // An empty set of varyings (a shader that needs none).
 template <class F>

@@ -120,7 +120,7 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
       if (pendingClear) {
         // A tile the draw writes whole is not cleared first
         // (depth_bounds.h tileWrittenWhole): its planes are written once instead of twice.
-        if constexpr (!kShadesEveryFragment<FS>) job.depthPassesEverywhere = tileWrittenWhole(job, *pendingClear);
+        if constexpr (!ShadesEveryFragment<FS>) job.depthPassesEverywhere = tileWrittenWhole(job, *pendingClear);
         if (!job.depthPassesEverywhere) {
           if (const PixelBox box = boxToClear(tile); !box.empty()) {
             fb.clearRect(box.x0, box.y0, box.x1, box.y1, *pendingClear);
@@ -151,7 +151,7 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         job.depthBoundOut = &depthBounds[tile];
       }
       if (!dirty.empty()) dirty[tile] = unite(dirty[tile], boxWrittenInTile(job));
-      if constexpr (kShadesEveryFragment<FS>) {
+      if constexpr (ShadesEveryFragment<FS>) {
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {
         cover(job, fb, scratch, kEveryTilePath);

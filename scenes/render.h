@@ -97,11 +97,13 @@ struct StatsReport {
 
 // The report as one JSON object, keys in this order:
 // {"version", "scene" (string or null), "objects", "width", "height",
-//  "threads", "tile_size", "isa", "frames", "triangles_in", "triangles_rasterized",
-//  "fragments_shaded", "tiles_behind", "tiles_clean", "ms_median", "ms_min",
+//  "threads", "tile_size", "isa", "frames", "triangles_in", "vertices_shaded",
+//  "triangles_rasterized", "fragments_shaded", "tiles_behind", "tiles_clean",
+//  "ms_median", "ms_min",
 //  "ms_per_stage": {"clear", "application", "vertex", "setup", "raster", "output"},
-//  "output", "primitive_ids", "depth", "exr_layers" (each a string or null),
-//  "encoding" ("linear"|"srgb"), "exr_color" ("float"|"half")}
+//  "output" (string), "primitive_ids", "depth", "exr_layers" (each a string or
+//  null), "encoding" ("linear"|"srgb"), "exr_color" ("float"|"half")}
+// docs/cli.md documents each key for users.
 std::string statsJson(const StatsReport& report);
 
 }  // namespace tessera::scenes

@@ -39,13 +39,6 @@ struct FlatFrameOutputs {
 
 namespace {
 
-void validateNormals(const Mesh& mesh) {
-  if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
-    throw std::invalid_argument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
-                                std::to_string(mesh.positions.size()) + " positions");
-  }
-}
-
 template <class Fn>
 void dispatchTwoSided(bool twoSided, Fn&& fn) {
   if (twoSided) {
@@ -59,29 +52,18 @@ void dispatchTwoSided(bool twoSided, Fn&& fn) {
 // grain keeps a task's work well above TBB's overhead.
 constexpr std::size_t kTrianglesPerApplicationTask = 2048;
 
-// The matrices of a draw; windowDepthInterval takes clipFromModel from here
-// too, so that its clip positions are the vertex shaders' bit for bit.
-DrawTransforms drawTransforms(const glm::mat4& worldFromModel, const Camera& camera) {
-  DrawTransforms transforms;
-  transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
-  transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
-  transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
-  return transforms;
-}
-
 }  // namespace
 
 PreparedMesh::PreparedMesh(const Mesh& mesh)
-    : positions_(mesh.positions), normalsSource_(&mesh.normals), flat_(std::make_unique<FlatFrameOutputs>()) {
-  validateNormals(mesh);
-  // The one index check of this mesh: the flat paths and smooth normals
-  // index positions on the CPU, and the draws take the validated list.
+    : positions_(mesh.positions),
+      normalsSource_(&mesh.normals),
+      // Checks the normal count, and the indices first where smooth normals
+      // are computed from them.
+      litVertices_(shading::litVertices(mesh)),
+      flat_(std::make_unique<FlatFrameOutputs>()) {
+  // The index check the draws rely on: the flat paths index positions on
+  // the CPU, and the draws take the validated list.
   indices_ = raster::ValidatedIndices(mesh.indices, mesh.positions.size());
-  const std::vector<glm::vec3> computed =
-      mesh.normals.empty() ? smoothNormals(mesh.positions, mesh.indices) : std::vector<glm::vec3>{};
-  const std::vector<glm::vec3>& normals = mesh.normals.empty() ? computed : mesh.normals;
-  litVertices_.resize(mesh.positions.size());
-  for (std::size_t i = 0; i < litVertices_.size(); ++i) litVertices_[i] = {mesh.positions[i], normals[i]};
 }
 
 std::span<const glm::vec3> PreparedMesh::faceNormals() const {
@@ -108,9 +90,8 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
   if (surface.precision == Precision::Double) {
-    // The double-precision reference path builds its own double inputs
-    // per draw (lit_draw_double.cpp); PreparedMesh validates the mesh.
-    const PreparedMesh validated(mesh);
+    // The double-precision reference path builds its own inputs per draw
+    // (lit_draw_double.cpp) and validates the mesh there.
     drawLitMeshDouble(renderer, fb, state, mesh, worldFromModel, camera, lighting, surface, firstPrimitiveId);
     return;
   }
@@ -127,7 +108,7 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
     throw std::invalid_argument("double precision draws take the Mesh (not a PreparedMesh)");
   }
   raster::StageTimer timer;
-  const DrawTransforms transforms = drawTransforms(worldFromModel, camera);
+  const DrawTransforms transforms = drawTransformsFor(worldFromModel, camera);
   const PreparedLighting prepared = prepareLighting(lighting, camera.eyeFromWorld, surface.front, surface.back);
   const std::span<const glm::vec3> positions = mesh.positions();
   const raster::ValidatedIndices& indices = mesh.indices();
@@ -206,7 +187,7 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
 std::optional<DepthInterval> windowDepthInterval(raster::Renderer& renderer, const raster::Framebuffer& fb,
                                                  const raster::RasterState& state, const PreparedMesh& mesh,
                                                  const glm::mat4& worldFromModel, const Camera& camera) {
-  const glm::mat4 clipFromModel = drawTransforms(worldFromModel, camera).clipFromModel;
+  const glm::mat4 clipFromModel = drawTransformsFor(worldFromModel, camera).clipFromModel;
   const raster::Viewport viewport{fb.width(), fb.height(), state.clipDepth};
   const raster::TrivialAccept inside(viewport);
   const std::span<const glm::vec3> positions = mesh.positions();

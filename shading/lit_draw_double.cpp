@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raster/draw.h"
+#include "raster/index_validation.h"
 #include "shading/double_shaders.h"
 #include "shading/flat_constant_shader.h"
 #include "shading/lit_draw.h"
@@ -16,40 +17,27 @@
 
 namespace tessera::shading {
 
-namespace {
-
-std::vector<LitVertex> litVerticesOf(const Mesh& mesh) {
-  const std::vector<glm::vec3> computed = mesh.normals.empty() ? smoothNormals(mesh.positions, mesh.indices)
-                                                               : std::vector<glm::vec3>{};
-  const std::vector<glm::vec3>& normals = mesh.normals.empty() ? computed : mesh.normals;
-  std::vector<LitVertex> vertices(mesh.positions.size());
-  for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = {mesh.positions[i], normals[i]};
-  return vertices;
-}
-
-}  // namespace
-
 void drawLitMeshDouble(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                        const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                        const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
+  // The checks PreparedMesh makes, in its order (normal count, indices),
+  // before the flat builders index positions on the CPU.
+  checkNormalCount(mesh);
+  const raster::ValidatedIndices indices(mesh.indices, mesh.positions.size());
   // Float matrices for the clip position, exactly as drawLitMesh forms them.
-  DrawTransforms transforms;
-  transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
-  transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
-  transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
+  const DrawTransforms transforms = drawTransformsFor(worldFromModel, camera);
   DoubleDrawTransforms doubles;
   doubles.eyeFromModel = glm::dmat4(camera.eyeFromWorld) * glm::dmat4(worldFromModel);
   doubles.normalMatrix = normalMatrixDouble(doubles.eyeFromModel);
   const PreparedLightingDouble prepared =
       prepareLighting<double>(lighting, glm::dmat4(camera.eyeFromWorld), surface.front, surface.back);
   const std::span<const glm::vec3> positions(mesh.positions);
-  const std::span<const std::uint32_t> indices(mesh.indices);
 
   dispatchLightingFeatures(prepared.features, [&]<LightingFeatures kF>(LightingFeaturesTag<kF>) {
     auto draw = [&]<bool kTwoSided>(std::bool_constant<kTwoSided>) {
       switch (surface.path) {
         case ShadingPath::Flat: {
-          const auto vertices = buildFlatVerticesDouble<kF, kTwoSided>(positions, indices, doubles, prepared);
+          const auto vertices = buildFlatVerticesDouble<kF, kTwoSided>(positions, indices.indices(), doubles, prepared);
           std::vector<std::uint32_t> sequential(vertices.size());
           std::iota(sequential.begin(), sequential.end(), 0u);
           renderer.draw(fb, state, std::span<const FlatVertexFor<kTwoSided>>(vertices),
@@ -59,9 +47,9 @@ void drawLitMeshDouble(raster::Renderer& renderer, raster::Framebuffer& fb, cons
         }
         case ShadingPath::FlatConstant: {
           const std::vector<glm::vec4> front =
-              buildFaceColorsDouble<kF>(positions, indices, doubles, prepared, prepared.front, false);
+              buildFaceColorsDouble<kF>(positions, indices.indices(), doubles, prepared, prepared.front, false);
           const std::vector<glm::vec4> back =
-              kTwoSided ? buildFaceColorsDouble<kF>(positions, indices, doubles, prepared, *prepared.back, true)
+              kTwoSided ? buildFaceColorsDouble<kF>(positions, indices.indices(), doubles, prepared, *prepared.back, true)
                         : std::vector<glm::vec4>{};
           renderer.draw(fb, state, positions, indices, FlatConstantVertexShader{&transforms},
                         FlatConstantFragmentShader<kTwoSided>{front.data(), back.data(), firstPrimitiveId},
@@ -69,14 +57,14 @@ void drawLitMeshDouble(raster::Renderer& renderer, raster::Framebuffer& fb, cons
           break;
         }
         case ShadingPath::Gouraud: {
-          const std::vector<LitVertex> vertices = litVerticesOf(mesh);
+          const std::vector<LitVertex> vertices = litVertices(mesh);
           renderer.draw(fb, state, std::span<const LitVertex>(vertices), indices,
                         GouraudVertexShaderDouble<kF, kTwoSided>{&transforms, &doubles, &prepared},
                         ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
         case ShadingPath::Phong: {
-          const std::vector<LitVertex> vertices = litVerticesOf(mesh);
+          const std::vector<LitVertex> vertices = litVertices(mesh);
           renderer.draw(fb, state, std::span<const LitVertex>(vertices), indices,
                         PhongVertexShaderDouble{&transforms, &doubles},
                         PhongFragmentShaderDouble<kF, kTwoSided>{&prepared}, firstPrimitiveId);

@@ -53,4 +53,31 @@ glm::mat3 normalMatrix(const glm::mat4& eyeFromModel) {
   return det < 0.0f ? -cofactor : cofactor;
 }
 
+DrawTransforms drawTransformsFor(const glm::mat4& worldFromModel, const Camera& camera) {
+  DrawTransforms transforms;
+  transforms.eyeFromModel = camera.eyeFromWorld * worldFromModel;
+  transforms.clipFromModel = camera.clipFromEye * transforms.eyeFromModel;
+  transforms.normalMatrix = normalMatrix(transforms.eyeFromModel);
+  return transforms;
+}
+
+void checkNormalCount(const Mesh& mesh) {
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
+    throw std::invalid_argument("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
+                                std::to_string(mesh.positions.size()) + " positions");
+  }
+}
+
+std::vector<glm::vec3> vertexNormals(const Mesh& mesh) {
+  checkNormalCount(mesh);
+  return mesh.normals.empty() ? smoothNormals(mesh.positions, mesh.indices) : mesh.normals;
+}
+
+std::vector<LitVertex> litVertices(const Mesh& mesh) {
+  const std::vector<glm::vec3> normals = vertexNormals(mesh);
+  std::vector<LitVertex> vertices(mesh.positions.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i] = {mesh.positions[i], normals[i]};
+  return vertices;
+}
+
 }  // namespace tessera::shading

@@ -14,6 +14,9 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "shading/draw_inputs.h"
+#include "shading/draw_transforms.h"
+
 namespace tessera::shading {
 
 // The lecture's plane normal of triangle p0 -> p1 -> p2 (counter-clockwise
@@ -38,6 +41,20 @@ glm::vec3 faceNormal(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& 
 // std::invalid_argument if indices.size() is not a multiple of 3 or an index
 // is out of range.
 std::vector<glm::vec3> smoothNormals(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices);
+
+// Throws std::invalid_argument if the mesh has normals but not one per
+// position (a mesh without normals gets smooth ones).
+void checkNormalCount(const Mesh& mesh);
+
+// The per-vertex normals a mesh is lit with, wherever Tessera needs them
+// (the Gouraud and Phong draws, the double path, the GLSL export): the
+// mesh's own, or smoothNormals where it has none. Throws
+// as checkNormalCount, or (through smoothNormals) if its indices are invalid.
+std::vector<glm::vec3> vertexNormals(const Mesh& mesh);
+
+// Each vertex's position with its vertexNormals() normal: the vertex array
+// of the Gouraud and Phong paths. Throws as vertexNormals.
+std::vector<LitVertex> litVertices(const Mesh& mesh);
 
 // The normal matrix transpose(inverse(mat3(eyeFromModel))), computed as the
 // cofactor matrix times the sign of the determinant: it equals the inverse
