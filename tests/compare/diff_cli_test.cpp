@@ -10,19 +10,17 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/cli_process.h"
+#include "tests/support/contains.h"
 #include "tests/support/temp_dir.h"
 
 namespace {
 
 using tessera::testing::CliResult;
+using tessera::testing::contains;
 using tessera::testing::runCli;
 using tessera::testing::runCliWithFileSizeLimit;
 using tessera::testing::readWholeFile;
 using tessera::testing::TempDir;
-
-bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
 
 TEST(DiffCli, HelpTexts) {
   TempDir dir("diff_cli_help");

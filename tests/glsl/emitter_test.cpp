@@ -14,6 +14,7 @@
 
 #include "scenes/scene_file.h"
 #include "shading/lighting.h"
+#include "tests/support/contains.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::glsl {
@@ -32,7 +33,7 @@ scenes::Scene sceneWith(const std::string& light, const std::string& material, c
   return scenes::parseScene(text, "inline.json");
 }
 
-bool contains(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+using tessera::testing::contains;
 
 constexpr const char* kPoint = R"({"position": [1, 2, 3, 1]})";
 constexpr const char* kShiny = R"({"diffuse": [1, 0.8, 0], "specular": [1, 1, 1], "shininess": 50})";

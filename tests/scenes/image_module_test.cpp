@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/cli_process.h"
+#include "tests/support/contains.h"
 #include "tests/support/temp_dir.h"
 
 #ifndef TESSERA_CODEC_MODULE
@@ -23,11 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using tessera::testing::CliResult;
+using tessera::testing::contains;
 using tessera::testing::readWholeFile;
 using tessera::testing::shellQuote;
 using tessera::testing::TempDir;
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // `prefix BINARY ARGS` in `dir`.
 CliResult runIn(const TempDir& dir, const std::string& prefix, const fs::path& binary, const std::string& args) {

@@ -18,6 +18,7 @@
 #include "scenes/mesh_loader.h"
 #include "scenes/scene.h"
 #include "scenes/scene_file.h"
+#include "tests/support/contains.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::scenes {
@@ -30,7 +31,7 @@ ImportEstimate estimateText(const std::string& text, const std::string& extensio
   return estimateImport(in, text.size(), extension);
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using tessera::testing::contains;
 
 TEST(ImportEstimate, PlyHeaderCountsTimesThePerElementCosts) {
   const std::string ply =

@@ -13,6 +13,7 @@
 
 #include "image/image_io.h"
 
+#include "tests/support/contains.h"
 #include "tests/support/temp_dir.h"
 
 namespace tessera::scenes::quad_scene {
@@ -25,16 +26,9 @@ inline void writeFile(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-inline std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline std::string readFile(const fs::path& path) { return tessera::testing::readWholeFile(path); }
 
-inline bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
-}
+using tessera::testing::contains;
 
 // Whether `file` holds exactly `text`; on a mismatch only the sizes are
 // shown (the file may be a binary image).
