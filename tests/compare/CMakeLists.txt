@@ -1,6 +1,7 @@
 # tessera_compare_tests: `tessera diff` and compare/, in a binary of their own
 # (tests/CMakeLists.txt leaves tests/compare/ out of tessera_tests).
 add_executable(tessera_compare_tests
+  diff_arguments_test.cpp
   diff_cli_test.cpp
   diff_command_test.cpp
   heat_map_test.cpp
