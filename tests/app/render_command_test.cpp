@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +19,7 @@
 #include "scenes/cli_args.h"
 #include "image/image_io.h"
 
+#include "tests/app/render_in_process.h"
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/help_check.h"
 #include "tests/support/temp_dir.h"
@@ -33,31 +33,10 @@ using namespace image;
 namespace fs = std::filesystem;
 using namespace scenes::quad_scene;
 using tessera::testing::TempDir;
-
-struct Result {
-  int exitCode;
-  std::string out, err;
-};
-
-// `tessera render ARGS...` in this process.
-Result render(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = renderCommand(args, out, err);
-  return {status, out.str(), err.str()};
-}
-
-// The UsageError message parseRenderArguments throws for `args`, or "" when
-// it accepts them.
-std::string usageError(const std::vector<std::string>& args) {
-  try {
-    parseRenderArguments(args);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-std::string in(const TempDir& dir, const std::string& name) { return (dir.path() / name).string(); }
+using render_in_process::in;
+using render_in_process::render;
+using render_in_process::Result;
+using render_in_process::usageError;
 
 // --- Parsing -------------------------------------------------------------
 

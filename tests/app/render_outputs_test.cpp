@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +17,7 @@
 #include "image/image_io.h"
 #include "app/render_command.h"
 
+#include "tests/app/render_in_process.h"
 #include "tests/scenes/quad_scene.h"
 #include "tests/support/temp_dir.h"
 
@@ -30,28 +30,10 @@ using namespace image;
 namespace fs = std::filesystem;
 using namespace scenes::quad_scene;
 using tessera::testing::TempDir;
-
-struct Result {
-  int exitCode;
-  std::string out, err;
-};
-
-Result render(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  const int status = renderCommand(args, out, err);
-  return {status, out.str(), err.str()};
-}
-
-std::string in(const TempDir& dir, const std::string& name) { return (dir.path() / name).string(); }
-
-std::string usageError(const std::vector<std::string>& args) {
-  try {
-    parseRenderArguments(args);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "";
-}
+using render_in_process::in;
+using render_in_process::render;
+using render_in_process::Result;
+using render_in_process::usageError;
 
 // One channel of an image file, by name, with its stored type.
 struct Channel {
