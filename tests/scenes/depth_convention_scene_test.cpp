@@ -15,42 +15,19 @@
 #include "scenes/mesh_loader.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
+#include "tests/scenes/mesh_in_memory.h"
 
 namespace tessera::scenes {
 namespace {
 
-// One counter-clockwise triangle in the plane z = zPlane covering the view
-// from the origin looking down -z once s is large.
-std::string triangleObj(double s, double zPlane) {
-  std::ostringstream obj;
-  obj.precision(17);
-  obj << "v " << -s << ' ' << -s << ' ' << zPlane << "\nv " << s << ' ' << -s << ' ' << zPlane << "\nv 0 " << s
-      << ' ' << zPlane << "\nf 1 2 3\n";
-  return obj.str();
-}
-
-Scene parseWithMesh(const std::string& text, const std::string& obj) {
-  const MeshSource meshes = [&](const std::filesystem::path& file, const std::string& scene, const std::string& field) {
-    return loadMeshFromMemory({reinterpret_cast<const std::byte*>(obj.data()), obj.size()}, "obj", file.string(),
-                              scene, field);
-  };
-  return parseScene(text, "depth.json", meshes);
-}
+using mesh_in_memory::expectRefused;
+using mesh_in_memory::parseWithMesh;
+using mesh_in_memory::triangleObj;
 
 std::string sceneText(const std::string& cameraExtra, const std::string& top = "") {
   return R"({"image": {"width": 32, "height": 24}, "camera": {"type": "perspective", "eye": [0, 0, 0], )"
          R"("target": [0, 0, -1])" +
          cameraExtra + "}" + top + R"(, "objects": [{"mesh": "tri.obj"}]})";
-}
-
-void expectRefused(const std::string& text, const std::string& field, const std::string& messagePart) {
-  try {
-    parseWithMesh(text, triangleObj(1, -5));
-    ADD_FAILURE() << "accepted: " << text;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field, field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(messagePart), std::string::npos) << e.what();
-  }
 }
 
 int coveredPixels(const Scene& scene, raster::Framebuffer& fb) {

@@ -16,28 +16,14 @@
 #include "scenes/mesh_loader.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
+#include "tests/scenes/mesh_in_memory.h"
 
 namespace tessera::scenes {
 namespace {
 
-// An OBJ of one counter-clockwise triangle (-s, -s), (s, -s), (0, s) in the
-// plane z = zPlane: seen from the origin looking down -z it covers the view
-// once s is large.
-std::string triangleObj(double s, double zPlane) {
-  std::ostringstream obj;
-  obj.precision(17);
-  obj << "v " << -s << ' ' << -s << ' ' << zPlane << "\nv " << s << ' ' << -s << ' ' << zPlane << "\nv 0 " << s
-      << ' ' << zPlane << "\nf 1 2 3\n";
-  return obj.str();
-}
-
-Scene parseWithMesh(const std::string& text, const std::string& obj) {
-  const MeshSource meshes = [&](const std::filesystem::path& file, const std::string& scene, const std::string& field) {
-    return loadMeshFromMemory({reinterpret_cast<const std::byte*>(obj.data()), obj.size()}, "obj", file.string(),
-                              scene, field);
-  };
-  return parseScene(text, "extremes.json", meshes);
-}
+using mesh_in_memory::expectRefused;
+using mesh_in_memory::parseWithMesh;
+using mesh_in_memory::triangleObj;
 
 // Pixels the scene's triangles cover (primitive ID set), after rendering
 // with two threads; every colour must be finite.
@@ -62,16 +48,6 @@ std::string sceneText(const std::string& camera, const std::string& image = R"({
 }
 
 const std::string kLookDownZ = R"("type": "perspective", "eye": [0, 0, 0], "target": [0, 0, -1], "up": [0, 1, 0])";
-
-void expectRefused(const std::string& text, const std::string& field, const std::string& messagePart) {
-  try {
-    parseWithMesh(text, triangleObj(1, -5));
-    ADD_FAILURE() << "accepted: " << text;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field, field) << e.what();
-    EXPECT_NE(std::string(e.what()).find(messagePart), std::string::npos) << e.what();
-  }
-}
 
 // The issue's case: corners 1e10 away drew only half of the image, from
 // about 1e20 on the guard-band cut of the top edge landed at y = 0 (float
