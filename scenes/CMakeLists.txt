@@ -6,8 +6,12 @@ add_library(tessera_scenes
   default_scene.cpp
   import_estimate.cpp
   input_file.cpp
+  json_fields.cpp
   memory_budget.cpp
   mesh_loader.cpp
+  parse_camera.cpp
+  parse_lights_materials.cpp
+  parse_objects.cpp
   render.cpp
   scene_file.cpp
   shapes.cpp

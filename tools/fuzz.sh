@@ -24,7 +24,8 @@ mkdir -p "$out/obj"
 flags=(-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
        -ffp-contract=off -I. -DTESSERA_VERSION=\"fuzz\")
 # What the targets link: the scene parser and mesh loader with what they call.
-sources=(scenes/scene_file.cpp scenes/input_file.cpp scenes/mesh_loader.cpp scenes/shapes.cpp
+sources=(scenes/scene_file.cpp scenes/json_fields.cpp scenes/parse_camera.cpp scenes/parse_lights_materials.cpp
+         scenes/parse_objects.cpp scenes/input_file.cpp scenes/mesh_loader.cpp scenes/shapes.cpp
          scenes/memory_budget.cpp scenes/child_import.cpp
          shading/normals.cpp shading/lighting.cpp raster/index_validation.cpp)
 objects=()
