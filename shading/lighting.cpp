@@ -41,6 +41,10 @@ BasicEyeLight<T> toEyeSpace(const Light& light, std::size_t index, const glm::ma
   const glm::mat<3, 3, T> linear(eyeFromLight);
 
   BasicEyeLight<T> eye;
+  // The one definition of a valid position: a scene file's lights are
+  // checked here too (scenes/parse_lights_materials.cpp prepares each
+  // position alone and reports `what` after "lights[0]: " with the file
+  // and the field).
   const Vec3 xyz(light.position);
   if (!finite3(xyz)) fail(index, "position is not finite");
   if (light.position.w == 1.0f) {

@@ -227,7 +227,13 @@ TEST(SceneFile, ZeroLengthDirections) {
 }
 
 TEST(SceneFile, LightChecks) {
-  expectError(sceneWith(R"("lights": [{"position": [0, 0, 1, 0.5]}])"), "lights[0].position[3]");
+  // The position's rules are shading's (prepareLighting), reported with the file and the field.
+  expectError(sceneWith(R"("lights": [{"position": [0, 0, 1, 0.5]}])"), "lights[0].position",
+              "lights[0].position: position w must be 0 (directional) or 1 (positional)");
+  expectError(sceneWith(R"("lights": [{}, {"position": [0, -0, 0, 0]}])"), "lights[1].position",
+              "lights[1].position: directional light has a zero direction");
+  // Checked in double: a direction whose square underflows a float still loads, as before.
+  EXPECT_NO_THROW(loadSceneFile(writeScene("ok.json", sceneWith(R"("lights": [{"position": [1e-30, 0, 0, 0]}])"))));
   expectError(sceneWith(R"("lights": [{"attenuation": [0, 0, 0]}])"), "lights[0].attenuation", "all zero");
   expectError(sceneWith(R"("lights": [{"attenuation": [1, -0.1, 0]}])"), "lights[0].attenuation[1]");
   const std::string spot = R"("lights": [{"position": [0, 0, 0, 1], "spot": )";
