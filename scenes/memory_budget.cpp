@@ -1,7 +1,8 @@
 // memory_budget.cpp — the memory estimate and its limit; see memory_budget.h.
-// The per-element sizes follow the arrays the pipeline holds (README,
-// "Memory"); where a size is a type's, sizeof is used so that the estimate
-// follows the type.
+// The per-element sizes follow the arrays the pipeline holds
+// (docs/memory.md; the table of what is counted: docs/robustness.md,
+// "Memory limit"); where a size is a type's, sizeof is used so that the
+// estimate follows the type.
 #include "scenes/memory_budget.h"
 
 #include <unistd.h>
@@ -48,7 +49,7 @@ constexpr std::uint64_t kTrianglesPerChunk = raster::kTrianglesPerChunk;
 constexpr std::uint64_t kTrianglesPerBatch = std::uint64_t(raster::kDefaultChunksPerBatch) * kTrianglesPerChunk;
 // TileScratch per worker: the owner plane (uint32 per tile pixel, rows
 // rounded up to a power of two) plus the deferred pass's per-pixel state;
-// about 20 B per tile pixel in all (README, "Memory").
+// about 20 B per tile pixel in all (docs/memory.md).
 constexpr std::uint64_t kTileScratchBytesPerPixel = 20;
 
 bool isFlat(shading::ShadingPath path) {
