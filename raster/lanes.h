@@ -298,7 +298,7 @@ template <int N>
 //   lanes, as quantizeUnorm8 does it (x = 255 c has at most 32 significant
 //   bits, exact in double; SSE4 has no per-lane variable shift for the form
 //   above).
-// tests/raster/lane_exp_log_test.cpp checks both against exact integers at
+// tests/raster/lanes_test.cpp checks both against exact integers at
 // every rounding boundary and the 16-lane form at every float in [0, 1].
 // always_inline for the reason given at lanesPowUniformExponent.
 template <int N>

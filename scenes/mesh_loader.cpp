@@ -25,6 +25,7 @@
 #include "scenes/input_file.h"
 #include "scenes/memory_budget.h"
 #include "scenes/scene.h"
+#include "shading/vec_finite.h"
 
 namespace tessera::scenes {
 namespace {
@@ -61,8 +62,6 @@ std::string checkOffHeader(std::istream& in, std::uintmax_t fileSize) {
   }
   return {};
 }
-
-bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // Triangulate: polygons become fans in the file's face order.
 // JoinIdenticalVertices: only re-indexes vertices, faces keep their order
@@ -116,7 +115,7 @@ shading::Mesh meshFromScene(const aiScene* scene, const Assimp::Importer& import
         const aiVector3D& p = mesh.mVertices[v];
         const glm::dvec3 pRoot = glm::dvec3(rootFromNode * glm::dvec4(p.x, p.y, p.z, 1.0));
         // Checked after the transform: float overflow there counts as well.
-        if (!isFinite(pRoot) || !isFinite(glm::dvec3(glm::vec3(pRoot)))) {
+        if (!shading::allFinite(pRoot) || !shading::allFinite(glm::dvec3(glm::vec3(pRoot)))) {
           fail("mesh " + std::to_string(meshIndex) + " vertex " + std::to_string(v) + " has a non-finite position");
         }
         out.positions.push_back(glm::vec3(pRoot));
@@ -124,7 +123,7 @@ shading::Mesh meshFromScene(const aiScene* scene, const Assimp::Importer& import
           const aiVector3D& n = mesh.mNormals[v];
           const glm::dvec3 nRoot = normalMatrix * glm::dvec3(n.x, n.y, n.z);
           const double length = glm::length(nRoot);
-          if (!isFinite(nRoot) || !(length > 0.0)) {
+          if (!shading::allFinite(nRoot) || !(length > 0.0)) {
             allHaveNormals = false;  // unusable: fall back to computed smooth normals
           } else {
             normals.push_back(glm::vec3(nRoot / length));

@@ -7,42 +7,11 @@
 // (scene_file.cpp does both).
 #include "scenes/scene_parse.h"
 
-#include <optional>
-#include <stdexcept>
 #include <string>
-#include <string_view>
 
-#include <glm/mat4x4.hpp>
-#include <glm/vec4.hpp>
-
-#include "shading/lighting.h"
+#include "shading/light.h"
 
 namespace tessera::scenes::detail {
-namespace {
-
-// A light's position is checked by shading's rules, their one definition
-// (prepareLighting, shading/lighting.cpp: w is 1 or 0, a distant light's
-// direction is non-zero), and refused here naming the file and the field:
-// the light is prepared alone, every other member at its default, so what
-// is refused is the position. In double, as the ground truth prepares it:
-// there every non-zero float direction stays non-zero when squared (in
-// float one of 1e-30 squares to 0, and the float draw refuses it, naming
-// the object).
-void checkPosition(const Field& position, const glm::vec4& value) {
-  shading::LightingEnvironment alone;
-  alone.lights.emplace_back().position = value;
-  try {
-    (void)shading::prepareLighting<double>(alone, glm::dmat4(1.0), shading::Material{}, std::nullopt);
-  } catch (const std::invalid_argument& e) {
-    // Shading names the light by its index in `alone`; the field names it here.
-    std::string reason = e.what();
-    constexpr std::string_view kIndex = "lights[0]: ";
-    if (reason.starts_with(kIndex)) reason.erase(0, kIndex.size());
-    position.fail(reason);
-  }
-}
-
-}  // namespace
 
 shading::ShadingPath parseShadingPath(const Field& f) {
   using shading::ShadingPath;
@@ -63,8 +32,7 @@ shading::Light parseLight(const Field& f) {
   if (auto p = f.find("position")) {
     const auto v = p->numbers(4);
     light.position = {v[0], v[1], v[2], v[3]};
-    // Only the lecture's two cases: a point (w = 1) or a direction (w = 0).
-    checkPosition(*p, light.position);
+    if (const char* problem = shading::lightPositionProblem(light.position)) p->fail(problem);
   }
   if (auto a = f.find("ambient")) light.ambient = a->colour();
   if (auto d = f.find("diffuse")) light.diffuse = d->colour();

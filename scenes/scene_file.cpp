@@ -213,10 +213,9 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
           object.meshFile = meshPath;
           checkObjectMemory(mesh, object.mesh.positions.size(), object.mesh.indices.size() / 3,
                             object.surface.path, "the mesh");
-          // Smooth normals once at load, not per frame inside the draw.
-          if (object.mesh.normals.empty()) {
-            object.mesh.normals = shading::smoothNormals(object.mesh.positions, object.mesh.indices);
-          }
+          // The normals every later use takes (shading::vertexNormals: the
+          // draws, the double path, the GLSL export), computed once at load.
+          object.mesh.normals = shading::vertexNormals(object.mesh);
           object.name = path;
         } else if (mesh.value().is_object()) {
           object.mesh = parseShape(mesh, object.name, object.shape, [&](const Field& shape, const ShapeCounts& c) {

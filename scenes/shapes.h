@@ -2,7 +2,7 @@
 // parametric sphere, a cube, a subdivided plane and a torus.
 // Parameters -> shading::Mesh in the model frame, counter-clockwise front
 // faces seen from outside, one unit normal per vertex.
-// Does not: read scene files (scene_file.cpp checks each parameter against
+// Does not: read scene files (parse_objects.cpp checks each parameter against
 // the limits below and names the field), transform or texture.
 #pragma once
 

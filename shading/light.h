@@ -35,6 +35,13 @@ struct Light {
   std::optional<Spot> spot;
 };
 
+// Why `position` cannot be a Light's, or nullptr: only the lecture's two
+// cases, a point (w = 1) or a direction towards the light (w = 0, xyz not
+// all zero), with finite components. The one statement of the rule:
+// prepareLighting refuses such a light (naming its index), the scene
+// parser the field (naming the file). Defined in lighting.cpp.
+const char* lightPositionProblem(const glm::vec4& position);
+
 // OpenGL's glMaterial defaults.
 struct Material {
   glm::vec4 ambient{0.2f, 0.2f, 0.2f, 1.0f};

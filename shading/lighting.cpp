@@ -5,6 +5,8 @@
 // Does not: evaluate the equation (lighting.h does, per point).
 #include "shading/lighting.h"
 
+#include "shading/vec_finite.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -16,10 +18,7 @@ namespace tessera::shading {
 
 namespace {
 
-template <class T, glm::qualifier Q>
-bool finite3(const glm::vec<3, T, Q>& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
+constexpr const char* kZeroDirection = "directional light has a zero direction";
 
 [[noreturn]] void fail(std::size_t light, const std::string& what) {
   throw std::invalid_argument("lights[" + std::to_string(light) + "]: " + what);
@@ -41,26 +40,22 @@ BasicEyeLight<T> toEyeSpace(const Light& light, std::size_t index, const glm::ma
   const glm::mat<3, 3, T> linear(eyeFromLight);
 
   BasicEyeLight<T> eye;
-  // The one definition of a valid position: a scene file's lights are
-  // checked here too (scenes/parse_lights_materials.cpp prepares each
-  // position alone and reports `what` after "lights[0]: " with the file
-  // and the field).
+  if (const char* problem = lightPositionProblem(light.position)) fail(index, problem);
   const Vec3 xyz(light.position);
-  if (!finite3(xyz)) fail(index, "position is not finite");
   if (light.position.w == 1.0f) {
     eye.positional = true;
     eye.position = Vec3(eyeFromLight * Vec4(xyz, T(1)));
-  } else if (light.position.w == 0.0f) {
-    // Directional: a direction transforms with the linear part (w = 0).
-    const Vec3 direction = linear * xyz;
-    if (!(glm::dot(direction, direction) > T(0))) fail(index, "directional light has a zero direction");
-    eye.position = glm::normalize(direction);
   } else {
-    fail(index, "position w must be 0 (directional) or 1 (positional)");
+    // Directional: a direction transforms with the linear part (w = 0).
+    // Non-zero (lightPositionProblem), it can still vanish here: a
+    // singular view matrix, or a float square that underflows (1e-30).
+    const Vec3 direction = linear * xyz;
+    if (!(glm::dot(direction, direction) > T(0))) fail(index, kZeroDirection);
+    eye.position = glm::normalize(direction);
   }
 
   const glm::vec3& att = light.attenuation;
-  if (!finite3(att) || att.x < 0.0f || att.y < 0.0f || att.z < 0.0f || (att.x == 0.0f && att.y == 0.0f && att.z == 0.0f)) {
+  if (!allFinite(att) || att.x < 0.0f || att.y < 0.0f || att.z < 0.0f || (att.x == 0.0f && att.y == 0.0f && att.z == 0.0f)) {
     fail(index, "attenuation must be finite, non-negative and not all zero");
   }
   eye.attenuation = Vec3(att);
@@ -74,7 +69,7 @@ BasicEyeLight<T> toEyeSpace(const Light& light, std::size_t index, const glm::ma
     }
     if (!noCone) {
       const Vec3 axis = linear * Vec3(spot.direction);
-      if (!finite3(axis) || !(glm::dot(axis, axis) > T(0))) fail(index, "spot direction is zero");
+      if (!allFinite(axis) || !(glm::dot(axis, axis) > T(0))) fail(index, "spot direction is zero");
       eye.hasSpot = true;
       eye.spotAxis = glm::normalize(axis);
       eye.spotCosCutoff = T(std::cos(double(spot.cutoffDegrees) * (M_PI / 180.0)));
@@ -113,6 +108,13 @@ bool anySpecular(const BasicMaterialTerms<T>& terms) {
 }
 
 }  // namespace
+
+const char* lightPositionProblem(const glm::vec4& position) {
+  if (!allFinite(position)) return "position is not finite";
+  if (position.w != 0.0f && position.w != 1.0f) return "position w must be 0 (directional) or 1 (positional)";
+  if (position.w == 0.0f && position.x == 0.0f && position.y == 0.0f && position.z == 0.0f) return kZeroDirection;
+  return nullptr;
+}
 
 template <class T>
 BasicPreparedLighting<T> prepareLighting(const LightingEnvironment& environment, const glm::mat<4, 4, T>& eyeFromWorld,
