@@ -2,6 +2,7 @@
 # comparisons, primitive-ID comparison, heat maps. It compares images only:
 # no dependency on raster, shading or scenes (and none of those uses it).
 add_library(tessera_compare
+  diff_arguments.cpp
   diff_command.cpp
   heat_map.cpp
   image_compare.cpp

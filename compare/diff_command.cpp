@@ -1,9 +1,8 @@
+// diff_command.cpp — `tessera diff` run: reads the two images, compares
+// them, prints the summary, writes the JSON and heat map, and maps the test's
+// outcome to the exit status. Its command line is in diff_arguments.cpp.
 #include "compare/diff_command.h"
 
-#include "cli/command_line.h"
-#include "cli/output_file.h"
-
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -12,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/output_file.h"
 #include "compare/heat_map.h"
 #include "compare/image_compare.h"
 #include "compare/image_files.h"
@@ -21,58 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-std::string usageMessage(const std::string& message) { return message + " (see tessera diff --help)"; }
-
-// The whole of `text` as a decimal integer in [lo, hi].
-int parseInt(std::string_view what, std::string_view text, int lo, int hi) {
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    throw DiffUsageError(usageMessage(std::string(what) + ": '" + std::string(text) + "' is not an integer"));
-  }
-  if (value < lo || value > hi) {
-    throw DiffUsageError(std::string(what) + ": " + std::string(text) + " is out of range " + std::to_string(lo) +
-                         ".." + std::to_string(hi));
-  }
-  return value;
-}
-
-// The whole of `text` as a finite decimal number.
-double parseNumber(std::string_view what, std::string_view text) {
-  double value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-    throw DiffUsageError(usageMessage(std::string(what) + ": '" + std::string(text) + "' is not a number"));
-  }
-  return value;
-}
-
-std::vector<std::string_view> splitCommas(std::string_view text) {
-  std::vector<std::string_view> parts;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    parts.push_back(text.substr(start, comma - start));
-    if (comma == std::string_view::npos) return parts;
-    start = comma + 1;
-  }
-}
-
-// A threshold: "0.004", "1/255".
-double parseThreshold(std::string_view text) {
-  double value = 0;
-  if (const std::size_t slash = text.find('/'); slash != std::string_view::npos) {
-    const double num = parseNumber("--threshold", text.substr(0, slash));
-    const double den = parseNumber("--threshold", text.substr(slash + 1));
-    if (den <= 0) throw DiffUsageError("--threshold: '" + std::string(text) + "' divides by a non-positive number");
-    value = num / den;
-  } else {
-    value = parseNumber("--threshold", text);
-  }
-  if (value < 0) throw DiffUsageError("--threshold: '" + std::string(text) + "' is negative");
-  return value;
-}
 
 // --- Formatting -------------------------------------------------------------
 
@@ -436,191 +384,6 @@ int run(const DiffOptions& o, std::ostream& out, std::ostream& err) {
 }
 
 }  // namespace
-
-DiffTest parseDiffTest(std::string_view spec) {
-  DiffTest t;
-  t.spec = std::string(spec);
-  const std::size_t colon = spec.find(':');
-  const std::string_view name = spec.substr(0, colon);
-  const std::string_view args = colon == std::string_view::npos ? std::string_view() : spec.substr(colon + 1);
-  auto requireArgs = [&](const char* form) {
-    if (colon == std::string_view::npos || args.empty()) {
-      throw DiffUsageError(usageMessage("--test " + std::string(spec) + ": write " + form));
-    }
-  };
-  if (name == "exact") {
-    if (colon != std::string_view::npos) throw DiffUsageError("--test exact takes no value");
-    t.kind = DiffTest::Kind::Exact;
-  } else if (name == "psnr") {
-    requireArgs("psnr:DB (for example psnr:60)");
-    t.kind = DiffTest::Kind::Psnr;
-    t.minPsnr = parseNumber("--test psnr", args);
-  } else if (name == "threshold") {
-    requireArgs("threshold:T or threshold:T,T,T,T (8-bit levels)");
-    t.kind = DiffTest::Kind::Threshold;
-    t.threshold.clear();
-    for (std::string_view part : splitCommas(args)) t.threshold.push_back(parseInt("--test threshold", part, 0, 255));
-    if (t.threshold.size() > 4) throw DiffUsageError("--test threshold: at most 4 values (one per channel)");
-  } else if (name == "deviation") {
-    requireArgs("deviation:T,N (T 8-bit levels, N pixels)");
-    const std::vector<std::string_view> parts = splitCommas(args);
-    if (parts.size() != 2) throw DiffUsageError(usageMessage("--test " + std::string(spec) + ": write deviation:T,N"));
-    t.kind = DiffTest::Kind::Deviation;
-    t.threshold = {parseInt("--test deviation threshold", parts[0], 0, 255)};
-    t.maxDeviation = parseInt("--test deviation distance", parts[1], 0, 64);
-  } else if (name == "fuzzy") {
-    requireArgs("fuzzy:E (for example fuzzy:0.05)");
-    t.kind = DiffTest::Kind::Fuzzy;
-    t.maxFuzzyError = parseNumber("--test fuzzy", args);
-    if (t.maxFuzzyError < 0) throw DiffUsageError("--test fuzzy: the error bound must be >= 0");
-  } else {
-    throw DiffUsageError(usageMessage("--test: unknown test '" + std::string(spec) +
-                                      "' (threshold:T, deviation:T,N, fuzzy:E, psnr:DB or exact)"));
-  }
-  return t;
-}
-
-namespace {
-
-// The words of a `tessera diff` command line, before their checks.
-struct DiffWords {
-  std::vector<std::string> files;
-  std::optional<std::string> test, thresholds, mask, json, diffImage;
-  std::pair<std::string, std::string> maskIds;
-  const CLI::Option* maskIdsOption = nullptr;
-};
-
-// The diff command's options; its help is generated from them (cli/help.h).
-std::unique_ptr<CLI::App> diffApp(DiffWords& w, DiffOptions& o) {
-  auto app = cli::makeApp(
-      "diff",
-      "Compares image B with image A (PNG, EXR, TIFF: any file OpenImageIO reads) and\n"
-      "exits 0 when the chosen test passes, 1 when it fails, 2 on an error (bad usage,\n"
-      "an unreadable file, different sizes or channel layouts).\n"
-      "\n"
-      "Values are compared normalized: 8-bit files as byte/255, 16-bit as value/65535,\n"
-      "float files as stored; no transfer function is undone (render Tessera's PNG with\n"
-      "--srgb to compare with an sRGB-encoded image). RGBA against RGB compares R, G, B.\n"
-      "Positions are (x, y) with row 0 at the top.\n"
-      "\n"
-      "The summary gives per channel and overall the mean abs difference, RMSE, max abs\n"
-      "difference and PSNR = 20 log10(1 / RMSE) (peak 1.0), the worst pixel with both\n"
-      "values, and how many pixels have some channel off by more than each threshold.",
-      "Example: tessera diff mine.png tessera.png --test deviation:2,1 --diff-image d.png");
-  cli::required(app->add_option("files", w.files, "the two images: A (the reference) and B")->type_name("A B"));
-  cli::addValue(*app, "--test", w.test, "SPEC",
-                "the pass/fail test (default threshold:1):\n"
-                "  threshold:T[,T...]  every channel within T 8-bit levels\n"
-                "                      (one T, or one per channel);\n"
-                "                      dEQP intThresholdCompare\n"
-                "  deviation:T,N       as threshold:T, but a pixel also\n"
-                "                      passes if A's value lies within T\n"
-                "                      of a B pixel at most N pixels away\n"
-                "                      in x and y and B's value within T\n"
-                "                      of such an A pixel (both ways);\n"
-                "                      absorbs edge-rule differences;\n"
-                "                      dEQP intThresholdPositionDeviation-\n"
-                "                      Compare\n"
-                "  fuzzy:E             dEQP fuzzyCompare error <= E (dEQP\n"
-                "                      suggests 0.02..0.05); RGB(A) only;\n"
-                "                      deterministic: every pixel, fixed\n"
-                "                      sample grid (see docs/diff.md)\n"
-                "  psnr:DB             overall PSNR >= DB decibels\n"
-                "  exact               every value equal (the only test,\n"
-                "                      and the default, for ID images)\n"
-                "8-bit levels: values as round(clamp(v,0,1)*255), the stored\n"
-                "bytes of an 8-bit file. A pixel with NaN or Inf in one\n"
-                "image only fails every test.");
-  cli::addValue(*app, "--threshold", w.thresholds, "LIST",
-                "thresholds for the pixel counts, normalized values or\n"
-                "fractions, comma-separated (default 0,1/255,8/255)");
-  cli::addValue(*app, "--mask", w.mask, "alpha", "compare only pixels whose alpha is > 0 in both images");
-  w.maskIdsOption = app->add_option("--mask-ids", w.maskIds,
-                                    "compare only pixels covered in both primitive-ID images\n"
-                                    "(tessera render --primitive-ids; 4294967295 = none)")
-                        ->type_name("A_IDS B_IDS");
-  cli::addFlag(*app, "--ids", o.ids,
-               "A and B are primitive-ID images (one uint32 channel;\n"
-               "detected without --ids too): exact compare, mismatches\n"
-               "split into covered only in A, only in B, and a different\n"
-               "triangle");
-  cli::addValue(*app, "--json", w.json, "PATH|-",
-                "write the results as JSON to PATH, or to stdout with '-'\n"
-                "(the summary then goes to stderr)");
-  cli::addValue(*app, "--diff-image", w.diffImage, "PATH",
-                "write a heat map (8-bit sRGB RGB, .png recommended): per\n"
-                "pixel the largest channel difference d on the viridis\n"
-                "ramp at log2(1 + 255 d) / 8 (1 level = 1/8, 15 levels =\n"
-                "1/2, 255 = top); pixels failing the test red; equal pixels\n"
-                "grey (A's luminance); outside the mask black. ID images:\n"
-                "orange only in A, blue only in B, red another triangle");
-  cli::addFlag(*app, "-h,--help", o.help, "show this help");
-  return app;
-}
-
-}  // namespace
-
-DiffOptions parseDiffArguments(std::span<const std::string> args) {
-  DiffWords w;
-  DiffOptions o;
-  // The App stays alive to the end: w.maskIdsOption points into it.
-  const auto app = diffApp(w, o);
-  cli::parse(*app, args);
-  auto& [files, test, thresholds, mask, json, diffImage, maskIds, maskIdsOption] = w;
-
-  for (const auto& [option, value] : {std::pair{"--test", &test}, std::pair{"--threshold", &thresholds},
-                                      std::pair{"--mask", &mask}, std::pair{"--json", &json},
-                                      std::pair{"--diff-image", &diffImage}}) {
-    if (*value && (*value)->empty()) throw DiffUsageError(std::string(option) + ": empty value");
-  }
-  if (test) {
-    o.test = parseDiffTest(*test);
-    o.testGiven = true;
-  }
-  if (thresholds) {
-    o.thresholds.clear();
-    o.thresholdTexts.clear();
-    for (std::string_view part : splitCommas(*thresholds)) {
-      o.thresholds.push_back(parseThreshold(part));
-      o.thresholdTexts.emplace_back(part);
-    }
-  }
-  if (mask) {
-    if (*mask != "alpha") throw DiffUsageError(usageMessage("--mask: '" + *mask + "' is not a mask (use --mask alpha)"));
-    o.maskAlpha = true;
-  }
-  if (maskIdsOption->count() > 0) {
-    if (maskIds.first.empty() || maskIds.second.empty()) throw DiffUsageError("--mask-ids: empty file name");
-    o.maskIds = std::pair{fs::path(maskIds.first), fs::path(maskIds.second)};
-  }
-  o.json = json;
-  if (diffImage) o.diffImage = fs::path(*diffImage);
-  if (o.help) return o;
-  if (files.size() != 2) {
-    throw DiffUsageError(usageMessage("want two images A B, got " + std::to_string(files.size())));
-  }
-  o.a = files[0];
-  o.b = files[1];
-  // An output written over an input would destroy what was compared, and
-  // two outputs in one file would leave only one (symlinks and hard links
-  // count as the same file: cli/output_file.h).
-  std::vector<cli::PathRole> outputs, inputs{{"image A", o.a}, {"image B", o.b}};
-  if (o.json && *o.json != "-") outputs.push_back({"--json", fs::path(*o.json)});
-  if (o.diffImage) outputs.push_back({"--diff-image", *o.diffImage});
-  if (o.maskIds) {
-    inputs.push_back({"--mask-ids A_IDS", o.maskIds->first});
-    inputs.push_back({"--mask-ids B_IDS", o.maskIds->second});
-  }
-  if (auto conflict = cli::findPathConflict(outputs, inputs)) throw DiffUsageError(*conflict);
-  if (o.ids) o.test = o.testGiven ? o.test : parseDiffTest("exact");
-  return o;
-}
-
-std::string diffHelp() {
-  DiffWords words;
-  DiffOptions unused;
-  return diffApp(words, unused)->help();
-}
 
 int runDiff(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
