@@ -4,6 +4,7 @@ add_library(tessera_raster
   clear.cpp
   clip.cpp
   depth_convention.cpp
+  front_end.cpp
   framebuffer.cpp
   index_validation.cpp
   isa.cpp

@@ -88,43 +88,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   const std::size_t chunkCount = chunkRanges.size();  // ceil(triangleCount / kTrianglesPerChunk)
   const std::size_t batchChunks = std::size_t(chunksPerBatch_);
   const std::size_t batchCount = (chunkCount + batchChunks - 1) / batchChunks;
-  // 1. Vertex stage, where the index order allows, over the vertices each
-  // chunk (or else each batch) indexes, so a draw holds those of one chunk
-  // per worker (or of one batch), not the mesh's. A vertex in two ranges is
-  // shaded twice, to the same values (shading and snapping depend on the
-  // vertex alone). The finest grain whose ranges do not shade the vertices
-  // more than 1.25 times over in all is taken:
-  // - per chunk: each chunk's task shades its range just before setting up
-  //   its triangles, so the outputs are read by the core that wrote them
-  //   (written by one core and read by another they cost a 69k-triangle
-  //   mesh's setup 1.6x its one-thread time at 2 threads);
-  // - per batch, on all threads, before the batch's setup: a grid mesh whose
-  //   rows are about a chunk long (a sphere's rings) has chunks overlapping
-  //   by half, its batches by a thirty-second;
-  // - else (an index order without locality) every vertex once, before the
-  //   first batch.
-  std::size_t chunkTotal = 0, chunkLargest = 0;
-  for (const IndexRange& range : chunkRanges) {
-    chunkTotal += range.end - range.begin;
-    chunkLargest = std::max(chunkLargest, range.end - range.begin);
-  }
-  batchRanges_.resize(batchCount);
-  std::size_t batchTotal = 0, batchLargest = 0;
-  for (std::size_t b = 0; b < batchCount; ++b) {
-    IndexRange range = chunkRanges[b * batchChunks];
-    for (std::size_t c = b * batchChunks + 1; c < std::min(chunkCount, (b + 1) * batchChunks); ++c) {
-      range.begin = std::min(range.begin, chunkRanges[c].begin);
-      range.end = std::max(range.end, chunkRanges[c].end);
-    }
-    batchRanges_[b] = range;
-    batchTotal += range.end - range.begin;
-    batchLargest = std::max(batchLargest, range.end - range.begin);
-  }
-  const std::size_t tolerated = vertices.size() + vertices.size() / 4;
-  enum class VertexGrain { Chunk, Batch, All };
-  const VertexGrain grain = chunkTotal <= tolerated   ? VertexGrain::Chunk
-                            : batchTotal <= tolerated ? VertexGrain::Batch
-                                                      : VertexGrain::All;
+  // 1. Vertex stage, per chunk, per batch or for all vertices (planVertexStage).
+  const VertexPlan plan = planVertexStage(chunkRanges, vertices.size());
   StageTimer timer;
   constexpr std::size_t kStride = 4 + std::size_t(kVertexVaryings);
   const Viewport viewport{fb.width(), fb.height(), state.clipDepth};
@@ -139,12 +104,12 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     stats_.verticesShaded += last - first;
     stats_.msVertex += timer.lapMs();
   };
-  if (grain == VertexGrain::Chunk) {
+  if (plan.grain == VertexGrain::Chunk) {
     if (chunkVertices_.size() != workers) chunkVertices_.resize(workers);
-    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(chunkLargest, kStride);
-    stats_.verticesShaded += chunkTotal;
-  } else if (grain == VertexGrain::Batch) {
-    sharedVertices_.resize(batchLargest, kStride);
+    for (VertexStageBuffers& buffers : chunkVertices_) buffers.resize(plan.chunkLargest, kStride);
+    stats_.verticesShaded += plan.chunkTotal;
+  } else if (plan.grain == VertexGrain::Batch) {
+    sharedVertices_.resize(plan.batchLargest, kStride);
   } else {
     sharedVertices_.resize(vertices.size(), kStride);
     shadeShared(0, vertices.size());
@@ -158,8 +123,8 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   }
   for (std::size_t b = 0; b < batchCount; ++b) {
     const std::size_t firstChunk = b * batchChunks, batchChunkCount = std::min(chunkCount - firstChunk, batchChunks);
-    if (grain == VertexGrain::Batch) shadeShared(batchRanges_[b].begin, batchRanges_[b].end);
-    const std::size_t sharedBase = grain == VertexGrain::Batch ? batchRanges_[b].begin : 0;
+    if (plan.grain == VertexGrain::Batch) shadeShared(batchRanges_[b].begin, batchRanges_[b].end);
+    const std::size_t sharedBase = plan.grain == VertexGrain::Batch ? batchRanges_[b].begin : 0;
 
     // 2. Assembly, clipping, setup and binning, per chunk of triangles (with
     // the chunk's vertex stage first when it has its own). The section's
@@ -178,7 +143,7 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         const SnappedVertex* snapped = sharedVertices_.snapped.data();
         const std::uint8_t* inside = sharedVertices_.inside.data();
         std::size_t base = sharedBase;  // vertex i is at i - base
-        if (grain == VertexGrain::Chunk) {
+        if (plan.grain == VertexGrain::Chunk) {
           const IndexRange range = chunkRanges[firstChunk + c];
           VertexStageBuffers& own = chunkVertices_[worker];
           shadeVertexRangeAt(vertices, range.begin, range.end, vs, viewport, own.outputs.data(), own.snapped.data(),
@@ -191,42 +156,9 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         }
         const std::size_t t0 = (firstChunk + c) * kTrianglesPerChunk;
         const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
-        for (std::size_t t = t0; t < t1; ++t) {
-          const std::size_t i0 = indices[3 * t] - base, i1 = indices[3 * t + 1] - base, i2 = indices[3 * t + 2] - base;
-          const float* const corners[3] = {outputs + i0 * kStride, outputs + i1 * kStride, outputs + i2 * kStride};
-          const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
-          const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
-          if (inside[i0] & inside[i1] & inside[i2]) {
-            // Trivially accepted: the clipper would return the corners
-            // unchanged. Setup's own rejection first, on the snapped corners
-            // in place: most triangles of a dense mesh are back faces or fall
-            // between pixel centres, and need no corner records.
-            if (!snappedTriangleKept(snapped[i0], snapped[i1], snapped[i2], viewport, state.cull)) continue;
-            const SnappedVertex corner[3] = {snapped[i0], snapped[i1], snapped[i2]};
-            const float* const varyings[3] = {
-                cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
-                cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
-            setupSnappedTriangle(corner, varyings, kVaryings, viewport, state.cull, primitiveId, chunk);
-            continue;
-          }
-          auto setup = [&](const float* a, const float* b, const float* d) {
-            setupTriangle(a, b, d, kVaryings, viewport, state.cull, primitiveId, chunk);
-          };
-          if (cornerOwn) {
-            // The clipper takes [x, y, z, w, varyings...] per corner: assembled
-            // from the shared position and the corner's own varyings.
-            float assembled[3][kClipStride];
-            const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
-            for (int k = 0; k < 3; ++k) {
-              std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
-              std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings,
-                          sizeof(float) * std::size_t(kVaryings));
-            }
-            clipTriangle(assembledCorners, viewport, scratch, setup);
-          } else {
-            clipTriangle(corners, viewport, scratch, setup);
-          }
-        }
+        setupChunkTriangles<kStride, kVaryings>(ChunkVertices{outputs, snapped, inside, base}, indices, t0, t1,
+                                                 cornerVaryings, viewport, state.cull, firstPrimitiveId, scratch,
+                                                 chunk);
         binChunk(grid, chunk);
         rangeSetupMs += taskTimer.lapMs();
       }
@@ -234,19 +166,55 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
       setupTaskMs_[worker] += rangeSetupMs;
     });
     for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
-    const double sectionMs = timer.lapMs();
-    double vertexSum = 0, setupSum = 0;
-    for (std::size_t w = 0; w < workers; ++w) {
-      vertexSum += vertexTaskMs_[w];
-      setupSum += setupTaskMs_[w];
-    }
-    const double vertexShare = vertexSum + setupSum > 0 ? vertexSum / (vertexSum + setupSum) : 0.0;
-    stats_.msVertex += sectionMs * vertexShare;
-    stats_.msSetup += sectionMs * (1.0 - vertexShare);
+    addSetupSectionMs(timer.lapMs());
 
     // 3. Rasterization and shading of the batch.
     rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), b == 0,
                     timer);
+  }
+}
+
+template <std::size_t kStride, int kVaryings>
+void Renderer::setupChunkTriangles(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
+                                   std::size_t t1, const float* cornerVaryings, const Viewport& viewport,
+                                   CullMode cull, std::uint32_t firstPrimitiveId, ClipScratch& scratch,
+                                   SetupChunk& chunk) {
+  constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
+  for (std::size_t t = t0; t < t1; ++t) {
+    const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
+    const float* const corners[3] = {v.outputs + i0 * kStride, v.outputs + i1 * kStride, v.outputs + i2 * kStride};
+    const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
+    const float* const cornerOwn = cornerVaryings ? cornerVaryings + 3 * t * std::size_t(kVaryings) : nullptr;
+    if (v.inside[i0] & v.inside[i1] & v.inside[i2]) {
+      // Trivially accepted: the clipper would return the corners
+      // unchanged. Setup's own rejection first, on the snapped corners
+      // in place: most triangles of a dense mesh are back faces or fall
+      // between pixel centres, and need no corner records.
+      if (!snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) continue;
+      const SnappedVertex corner[3] = {v.snapped[i0], v.snapped[i1], v.snapped[i2]};
+      const float* const varyings[3] = {
+          cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
+          cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
+      setupSnappedTriangle(corner, varyings, kVaryings, viewport, cull, primitiveId, chunk);
+      continue;
+    }
+    auto setup = [&](const float* a, const float* b, const float* d) {
+      setupTriangle(a, b, d, kVaryings, viewport, cull, primitiveId, chunk);
+    };
+    if (cornerOwn) {
+      // The clipper takes [x, y, z, w, varyings...] per corner: assembled
+      // from the shared position and the corner's own varyings.
+      float assembled[3][kClipStride];
+      const float* const assembledCorners[3] = {assembled[0], assembled[1], assembled[2]};
+      for (int k = 0; k < 3; ++k) {
+        std::memcpy(assembled[k], corners[k], 4 * sizeof(float));
+        std::memcpy(assembled[k] + 4, cornerOwn + std::size_t(k) * kVaryings,
+                    sizeof(float) * std::size_t(kVaryings));
+      }
+      clipTriangle(assembledCorners, viewport, scratch, setup);
+    } else {
+      clipTriangle(corners, viewport, scratch, setup);
+    }
   }
 }
 

@@ -187,6 +187,34 @@ class Renderer {
   void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                      std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges, const VS& vs,
                      const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
+  // Where the vertex stage runs (front_end.cpp, planVertexStage): per
+  // chunk, per batch, or every vertex once before the first batch.
+  enum class VertexGrain { Chunk, Batch, All };
+  struct VertexPlan {
+    VertexGrain grain;
+    std::size_t chunkTotal, chunkLargest;  // vertices the chunks index: summed, the most of one chunk
+    std::size_t batchLargest;              // the most one batch indexes
+  };
+  // The grain of a draw whose chunks index `chunkRanges` of `vertexCount`
+  // vertices; fills batchRanges_ (one range per batch of chunksPerBatch_).
+  VertexPlan planVertexStage(std::span<const IndexRange> chunkRanges, std::size_t vertexCount);
+  // A setup section's wall time, split between msVertex and msSetup in the
+  // ratio of the per-worker task times (vertexTaskMs_, setupTaskMs_).
+  void addSetupSectionMs(double sectionMs);
+  // The vertex stage's outputs a chunk's triangles read: vertex i at index
+  // i - base of each array.
+  struct ChunkVertices {
+    const float* outputs;
+    const SnappedVertex* snapped;
+    const std::uint8_t* inside;
+    std::size_t base;
+  };
+  // Assembly, clipping and setup of triangles [t0, t1) into `chunk`.
+  template <std::size_t kStride, int kVaryings>
+  static void setupChunkTriangles(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
+                                  std::size_t t1, const float* cornerVaryings, const Viewport& viewport,
+                                  CullMode cull, std::uint32_t firstPrimitiveId, ClipScratch& scratch,
+                                  SetupChunk& chunk);
   // The vertex stage's output for a range of vertices: vertex i at index
   // i - first of each array.
   struct alignas(64) VertexStageBuffers {  // one cache line per worker's (TileScratch, tile_job.h)
