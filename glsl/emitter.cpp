@@ -5,6 +5,8 @@
 // prepareLighting), unrolled per light with each light's kind known.
 #include "glsl/emitter.h"
 
+#include "glsl/geometry_export.h"
+
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -435,11 +437,12 @@ const char* depthFuncName(raster::DepthFunc func) {
 
 }  // namespace
 
-std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgram>& programs) {
+std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgram>& programs,
+                         const std::optional<std::string>& sceneReference) {
   using json = nlohmann::ordered_json;
   json j;
   j["generator"] = "tessera glsl";
-  j["scene"] = scene.file.empty() ? json(nullptr) : json(scene.file.string());
+  j["scene"] = sceneReference ? json(*sceneReference) : json(nullptr);
   j["image"] = {{"width", scene.image.width},
                 {"height", scene.image.height},
                 {"background", {scene.image.background.r, scene.image.background.g, scene.image.background.b,
@@ -453,6 +456,12 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
                  {"clip_depth", zeroToOne ? "zero_to_one" : "negative_one_to_one"},
                  {"reversed_z", scene.cameraSettings.depth.reversed},
                  {"clear_depth", raster::clearDepth(scene.cameraSettings.depth)}};
+  // What `tessera render` clears to before the first object: the colour
+  // plane to the background, depth to clear_depth, IDs to "no triangle".
+  j["clear"] = {{"color", {scene.image.background.r, scene.image.background.g, scene.image.background.b,
+                           scene.image.background.a}},
+                {"depth", raster::clearDepth(scene.cameraSettings.depth)},
+                {"primitive_id", raster::kNoPrimitive}};
   j["conventions"] = {
       {"clip_space",
        zeroToOne ? "z in [0, w] (the camera's clip_depth zero_to_one: Vulkan's and Direct3D's; in OpenGL "
@@ -512,6 +521,27 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
         {"vertices", p.layout.indexed ? object.mesh.positions.size() : 3 * triangles},
         {"indices", p.layout.indexed ? object.mesh.indices.size() : 0},
         {"attributes", attributes}};
+    const GeometryLayout g = geometryLayout(object, p);
+    json accessors = json::object();
+    for (const VertexAttribute& a : p.layout.attributes) {
+      accessors[a.name] = {{"location", a.location},
+                           {"byte_offset", a.offsetFloats * 4},
+                           {"component_type", "float32"},
+                           {"type", "vec" + std::to_string(a.components)},
+                           {"count", g.vertexCount}};
+    }
+    program["geometry"] = {
+        {"uri", g.uri},
+        {"byte_length", g.totalBytes()},
+        {"byte_order", "little_endian"},
+        {"vertex_buffer_view", {{"byte_offset", 0}, {"byte_length", g.vertexBytes()}, {"byte_stride", g.vertexStride}}},
+        {"index_buffer_view", g.indexCount ? json{{"byte_offset", g.vertexBytes()}, {"byte_length", g.indexBytes()}}
+                                           : json(nullptr)},
+        {"attributes", accessors},
+        {"indices", g.indexCount ? json{{"component_type", "uint32"}, {"count", g.indexCount}} : json(nullptr)},
+        {"mode", "triangles"},
+        {"draw", g.indexCount ? json{{"call", "elements"}, {"count", g.indexCount}}
+                              : json{{"call", "arrays"}, {"count", g.vertexCount}}}};
     program["first_primitive_id"] = p.firstPrimitiveId;
     json uniforms = json::object();
     for (const Uniform& u : p.uniforms) {
@@ -535,37 +565,6 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
   }
   j["programs"] = list;
   return j.dump(2) + "\n";
-}
-
-VertexData buildVertexData(const scenes::SceneObject& object, const GlslProgram& program) {
-  const shading::Mesh& mesh = object.mesh;
-  VertexData data;
-  if (program.layout.indexed) {
-    // The vertex array the Gouraud and Phong draws take (shading::litVertices).
-    const std::vector<shading::LitVertex> vertices = shading::litVertices(mesh);
-    data.vertices.reserve(vertices.size() * 6);
-    for (const shading::LitVertex& v : vertices) {
-      data.vertices.insert(data.vertices.end(), {v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z});
-    }
-    data.indices = mesh.indices;
-    return data;
-  }
-  // As shading/flat_shader.h buildFlatVertices and flat_constant_shader.h
-  // buildFaceColors: the face normal and centroid in the model frame.
-  const bool centroid = program.path == ShadingPath::FlatConstant;
-  data.vertices.reserve(mesh.indices.size() * std::size_t(program.layout.floatsPerVertex));
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const glm::vec3& p0 = mesh.positions.at(mesh.indices[t]);
-    const glm::vec3& p1 = mesh.positions.at(mesh.indices[t + 1]);
-    const glm::vec3& p2 = mesh.positions.at(mesh.indices[t + 2]);
-    const glm::vec3 n = shading::faceNormal(p0, p1, p2);
-    const glm::vec3 c = (p0 + p1 + p2) / 3.0f;
-    for (const glm::vec3* p : {&p0, &p1, &p2}) {
-      data.vertices.insert(data.vertices.end(), {p->x, p->y, p->z, n.x, n.y, n.z});
-      if (centroid) data.vertices.insert(data.vertices.end(), {c.x, c.y, c.z});
-    }
-  }
-  return data;
 }
 
 }  // namespace tessera::glsl

@@ -6,7 +6,7 @@
 // vertex layout the shaders read.
 // Inputs: a parsed scenes::Scene -> one GlslProgram per object, and the JSON
 // description of them all (uniformsJson); the vertex data an object's layout
-// asks for (buildVertexData).
+// asks for is geometry_export.h's.
 // Does not: compile, run or validate the shaders (osmesa_renderer.h runs the
 // 330 ones; tests/glsl validates the 450 ones with glslangValidator), or
 // write files (glsl_command.h).
@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,17 +75,9 @@ std::string programStem(const GlslProgram& program);
 
 // The description of all programs as JSON (uniform values, std140 offsets of
 // the 450 block, vertex layouts, raster state, conventions); deterministic.
-std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgram>& programs);
-
-struct VertexData {
-  std::vector<float> vertices;         // interleaved, layout.floatsPerVertex per vertex
-  std::vector<std::uint32_t> indices;  // empty when !layout.indexed
-};
-
-// The vertex data of `object` in `program.layout`: positions and normals
-// (the mesh's, or shading::smoothNormals as Tessera uses), or for the flat
-// paths the expanded mesh with shading::faceNormal per face (and its
-// centroid for flat_constant) computed exactly as Tessera's application side.
-VertexData buildVertexData(const scenes::SceneObject& object, const GlslProgram& program);
+// `sceneReference` is written as "scene" (null when absent): tessera glsl
+// passes the scene file's path relative to the output folder.
+std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgram>& programs,
+                         const std::optional<std::string>& sceneReference = std::nullopt);
 
 }  // namespace tessera::glsl

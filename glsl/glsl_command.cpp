@@ -9,6 +9,7 @@
 #include "cli/command_line.h"
 #include "cli/output_file.h"
 #include "glsl/emitter.h"
+#include "glsl/geometry_export.h"
 #include "scenes/cli_args.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
@@ -40,6 +41,8 @@ std::unique_ptr<CLI::App> glslApp(GlslWords& w, GlslOptions& r) {
       "eye-space lights, material products), the 450 block's std140 offsets, the vertex\n"
       "layout (indexed position+normal; flat paths: 3 vertices per triangle with the face\n"
       "normal, and the centroid for flat_constant), raster state and conventions.\n"
+      "DIR/object<i>.bin: the exact vertex (and index) data Tessera draws for the object,\n"
+      "little-endian, described in uniforms.json (\"geometry\": buffer views and accessors).\n"
       "DIR is created if missing; existing files of these names are replaced.",
       "Exit status: 0 success, 1 input or output error, 2 usage error.");
   cli::required(cli::addValue(*app, "scene", w.scene, "SCENE.json", "the scene file"));
@@ -110,8 +113,14 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
       stage(stem + ".330.frag", p.fragment330);
       stage(stem + ".450.vert", p.vertex450);
       stage(stem + ".450.frag", p.fragment450);
+      const scenes::SceneObject& object = loaded.objects[p.object];
+      stage(geometryLayout(object, p).uri, geometryBytes(buildVertexData(object, p)));
     }
-    stage("uniforms.json", uniformsJson(loaded, programs));
+    // The scene as seen from the output folder, so that the bytes do not
+    // depend on how (or from where) the command line spelled the path.
+    const std::string sceneReference =
+        fs::relative(fs::weakly_canonical(scene), fs::weakly_canonical(output)).generic_string();
+    stage("uniforms.json", uniformsJson(loaded, programs, sceneReference));
     for (cli::StagedFile& f : files) f.commit();
     err << "tessera glsl: " << output.string() << ": " << programs.size() << " program(s), " << files.size()
         << " files\n";

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "glsl/emitter.h"
+#include "glsl/geometry_export.h"
 
 namespace tessera::glsl {
 

@@ -1,7 +1,7 @@
 # tessera_glsl_tests: the GLSL emitter by hand-checked properties, the
 # `tessera glsl` command, and (when glslangValidator is installed, Debian's
 # glslang-tools) every reference scene's emitted shaders validated.
-add_executable(tessera_glsl_tests emitter_test.cpp glsl_command_test.cpp)
+add_executable(tessera_glsl_tests emitter_test.cpp geometry_export_test.cpp glsl_command_test.cpp)
 target_link_libraries(tessera_glsl_tests PRIVATE
   tessera_glsl tessera_test_support nlohmann_json::nlohmann_json GTest::gtest_main tessera_warnings)
 find_program(TESSERA_GLSLANG_VALIDATOR glslangValidator)

@@ -48,7 +48,7 @@ TEST(GlslCommand, WritesShadersAndUniformsByteIdenticallyEachRun) {
     EXPECT_EQ(readFile(entry.path()), readFile(dir / "b" / entry.path().filename())) << entry.path();
     ++files;
   }
-  EXPECT_EQ(files, 5 * 4 + 1);  // 5 objects x 4 shaders + uniforms.json
+  EXPECT_EQ(files, 5 * 5 + 1);  // 5 objects x (4 shaders + geometry) + uniforms.json
   const nlohmann::json j = nlohmann::json::parse(readFile(dir / "a" / "uniforms.json"));
   ASSERT_EQ(j["programs"].size(), 5u);
   EXPECT_EQ(j["programs"][1]["two_sided"], true);  // the panel with a back material
