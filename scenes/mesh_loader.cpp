@@ -63,7 +63,10 @@ std::string checkOffHeader(std::istream& in, std::uintmax_t fileSize) {
   return {};
 }
 
-// Triangulate: polygons become fans in the file's face order.
+// Triangulate: assimp's rule (5.2): a quad is split along the diagonal from
+// its reflex corner (corner 0 when convex) into (r, r+1, r+2), (r, r+2, r+3),
+// a larger polygon by ear clipping; each polygon's triangles are consecutive,
+// in the file's face order (glsl/README.md, "Triangulation").
 // JoinIdenticalVertices: only re-indexes vertices, faces keep their order
 // (OBJ stores positions and normals separately; assimp first unrolls them).
 // ValidateDataStructure: assimp's own checks, so that a broken file fails

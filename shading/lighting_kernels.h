@@ -17,8 +17,10 @@
 // as the per-vertex shaders do).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstring>
+#include <utility>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -104,27 +106,19 @@ inline constexpr LightingFeatures lightingFeaturesOfKey(int key) {
   return LightingFeatures{(key & 4) != 0, (key & 2) != 0, (key & 1) != 0};
 }
 
-using LightPointsTable = LightPointsFn[8];
+using LightPointsTable = std::array<LightPointsFn, 8>;
 
-// Defines `const LightPointsTable& lightPointsKernels()` in namespace NS,
-// entries under the target attribute TARGET with WIDTH lanes.
-#define TESSERA_DEFINE_LIGHTING_KERNELS(NS, TARGET, WIDTH)                                                      \
-  namespace tessera::shading::NS {                                                                               \
-  namespace {                                                                                                    \
-  template <int kKey>                                                                                            \
-  TARGET void lightPoints(const PreparedLighting& lighting, const MaterialTerms& material, bool negateNormals,    \
-                          const EyePoints& points, std::byte* out, std::size_t outStride) {                     \
-    lightPointsBody<lightingFeaturesOfKey(kKey), (WIDTH)>(lighting, material, negateNormals, points, out,       \
-                                                          outStride);                                           \
-  }                                                                                                              \
-  }                                                                                                              \
-  const LightPointsTable& lightPointsKernels() {                                                                 \
-    static constexpr LightPointsTable kTable = {&lightPoints<0>, &lightPoints<1>, &lightPoints<2>,               \
-                                                &lightPoints<3>, &lightPoints<4>, &lightPoints<5>,               \
-                                                &lightPoints<6>, &lightPoints<7>};                               \
-    return kTable;                                                                                               \
-  }                                                                                                              \
-  }
+// A target's table, entry k = lightPointsBody for lightingFeaturesOfKey(k).
+// `Target` (one struct per lighting_kernels_<isa>.cpp) has a static member
+// template `lightPoints<kKey>` that carries the target attribute, which
+// must be written on the entry itself: the only line a target's file
+// repeats (as shadeKernelTable does for pass 2, builtin_shaders.h).
+template <class Target>
+constexpr LightPointsTable lightPointsKernelTable() {
+  return []<int... kKey>(std::integer_sequence<int, kKey...>) {
+    return LightPointsTable{&Target::template lightPoints<kKey>...};
+  }(std::make_integer_sequence<int, 8>{});
+}
 
 namespace scalar { const LightPointsTable& lightPointsKernels(); }
 namespace sse4 { const LightPointsTable& lightPointsKernels(); }
