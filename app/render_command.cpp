@@ -243,6 +243,7 @@ void returnFreedMemoryToTheSystem() {
 int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream& err) {
   const auto runStart = std::chrono::steady_clock::now();
   Scene scene = args.scene ? loadSceneFile(*args.scene, args.maxMemory) : defaultScene();
+  for (const std::string& warning : scene.warnings) err << "tessera render: warning: " << warning << "\n";
   if (args.size) setImageSize(scene, args.size->first, args.size->second);
   // The whole run's estimate against --max-memory, before the prepared
   // arrays, the framebuffer and the renderer's buffers are allocated.

@@ -87,6 +87,7 @@ int runGlslCommand(std::span<const std::string> args, std::ostream& out, std::os
     const fs::path& scene = *options.scene;
     const fs::path& output = *options.output;
     scenes::Scene loaded = scenes::loadSceneFile(scene);
+    for (const std::string& warning : loaded.warnings) err << "tessera glsl: warning: " << warning << "\n";
     if (options.size) scenes::setImageSize(loaded, options.size->first, options.size->second);
     std::vector<GlslProgram> programs;
     try {

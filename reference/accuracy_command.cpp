@@ -260,6 +260,7 @@ void progress(std::ostream& err, std::size_t done, std::size_t total, double ela
 
 int run(const AccuracyOptions& args, std::ostream& err) {
   scenes::Scene base = scenes::loadSceneFile(*args.scene);
+  for (const std::string& warning : base.warnings) err << "tessera accuracy: warning: " << warning << "\n";
   if (args.size) scenes::setImageSize(base, args.size->first, args.size->second);
   const int w = base.image.width, h = base.image.height;
   const std::string sceneName = args.scene->stem().string();

@@ -82,6 +82,7 @@ namespace {
 
 int render(const TruthOptions& args, std::ostream& err) {
   scenes::Scene scene = args.scene ? scenes::loadSceneFile(*args.scene) : scenes::defaultScene();
+  for (const std::string& warning : scene.warnings) err << "tessera truth: warning: " << warning << "\n";
   if (args.size) scenes::setImageSize(scene, args.size->first, args.size->second);
   const auto start = std::chrono::steady_clock::now();
   const TruthRenderer truth(scene);

@@ -13,6 +13,7 @@ add_library(tessera_scenes
   parse_lights_materials.cpp
   parse_objects.cpp
   render.cpp
+  depth_precision.cpp
   scene_file.cpp
   shapes.cpp
 )

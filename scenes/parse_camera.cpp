@@ -81,27 +81,8 @@ CameraSettings parseCamera(const Field& f) {
     }
     if (!(cam.zNear > 0.0f)) (f.find("near") ? *f.find("near") : f).fail("near must be > 0 for a perspective camera");
     if (!(cam.zFar > cam.zNear)) farField().fail("far must be > near");
-    // Float depth: window depth is about 1 - near / d (far >> near), which
-    // rounds to 1, the far plane, where a "less" test against the cleared
-    // depth drops the fragment, once d passes ~near * 2^24; with near below
-    // far * 2^-20 that happens inside [near, far] (2^-20, not 2^-24: 16 ulps
-    // of margin for the rounding of interpolated depth; a near of 1e-45
-    // used to give an empty image). Reversed depth in the OpenGL range has
-    // the same limit (its clip z is -d + 2 near, rounded to float).
-    // Reversed depth in [0, w] stores ~near / d instead, a float of full
-    // relative precision down to near / far: only that must stay a normal
-    // float (2^-100 leaves 2^26 of margin above FLT_MIN for the depth row's
-    // entry near / (far - near) and its products).
-    const bool reversedZeroToOne = cam.depth.reversed && cam.depth.range == raster::ClipDepthRange::ZeroToOne;
-    const int exponent = reversedZeroToOne ? -100 : -20;
-    if (!(double(cam.zNear) >= std::ldexp(double(cam.zFar), exponent))) {
-      (f.find("near") ? *f.find("near") : f)
-          .fail("near must be >= far * 2^" + std::to_string(exponent) + " = " +
-                formatNumber(std::ldexp(double(cam.zFar), exponent)) +
-                (reversedZeroToOne ? " (near / far must be a normal float for reversed depth)"
-                                   : " (float depth cannot tell farther depths from the far plane; "
-                                     "\"reversed_z\": true with \"clip_depth\": \"zero_to_one\" allows near down to far * 2^-100)"));
-    }
+    // No lower limit on near / far: a near far below far renders as an
+    // OpenGL driver renders it, with a warning (depth_precision.h).
   } else {
     if (auto l = f.find("left")) cam.left = l->numberFloat();
     if (auto r = f.find("right")) cam.right = r->numberFloat();

@@ -87,6 +87,9 @@ struct Scene {
   raster::RasterState raster;
   shading::LightingEnvironment lighting;
   std::vector<SceneObject> objects;
+  // What renders but not as well as the user may expect ("FILE: field:
+  // why", e.g. scenes/depth_precision.h); the commands print each on stderr.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace tessera::scenes

@@ -14,6 +14,8 @@
 // Does not: render, or write anything.
 #include "scenes/scene_file.h"
 
+#include "scenes/depth_precision.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -234,6 +236,7 @@ Scene parseScene(std::string_view text, const std::filesystem::path& file, const
       }
     }
   }
+  scene.warnings = depthPrecisionWarnings(scene);
   return scene;
 }
 

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "raster/framebuffer.h"
 #include "scenes/cli_args.h"
@@ -242,6 +244,33 @@ TEST(RenderOutputs, FailingDepthOrLayersReplaceNoOtherOutput) {
     EXPECT_TRUE(sameText(dir / "d.exr", "previous depth"));
   }
   EXPECT_EQ(dir.entryCount(), 5u);  // quads.json, a.obj, b.obj, out.png, d.exr
+}
+
+}  // namespace
+}  // namespace tessera::app
+
+namespace tessera::app {
+namespace {
+
+// A camera OpenGL renders but float depth resolves poorly (near 1e-3, far
+// 1e5): rendered, exit 0, and one warning on stderr naming the file and
+// camera.near, pointing at docs/numerics.md.
+TEST(RenderOutputs, PoorDepthPrecisionRendersWithAWarning) {
+  tessera::testing::TempDir dir("render_depth_warning");
+  nlohmann::json scene = nlohmann::json::parse(tessera::testing::readWholeFile(std::string(TESSERA_SOURCE_DIR) +
+                                                                               "/scenes/default.json"));
+  scene["camera"]["near"] = 1e-3;
+  scene["camera"]["far"] = 1e5;
+  const std::string file = render_in_process::in(dir, "game.json");
+  {
+    std::ofstream(file) << scene.dump();
+  }
+  const render_in_process::Result r =
+      render_in_process::render({file, "-o", render_in_process::in(dir, "out.png"), "--size", "64x48"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out.png"));
+  EXPECT_NE(r.err.find("tessera render: warning: " + file + ": camera.near: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("docs/numerics.md"), std::string::npos) << r.err;
 }
 
 }  // namespace

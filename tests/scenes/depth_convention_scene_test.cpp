@@ -76,16 +76,24 @@ TEST(SceneDepthConvention, KeysSetTheProjectionStateFuncAndClearValue) {
   expectRefused(sceneText(R"(, "reversed_z": 1)"), "camera.reversed_z", "true or false");
 }
 
-// Near 1e-4, far 1e6 (the issue's case): refused in every convention but
-// reversed depth in [0, w], which draws a triangle at distance 5e5 on every
-// pixel (standard depth there would round to 1, the far plane).
-TEST(SceneDepthConvention, NearFar1e4To1e6NeedsReversedZeroToOne) {
+// Near 1e-4, far 1e6: rendered in every convention. Reversed depth in
+// [0, w] draws a triangle at distance 5e5 on every pixel, with no warning;
+// the other three warn, and there depth at 5e5 (beyond ~near 2^25 = 3355)
+// rounds to the far plane's value, so the depth test drops much of the
+// triangle, as an OpenGL driver would.
+TEST(SceneDepthConvention, NearFar1e4To1e6ResolvesOnlyWithReversedZeroToOne) {
   const std::string nearFar = R"(, "near": 1e-4, "far": 1e6)";
-  expectRefused(sceneText(nearFar), "camera.near", "far * 2^-20");
-  expectRefused(sceneText(nearFar + R"(, "reversed_z": true)"), "camera.near", "far * 2^-20");
-  expectRefused(sceneText(nearFar + R"(, "clip_depth": "zero_to_one")"), "camera.near", "far * 2^-20");
+  for (const std::string& convention : {std::string(), std::string(R"(, "reversed_z": true)"),
+                                        std::string(R"(, "clip_depth": "zero_to_one")")}) {
+    const Scene lossy = parseWithMesh(sceneText(nearFar + convention), triangleObj(2e6, -5e5));
+    ASSERT_EQ(lossy.warnings.size(), 1u) << convention;
+    EXPECT_NE(lossy.warnings[0].find("beyond d = "), std::string::npos) << lossy.warnings[0];
+    raster::Framebuffer fb(32, 24);
+    EXPECT_LT(coveredPixels(lossy, fb), 32 * 24) << convention;
+  }
   const Scene scene =
       parseWithMesh(sceneText(nearFar + R"(, "clip_depth": "zero_to_one", "reversed_z": true)"), triangleObj(2e6, -5e5));
+  EXPECT_TRUE(scene.warnings.empty());
   raster::Framebuffer fb(32, 24);
   EXPECT_EQ(coveredPixels(scene, fb), 32 * 24);
   // Window depth n (f - d) / ((f - n) d) = 1e-10, stored to float precision.
@@ -93,19 +101,24 @@ TEST(SceneDepthConvention, NearFar1e4To1e6NeedsReversedZeroToOne) {
   for (float z : fb.depths()) ASSERT_NEAR(z, expected, expected * 1e-5);
 }
 
-// Reversed depth in [0, w] allows near down to far * 2^-100 (near / far a
-// normal float with margin), on both sides of the limit.
+// Reversed depth in [0, w] warns below near = far * 2^-100 (near / far no
+// longer a normal float with margin) and still renders there.
 TEST(SceneDepthConvention, ReversedNearLimit) {
   const double far = 1e6;
   const double limit = std::ldexp(far, -100);
-  std::ostringstream ok, bad;
+  std::ostringstream ok, low;
   ok.precision(17);
-  bad.precision(17);
+  low.precision(17);
   ok << R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": )" << limit * 1.01 << R"(, "far": )" << far;
-  bad << R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": )" << limit * 0.99 << R"(, "far": )" << far;
+  low << R"(, "clip_depth": "zero_to_one", "reversed_z": true, "near": )" << limit * 0.99 << R"(, "far": )" << far;
   raster::Framebuffer fb(32, 24);
-  EXPECT_EQ(coveredPixels(parseWithMesh(sceneText(ok.str()), triangleObj(2e6, -5e5)), fb), 32 * 24);
-  expectRefused(sceneText(bad.str()), "camera.near", "far * 2^-100");
+  const Scene inside = parseWithMesh(sceneText(ok.str()), triangleObj(2e6, -5e5));
+  EXPECT_TRUE(inside.warnings.empty());
+  EXPECT_EQ(coveredPixels(inside, fb), 32 * 24);
+  const Scene below = parseWithMesh(sceneText(low.str()), triangleObj(2e6, -5e5));
+  ASSERT_EQ(below.warnings.size(), 1u);
+  EXPECT_NE(below.warnings[0].find("far * 2^-100"), std::string::npos) << below.warnings[0];
+  EXPECT_EQ(coveredPixels(below, fb), 32 * 24);
 }
 
 // Two overlapping triangles (the nearer drawn second in one object, first in

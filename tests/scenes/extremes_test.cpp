@@ -72,25 +72,38 @@ TEST(Extremes, FarPlaneLimit) {
   EXPECT_EQ(coveredPixels(scene), 64 * 48);
   expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 1.445e16, "far": 1.5e22})"), "camera.far", "overflows");
   expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 2e32, "far": 1.8e38})"), "camera.far", "1.7e38");
-  expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 0.1, "far": 3e38})"), "camera.near", "far * 2^-20");
+  // glm forms 2 * far first: far 3e38 overflows whatever near is.
+  expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 0.1, "far": 3e38})"), "camera.far", "1.7e38");
 }
 
 // Float depth separates depths only up to about near * 2^24: beyond it they
-// all round to 1, the far plane, and a "less" test drops them. So near must
-// be at least far * 2^-20 (a margin for interpolated depth's rounding: at
-// 2^-24 a triangle at far / 2 lost 3 % of its pixels); a near of 1e-45
-// (denormal) used to give an empty image.
+// all round to 1, the far plane, and a "less" test drops them, as an OpenGL
+// driver does. Below near = far * 2^-20 part of [near, far] is lost, so the
+// scene renders with a warning (scenes/depth_precision.h); only near <= 0
+// is refused. A near of 1e-45 (denormal) renders too, its depths rounding
+// to the far plane's value (the warning says so).
 TEST(Extremes, NearPlaneLimit) {
   const double far = 100;
   const double limit = std::ldexp(far, -20);
-  std::ostringstream ok, bad;
+  std::ostringstream ok, low;
   ok.precision(17);
-  bad.precision(17);
+  low.precision(17);
   ok << "{" << kLookDownZ << R"(, "near": )" << limit * 1.01 << R"(, "far": )" << far << "}";
-  bad << "{" << kLookDownZ << R"(, "near": )" << limit * 0.99 << R"(, "far": )" << far << "}";
-  EXPECT_EQ(coveredPixels(parseWithMesh(sceneText(ok.str()), triangleObj(1e3, -50))), 64 * 48);
-  expectRefused(sceneText(bad.str()), "camera.near", "far * 2^-20");
-  expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 1e-45})"), "camera.near", "far * 2^-20");
+  low << "{" << kLookDownZ << R"(, "near": )" << limit * 0.99 << R"(, "far": )" << far << "}";
+  const Scene inside = parseWithMesh(sceneText(ok.str()), triangleObj(1e3, -50));
+  EXPECT_EQ(coveredPixels(inside), 64 * 48);
+  EXPECT_TRUE(inside.warnings.empty());
+  // d = 50 lies well before the collapse at ~near 2^25 = 3168: still drawn.
+  const Scene below = parseWithMesh(sceneText(low.str()), triangleObj(1e3, -50));
+  EXPECT_EQ(coveredPixels(below), 64 * 48);
+  ASSERT_EQ(below.warnings.size(), 1u);
+  EXPECT_NE(below.warnings[0].find("camera.near"), std::string::npos) << below.warnings[0];
+  const Scene denormal = parseWithMesh(sceneText("{" + kLookDownZ + R"(, "near": 1e-45})"), triangleObj(100, -5));
+  EXPECT_LE(coveredPixels(denormal), 64 * 48);  // finite colours (coveredPixels checks), no crash
+  ASSERT_EQ(denormal.warnings.size(), 1u);
+  EXPECT_NE(denormal.warnings[0].find("depth rounds to the far plane"), std::string::npos) << denormal.warnings[0];
+  expectRefused(sceneText("{" + kLookDownZ + R"(, "near": 0})"), "camera.near", "near must be > 0");
+  expectRefused(sceneText("{" + kLookDownZ + R"(, "near": -1e-45})"), "camera.near", "near must be > 0");
 }
 
 // An orthographic window 1e-45 wide used to pass and draw nothing
