@@ -5,6 +5,7 @@
 add_library(tessera_glsl
   emitter.cpp
   geometry_export.cpp
+  uniforms_json.cpp
   glsl_command.cpp
 )
 target_link_libraries(tessera_glsl PUBLIC tessera_scenes PRIVATE nlohmann_json::nlohmann_json tessera_warnings)
