@@ -7,7 +7,7 @@
 # each room's CMakeLists.txt links only rooms below it). Tests follow their
 # room: tests/<room>/ may include rooms up to <room> and tests/; tests/support
 # sits at raster's level. bench/, fuzz/, examples/ and the other test folders
-# stand above every room.
+# stand above every room; runners/ includes no room at all (below).
 #
 # Run as a script (ctest runs it, tests/CMakeLists.txt):
 #   cmake -DSOURCE_DIR=<repo> [-DEXTRA_FILE=<file> -DEXTRA_ROOM=<room>] -P CheckLayering.cmake
@@ -63,6 +63,21 @@ room_rank(raster support_rank)
 file(GLOB_RECURSE support "${SOURCE_DIR}/tests/support/*.h" "${SOURCE_DIR}/tests/support/*.cpp")
 foreach(file IN LISTS support)
   check_file("${file}" ${support_rank} TRUE)
+endforeach()
+
+# runners/ (tessera-gl, tessera-vk, the minimal host) stand outside the
+# rooms: they are what a GPU-backend author copies, and read only the files
+# `tessera glsl` writes. They include no room's header at all.
+file(GLOB_RECURSE runner_sources "${SOURCE_DIR}/runners/*.h" "${SOURCE_DIR}/runners/*.cpp")
+foreach(file IN LISTS runner_sources)
+  file(STRINGS "${file}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"[A-Za-z0-9_]+/")
+  foreach(line IN LISTS lines)
+    string(REGEX MATCH "\"([A-Za-z0-9_]+)/[^\"]*\"" quoted "${line}")
+    room_rank("${CMAKE_MATCH_1}" rank)
+    if(rank GREATER -1)
+      list(APPEND violations "${file}: ${quoted} (runners/ include no Tessera header)")
+    endif()
+  endforeach()
 endforeach()
 
 if(DEFINED EXTRA_FILE)
