@@ -3,7 +3,9 @@
 # no dependency on raster, shading or scenes (and none of those uses it).
 add_library(tessera_compare
   diff_arguments.cpp
+  depth_ties.cpp
   diff_command.cpp
+  float_compare.cpp
   heat_map.cpp
   image_compare.cpp
   image_files.cpp

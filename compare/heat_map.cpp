@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compare/float_compare.h"
+
 namespace tessera::compare {
 
 double heatPosition(double d) {
@@ -22,7 +24,14 @@ Rgb8 rampColor(double t) {
   return out;
 }
 
-Rgb8Image colorHeatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing) {
+namespace {
+
+// The heat map of colorHeatMap and ulpHeatMap: `position(pa, pb)` is the
+// ramp position of the pixel's difference, or a negative value where the
+// pixel's values are all equal.
+template <class Position>
+Rgb8Image heatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing,
+                  Position position) {
   Rgb8Image out{a.width, a.height, std::vector<Rgb8>(a.pixelCount())};
   const std::size_t channels = std::size_t(a.channels);
   for (std::size_t p = 0; p < a.pixelCount(); ++p) {
@@ -36,14 +45,8 @@ Rgb8Image colorHeatMap(const Image& a, const Image& b, const Mask& mask, const s
     }
     const float* pa = &a.pixels[p * channels];
     const float* pb = &b.pixels[p * channels];
-    double d = 0;
-    for (std::size_t c = 0; c < channels; ++c) {
-      if (pa[c] == pb[c] || (std::isnan(pa[c]) && std::isnan(pb[c]))) continue;
-      const double dc = std::fabs(double(pa[c]) - double(pb[c]));
-      d = std::isnan(dc) ? 1.0 : std::max(d, dc);  // NaN against a number: top of the ramp
-    }
-    if (d > 0) {
-      out.pixels[p] = rampColor(heatPosition(d));
+    if (const double t = position(pa, pb); t >= 0) {
+      out.pixels[p] = rampColor(t);
       continue;
     }
     // Context: Rec. 709 luminance of A (its first channel if not colour).
@@ -54,12 +57,45 @@ Rgb8Image colorHeatMap(const Image& a, const Image& b, const Mask& mask, const s
   return out;
 }
 
-Rgb8Image idHeatMap(const IdImage& a, const IdImage& b) {
+bool sameValue(float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+Rgb8Image colorHeatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing) {
+  const std::size_t channels = std::size_t(a.channels);
+  return heatMap(a, b, mask, failing, [&](const float* pa, const float* pb) {
+    double d = 0;
+    for (std::size_t c = 0; c < channels; ++c) {
+      if (sameValue(pa[c], pb[c])) continue;
+      const double dc = std::fabs(double(pa[c]) - double(pb[c]));
+      d = std::isnan(dc) ? 1.0 : std::max(d, dc);  // NaN against a number: top of the ramp
+    }
+    return d > 0 ? heatPosition(d) : -1.0;
+  });
+}
+
+double ulpHeatPosition(std::uint64_t u) {
+  if (u == kNoUlpDistance) return 1.0;
+  return std::min(std::log2(1.0 + double(u)) / 16.0, 1.0);
+}
+
+Rgb8Image ulpHeatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing) {
+  const std::size_t channels = std::size_t(a.channels);
+  return heatMap(a, b, mask, failing, [&](const float* pa, const float* pb) {
+    std::uint64_t u = 0;
+    for (std::size_t c = 0; c < channels; ++c) u = std::max(u, ulpDistance(pa[c], pb[c]));
+    return u > 0 ? ulpHeatPosition(u) : -1.0;
+  });
+}
+
+Rgb8Image idHeatMap(const IdImage& a, const IdImage& b, const std::vector<std::uint8_t>& ties) {
   checkSameSize(a.width, a.height, b.width, b.height);
   Rgb8Image out{a.width, a.height, std::vector<Rgb8>(a.ids.size())};
   for (std::size_t p = 0; p < a.ids.size(); ++p) {
     const bool inA = a.ids[p] != kNoId, inB = b.ids[p] != kNoId;
-    if (inA && inB) {
+    if (!ties.empty() && ties[p]) {
+      out.pixels[p] = kTieIdColor;
+    } else if (inA && inB) {
       out.pixels[p] = a.ids[p] == b.ids[p] ? kSameIdColor : kOtherIdColor;
     } else if (inA) {
       out.pixels[p] = kOnlyInAColor;

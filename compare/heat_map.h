@@ -33,6 +33,7 @@ inline constexpr Rgb8 kOnlyInBColor{86, 180, 233};  // IDs: covered in B only (O
 inline constexpr Rgb8 kOtherIdColor{255, 0, 0};     // IDs: a different triangle
 inline constexpr Rgb8 kBothEmptyColor{16, 16, 16};  // IDs: no triangle in either
 inline constexpr Rgb8 kSameIdColor{72, 72, 72};     // IDs: the same triangle
+inline constexpr Rgb8 kTieIdColor{240, 228, 66};    // IDs: another triangle, a depth tie (Okabe-Ito yellow)
 
 // Where a difference d >= 0 lies on the ramp, in [0, 1]: a logarithmic scale
 // in 8-bit levels, t = log2(1 + 255 d) / 8, clamped. So one level (d = 1/255)
@@ -51,8 +52,19 @@ Rgb8 rampColor(double t);
 // elsewhere rampColor(heatPosition(max over channels |a - b|)).
 Rgb8Image colorHeatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing);
 
+// Where a ULP distance u lies on the ramp of the float tests: t =
+// log2(1 + u) / 16, clamped: 1 ULP at 1/16, 15 ULPs at 1/4, 255 at 1/2,
+// 4095 at 3/4, 65535 or more (or no distance: NaN against a number) at the top.
+double ulpHeatPosition(std::uint64_t u);
+
+// As colorHeatMap, but the ramp is rampColor(ulpHeatPosition(max over
+// channels of ulpDistance(a, b))): the heat map of the float tests, which
+// shows differences far below one 8-bit level (depth).
+Rgb8Image ulpHeatMap(const Image& a, const Image& b, const Mask& mask, const std::vector<std::uint8_t>& failing);
+
 // Per pixel of two ID images: kSameIdColor, kBothEmptyColor, kOnlyInAColor,
-// kOnlyInBColor or kOtherIdColor.
-Rgb8Image idHeatMap(const IdImage& a, const IdImage& b);
+// kOnlyInBColor or kOtherIdColor; kTieIdColor where `ties` (empty, or one
+// flag per pixel: compare/depth_ties.h) marks the pixel.
+Rgb8Image idHeatMap(const IdImage& a, const IdImage& b, const std::vector<std::uint8_t>& ties = {});
 
 }  // namespace tessera::compare

@@ -271,6 +271,12 @@ Mask maskFromIds(const IdImage& a, const IdImage& b, const std::string& nameA, c
   return m;
 }
 
+Mask maskFromSameIds(const IdImage& a, const IdImage& b, const std::string& nameA, const std::string& nameB) {
+  Mask m = maskFromIds(a, b, nameA, nameB);
+  for (std::size_t p = 0; p < a.ids.size(); ++p) m.covered[p] = m.covered[p] && a.ids[p] == b.ids[p];
+  return m;
+}
+
 Mask intersectMasks(const Mask& m, const Mask& n) {
   if (m.all()) return n;
   if (n.all()) return m;

@@ -82,6 +82,10 @@ Mask maskFromAlpha(const Image& a, const Image& b, const std::string& nameA = "A
 // Pixels covered (id != kNoId) in both ID images; CompareError if the sizes
 // differ.
 Mask maskFromIds(const IdImage& a, const IdImage& b, const std::string& nameA = "A", const std::string& nameB = "B");
+// Pixels covered in both ID images by the same triangle (where two depth
+// images hold the same triangle's depth); CompareError if the sizes differ.
+Mask maskFromSameIds(const IdImage& a, const IdImage& b, const std::string& nameA = "A",
+                     const std::string& nameB = "B");
 // Pixels in both masks.
 Mask intersectMasks(const Mask& m, const Mask& n);
 
@@ -203,8 +207,9 @@ struct IdCompareResult {
   std::size_t sameTriangle = 0;  // covered in both by the same ID
   IdMismatches onlyA;            // covered in A, not in B
   IdMismatches onlyB;            // covered in B, not in A
-  IdMismatches different;        // covered in both by different IDs
-  std::size_t mismatching() const { return onlyA.count + onlyB.count + different.count; }
+  IdMismatches different;        // covered in both by different IDs (less the ties, when split)
+  IdMismatches ties;             // different IDs whose depths tie (compare/depth_ties.h); else 0
+  std::size_t mismatching() const { return onlyA.count + onlyB.count + different.count + ties.count; }
 };
 
 // Exact comparison; throws CompareError if the sizes differ.

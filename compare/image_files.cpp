@@ -66,6 +66,31 @@ IdImage readIdFile(const fs::path& file) {
   return toIds(r);
 }
 
+Image readDepthFile(const fs::path& file) {
+  ImageFile f = readImageFile(file);
+  if (f.isIds) throw FileError(file, "a primitive-ID image (uint32), not a depth image");
+  Image& image = f.color;
+  if (image.channels == 1) return std::move(image);
+  int z = -1;
+  for (int c = 0; c < image.channels; ++c) {
+    if (image.channelNames[std::size_t(c)] == "Z") z = c;
+  }
+  if (z < 0) {
+    throw FileError(file, "not a depth image (want one channel, or a channel named Z; found " +
+                              std::to_string(image.channels) + " channels)");
+  }
+  Image depth;
+  depth.width = image.width;
+  depth.height = image.height;
+  depth.channels = 1;
+  depth.channelNames = {"Z"};
+  depth.pixels.resize(image.pixelCount());
+  for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
+    depth.pixels[p] = image.pixels[p * std::size_t(image.channels) + std::size_t(z)];
+  }
+  return depth;
+}
+
 // Encoded into memory when the writer can (PNG, TIFF, EXR can) and the bytes
 // written by StagedFile::write, which checks every write(), fsync() and
 // close(): OpenImageIO 2.4's PNG writer does not report a failed write()

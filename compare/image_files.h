@@ -38,6 +38,12 @@ ImageFile readImageFile(const std::filesystem::path& file);
 // --primitive-ids` writes); throws FileError if `file` is anything else.
 IdImage readIdFile(const std::filesystem::path& file);
 
+// Reads a depth image: a file of one float channel (`tessera render
+// --depth`), or the channel named "Z" of a file with several (`tessera
+// render --exr-layers`); returned with that one channel. Throws FileError
+// for a primitive-ID image or a file with neither.
+Image readDepthFile(const std::filesystem::path& file);
+
 // Encodes `image` as 8-bit RGB tagged sRGB, format by the destination's
 // extension (.png is the natural choice), into `out`'s temporary file; the
 // caller commits. Throws FileError naming the destination.
