@@ -5,6 +5,8 @@ add_library(tessera_compare
   diff_arguments.cpp
   depth_ties.cpp
   diff_command.cpp
+  diff_ids.cpp
+  diff_output.cpp
   float_compare.cpp
   heat_map.cpp
   image_compare.cpp

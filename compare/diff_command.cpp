@@ -4,14 +4,10 @@
 #include "compare/diff_command.h"
 
 #include <cmath>
-#include <cstdio>
-#include <functional>
-#include <optional>
 #include <ostream>
 
-#include <nlohmann/json.hpp>
-
-#include "cli/output_file.h"
+#include "compare/diff_output.h"
+#include "compare/float_compare.h"
 #include "compare/heat_map.h"
 #include "compare/image_compare.h"
 #include "compare/image_files.h"
@@ -19,41 +15,7 @@
 namespace tessera::compare {
 namespace {
 
-namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
-
 // --- Formatting -------------------------------------------------------------
-
-std::string num(double v, int precision = 6) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
-}
-
-std::string percent(double share) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g%%", share * 100.0);
-  return buf;
-}
-
-std::string position(int x, int y) { return "(" + std::to_string(x) + ", " + std::to_string(y) + ")"; }
-
-std::string pad(std::string s, std::size_t width) {
-  if (s.size() < width) s.insert(0, width - s.size(), ' ');
-  return s;
-}
-
-std::string padRight(std::string s, std::size_t width) {
-  if (s.size() < width) s.append(width - s.size(), ' ');
-  return s;
-}
-
-std::string joined(const std::vector<std::string>& parts, const char* separator = ",") {
-  std::string s;
-  for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? separator : "") + parts[i];
-  return s;
-}
 
 std::vector<float> pixelValues(const Image& image, int x, int y) {
   std::vector<float> v;
@@ -66,11 +28,6 @@ std::string tuple(const std::vector<float>& v) {
   for (float f : v) parts.push_back(num(f));
   return "(" + joined(parts, ", ") + ")";
 }
-
-// JSON has no infinity or NaN: those become null.
-Json jsonNumber(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-Json jsonPosition(int x, int y) { return x < 0 ? Json(nullptr) : Json{{"x", x}, {"y", y}}; }
 
 Json jsonValues(const std::vector<float>& v) {
   Json a = Json::array();
@@ -125,6 +82,68 @@ TestOutcome pixelOutcome(PixelFailures f, const NonFinite& nonFinite, const Imag
   return o;
 }
 
+std::string valuesText(const std::vector<double>& t) {
+  std::vector<std::string> parts;
+  for (double v : t) parts.push_back(num(v, 9));
+  return joined(parts);
+}
+
+std::string valuesText(const std::vector<std::uint32_t>& t) {
+  std::vector<std::string> parts;
+  for (std::uint32_t v : t) parts.push_back(std::to_string(v));
+  return joined(parts);
+}
+
+// float:T, relative:R and ulp:N (float_compare.h): the failing pixels as
+// the other per-pixel tests, and the largest error, per channel and where.
+TestOutcome floatOutcome(const DiffTest& test, const Image& a, const Image& b, const Mask& mask,
+                         const NonFinite& nonFinite, std::size_t compared) {
+  FloatFailures f;
+  std::string errorName, key;
+  Json threshold = Json::array();
+  TestOutcome o;
+  if (test.kind == DiffTest::Kind::Ulp) {
+    f = floatUlpThresholdCompare(a, b, test.ulpThreshold, mask);
+    for (std::uint32_t t : test.ulpThreshold) threshold.push_back(t);
+    o.definition = "dEQP floatUlpThresholdCompare: every channel within " + valuesText(test.ulpThreshold) +
+                   " ULP(s) of the float value, denormals as 0";
+    errorName = "max ULP distance ";
+    key = "max_ulp";
+  } else {
+    const bool relative = test.kind == DiffTest::Kind::Relative;
+    f = relative ? relativeThresholdCompare(a, b, test.floatThreshold, mask)
+                 : floatThresholdCompare(a, b, test.floatThreshold, mask);
+    for (double t : test.floatThreshold) threshold.push_back(t);
+    o.definition = relative ? "every channel's |A - B| <= " + valuesText(test.floatThreshold) +
+                                  " * max(|A|, |B|), on the float values"
+                            : "dEQP floatThresholdCompare: every channel's |A - B| <= " +
+                                  valuesText(test.floatThreshold) + ", on the float values";
+    errorName = relative ? "max relative difference " : "max |A - B| ";
+    key = relative ? "max_relative_error" : "max_abs_error";
+  }
+  const auto error = [&](double e) { return test.kind == DiffTest::Kind::Ulp ? Json(std::uint64_t(e)) : Json(e); };
+  TestOutcome px = pixelOutcome(std::move(f.failures), nonFinite, a, compared);
+  o.passed = px.passed;
+  o.failMask = std::move(px.failMask);
+  o.result = px.result + "; " + errorName + num(f.worstError, 9);
+  if (f.worstX >= 0) {
+    o.result += " at " + position(f.worstX, f.worstY) + ", channel " + a.channelNames[std::size_t(f.worstChannel)];
+  }
+  o.json = px.json;
+  o.json["threshold"] = threshold;
+  o.json[key] = error(f.worstError);
+  Json perChannel = Json::object();
+  for (std::size_t c = 0; c < f.maxError.size(); ++c) perChannel[a.channelNames[c]] = error(f.maxError[c]);
+  o.json[key + "_per_channel"] = perChannel;
+  o.json["worst"] = f.worstX < 0 ? Json(nullptr)
+                                 : Json{{"x", f.worstX},
+                                        {"y", f.worstY},
+                                        {"channel", a.channelNames[std::size_t(f.worstChannel)]},
+                                        {"a", jsonValues(pixelValues(a, f.worstX, f.worstY))},
+                                        {"b", jsonValues(pixelValues(b, f.worstX, f.worstY))}};
+  return o;
+}
+
 TestOutcome runColorTest(const DiffTest& test, const Image& a, const Image& b, const Mask& mask,
                          const NonFinite& nonFinite, const ImageStats& stats) {
   TestOutcome o;
@@ -160,6 +179,11 @@ TestOutcome runColorTest(const DiffTest& test, const Image& a, const Image& b, c
                 {"first_contributing", px.json["first_failing"]}};
       break;
     }
+    case DiffTest::Kind::Float:
+    case DiffTest::Kind::Relative:
+    case DiffTest::Kind::Ulp:
+      o = floatOutcome(test, a, b, mask, nonFinite, stats.comparedPixels);
+      break;
     case DiffTest::Kind::Psnr:
       o.passed = stats.overall.psnr >= test.minPsnr && nonFinite.count == 0 && stats.comparedPixels > 0;
       o.definition = "overall PSNR >= " + num(test.minPsnr) + " dB";
@@ -172,6 +196,14 @@ TestOutcome runColorTest(const DiffTest& test, const Image& a, const Image& b, c
   if (stats.comparedPixels + nonFinite.count == 0) o.result += "; no pixel compared (the mask is empty): FAIL";
   o.json["passed"] = o.passed;
   return o;
+}
+
+// The tests on 8-bit levels, and the stored types they blur.
+bool eightBitTest(const DiffTest& t) {
+  return t.kind == DiffTest::Kind::Threshold || t.kind == DiffTest::Kind::Deviation || t.kind == DiffTest::Kind::Fuzzy;
+}
+bool isFloatType(const std::string& storedType) {
+  return storedType == "float" || storedType == "half" || storedType == "double";
 }
 
 // --- Output -----------------------------------------------------------------
@@ -199,75 +231,11 @@ std::string describeMask(const DiffOptions& o) {
   std::vector<std::string> parts;
   if (o.maskAlpha) parts.push_back("alpha > 0 in both");
   if (o.maskIds) parts.push_back("covered in both " + o.maskIds->first.string() + " and " + o.maskIds->second.string());
+  if (o.maskSameIds) {
+    parts.push_back("the same triangle in both " + o.maskSameIds->first.string() + " and " +
+                    o.maskSameIds->second.string());
+  }
   return parts.empty() ? "none" : joined(parts, ", and ");
-}
-
-// Writes the JSON file and the heat map as `tessera render` writes its
-// outputs (cli/output_file.h): both are staged, and renamed into place only
-// once both are written, so a failure leaves every existing file as it was.
-// JSON for "-" goes to `out`, after the files.
-int finish(bool passed, const DiffOptions& o, const Json& json, const std::function<Rgb8Image()>& heatMap,
-           std::ostream& out) {
-  const std::string text = o.json ? json.dump(2) + "\n" : std::string();
-  std::optional<cli::StagedFile> jsonFile, image;
-  if (o.json && *o.json != "-") {
-    jsonFile.emplace(fs::path(*o.json));
-    jsonFile->write(text);
-  }
-  if (o.diffImage) {
-    image.emplace(*o.diffImage);
-    stageRgb8Image(*image, heatMap());
-  }
-  if (jsonFile) jsonFile->commit();
-  if (image) image->commit();
-  if (o.json && *o.json == "-") out << text << std::flush;
-  return passed ? kDiffPass : kDiffFail;
-}
-
-int runIds(const DiffOptions& o, const IdImage& a, const IdImage& b, std::ostream& summary, std::ostream& out) {
-  const IdCompareResult r = compareIds(a, b, o.a.string(), o.b.string());
-  const bool passed = r.mismatching() == 0;
-  summary << o.a.string() << " vs " << o.b.string() << ": primitive IDs, " << a.width << "x" << a.height << " ("
-          << r.pixels << " pixels; positions (x, y), row 0 at the top)\n";
-  summary << "covered: " << r.coveredA << " in A, " << r.coveredB << " in B; the same triangle: " << r.sameTriangle
-          << "\n";
-  summary << "mismatching pixels: " << r.mismatching() << " ("
-          << percent(r.pixels ? double(r.mismatching()) / double(r.pixels) : 0.0) << ")\n";
-  auto line = [&](const char* name, const IdMismatches& m) {
-    summary << "  " << padRight(name, 20) << pad(std::to_string(m.count), 9);
-    if (m.count) {
-      summary << ", the first at " << position(m.firstX, m.firstY) << ": A ";
-      summary << (m.firstA == kNoId ? std::string("none") : std::to_string(m.firstA)) << ", B ";
-      summary << (m.firstB == kNoId ? std::string("none") : std::to_string(m.firstB));
-    }
-    summary << "\n";
-  };
-  line("covered only in A", r.onlyA);
-  line("covered only in B", r.onlyB);
-  line("different triangle", r.different);
-  summary << "test exact: " << (passed ? "PASS" : "FAIL") << "\n";
-
-  auto jsonMismatch = [](const IdMismatches& m) {
-    Json first = nullptr;
-    if (m.count) first = {{"x", m.firstX}, {"y", m.firstY}, {"a", m.firstA}, {"b", m.firstB}};
-    return Json{{"count", m.count}, {"first", first}};
-  };
-  Json json{{"a", o.a.string()},
-            {"b", o.b.string()},
-            {"kind", "ids"},
-            {"width", a.width},
-            {"height", a.height},
-            {"pixels", r.pixels},
-            {"covered_a", r.coveredA},
-            {"covered_b", r.coveredB},
-            {"same_triangle", r.sameTriangle},
-            {"mismatching", r.mismatching()},
-            {"only_in_a", jsonMismatch(r.onlyA)},
-            {"only_in_b", jsonMismatch(r.onlyB)},
-            {"different_triangle", jsonMismatch(r.different)},
-            {"test", {{"spec", "exact"}, {"passed", passed}}},
-            {"passed", passed}};
-  return finish(passed, o, json, [&] { return idHeatMap(a, b); }, out);
 }
 
 int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostream& summary, std::ostream& out) {
@@ -279,11 +247,13 @@ int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostr
   Mask mask;
   if (o.maskAlpha) mask = maskFromAlpha(a, b, nameA, nameB);  // before an RGBA/RGB match drops an alpha
   matchChannelLayouts(a, b, nameA, nameB);
-  if (o.maskIds) {
-    const IdImage idsA = readIdFile(o.maskIds->first), idsB = readIdFile(o.maskIds->second);
-    checkSameSize(a.width, a.height, idsA.width, idsA.height, nameA, o.maskIds->first.string());
-    checkSameSize(a.width, a.height, idsB.width, idsB.height, nameA, o.maskIds->second.string());
-    mask = intersectMasks(mask, maskFromIds(idsA, idsB));
+  for (const auto& [files, same] : {std::pair{&o.maskIds, false}, std::pair{&o.maskSameIds, true}}) {
+    if (!*files) continue;
+    const auto& [fileA, fileB] = **files;
+    const IdImage idsA = readIdFile(fileA), idsB = readIdFile(fileB);
+    checkSameSize(a.width, a.height, idsA.width, idsA.height, nameA, fileA.string());
+    checkSameSize(a.width, a.height, idsB.width, idsB.height, nameA, fileB.string());
+    mask = intersectMasks(mask, same ? maskFromSameIds(idsA, idsB) : maskFromIds(idsA, idsB));
   }
   const NonFinite nonFinite = findNonFiniteMismatches(a, b, mask);
   const ImageStats stats = computeStats(a, b, mask, nonFinite, o.thresholds);
@@ -321,6 +291,10 @@ int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostr
             << padRight(o.thresholdTexts[i] + ":", 8) << pad(std::to_string(t.pixels), 9) << " ("
             << percent(t.share) << ")\n";
   }
+  if (eightBitTest(o.test) && (isFloatType(fileA.storedType) || isFloatType(fileB.storedType))) {
+    summary << "note: " << o.test.spec << " compares 8-bit levels, round(clamp(v, 0, 1) * 255); float images "
+            << "(depth) want float:T, relative:R or ulp:N (docs/diff.md)\n";
+  }
   summary << "test " << o.test.spec << " (" << test.definition << "): " << (test.passed ? "PASS" : "FAIL") << "\n"
           << "  " << test.result << "\n";
 
@@ -348,6 +322,8 @@ int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostr
             {"mask",
              {{"alpha", o.maskAlpha},
               {"ids", o.maskIds ? Json::array({o.maskIds->first.string(), o.maskIds->second.string()}) : Json(nullptr)},
+              {"same_ids", o.maskSameIds ? Json::array({o.maskSameIds->first.string(), o.maskSameIds->second.string()})
+                                         : Json(nullptr)},
               {"pixels", inMask},
               {"share", pixels ? double(inMask) / double(pixels) : 0.0}}},
             {"compared_pixels", stats.comparedPixels},
@@ -358,7 +334,11 @@ int runColor(const DiffOptions& o, ImageFile& fileA, ImageFile& fileB, std::ostr
             {"over_threshold", over},
             {"test", testJson},
             {"passed", test.passed}};
-  return finish(test.passed, o, json, [&] { return colorHeatMap(a, b, mask, test.failMask); },
+  return finish(test.passed, o, json,
+                [&] {
+                  return o.test.isFloat() ? ulpHeatMap(a, b, mask, test.failMask)
+                                          : colorHeatMap(a, b, mask, test.failMask);
+                },
                 out);
 }
 
@@ -377,8 +357,10 @@ int run(const DiffOptions& o, std::ostream& out, std::ostream& err) {
     if (o.testGiven && o.test.kind != DiffTest::Kind::Exact) {
       throw DiffUsageError("primitive-ID images are compared exactly: --test " + o.test.spec + " does not apply");
     }
-    if (o.maskAlpha || o.maskIds) throw DiffUsageError("--mask and --mask-ids do not apply to primitive-ID images");
-    return runIds(o, fileA.ids, fileB.ids, summary, out);
+    if (o.maskAlpha || o.maskIds || o.maskSameIds) {
+      throw DiffUsageError("--mask, --mask-ids and --mask-same-ids do not apply to primitive-ID images");
+    }
+    return runIdDiff(o, fileA.ids, fileB.ids, summary, out);
   }
   return runColor(o, fileA, fileB, summary, out);
 }

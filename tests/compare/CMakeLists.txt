@@ -4,6 +4,7 @@ add_executable(tessera_compare_tests
   diff_arguments_test.cpp
   diff_cli_test.cpp
   diff_command_test.cpp
+  diff_float_test.cpp
   float_compare_test.cpp
   heat_map_test.cpp
   image_compare_test.cpp

@@ -31,8 +31,9 @@ TEST(DiffCommand, HelpListsEveryOption) {
     EXPECT_TRUE(contains(out.str(), option)) << option;
   }
   tessera::testing::expectHelpListsExactly(diffHelp(),
-                                           {"--test", "--threshold", "--mask", "--mask-ids", "--ids", "--json",
-                                            "--diff-image", "-h", "--help"},
+                                           {"--test", "--threshold", "--mask", "--mask-ids", "--mask-same-ids", "--ids",
+                                            "--depth", "--tie-depth", "--ties", "--json", "--diff-image", "-h",
+                                            "--help"},
                                            tessera::testing::messageOf([](const std::vector<std::string>& args) {
                                              return parseDiffArguments(args);
                                            }));
