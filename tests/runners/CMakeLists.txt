@@ -1,0 +1,32 @@
+# tessera_runner_tests: every reference scene drawn by each runner of
+# runners/ (a child process that runs `tessera glsl` and draws its export on
+# a GPU API) and by Tessera, compared with glsl::crossCheck. Built when at
+# least one runner target exists (and tessera_glsl_osmesa, which holds
+# crossCheck); skips a runner that finds no device (its exit status 3).
+# One line per runner (the same command line as tessera-gl):
+set(tessera_runner_targets
+  tessera-gl
+  tessera-vk
+)
+set(tessera_runners_found "")
+set(tessera_runner_paths "")
+foreach(runner IN LISTS tessera_runner_targets)
+  if(TARGET ${runner})
+    list(APPEND tessera_runners_found ${runner})
+    list(APPEND tessera_runner_paths "$<TARGET_FILE:${runner}>")
+  endif()
+endforeach()
+if(tessera_runner_paths AND TARGET tessera_glsl_osmesa)
+  list(JOIN tessera_runner_paths "|" tessera_runners)
+  add_executable(tessera_runner_tests runner_cross_check_test.cpp)
+  target_link_libraries(tessera_runner_tests PRIVATE
+    tessera_glsl_osmesa tessera_image tessera_test_support GTest::gtest_main tessera_warnings)
+  target_compile_definitions(tessera_runner_tests PRIVATE
+    TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TESSERA_CLI="$<TARGET_FILE:tessera>"
+    TESSERA_RUNNERS="${tessera_runners}")
+  add_dependencies(tessera_runner_tests tessera ${tessera_runners_found})
+  gtest_discover_tests(tessera_runner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "no runner (runners/: tessera-gl) or no tessera_glsl_osmesa: tessera_runner_tests not built")
+endif()
