@@ -51,10 +51,16 @@ using json = nlohmann::json;
 struct Error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// No OpenGL 3.3 core context could be made: exit status 3, so that a test
+// can tell "no device here" (skip) from a failure.
+struct NoContext : Error {
+  using Error::Error;
+};
 
 // ---------------------------------------------------------------------------
-// 1. GL entry points. EGL 1.5 (section 3.10) lets eglGetProcAddress return
-// core functions too. Internal linkage, so these pointers shadow nothing.
+// 1. GL entry points. EGL 1.5 (section 3.10; before it EGL_KHR_get_all_proc_addresses)
+// lets eglGetProcAddress return core functions too. Internal linkage: these
+// pointers clash with no library's symbols.
 #define TESSERA_GL_FUNCTIONS(X)                                                                                     \
   X(PFNGLGETSTRINGPROC, glGetString) X(PFNGLGETSTRINGIPROC, glGetStringi) X(PFNGLGETINTEGERVPROC, glGetIntegerv)    \
   X(PFNGLGETERRORPROC, glGetError) X(PFNGLCREATESHADERPROC, glCreateShader)                                         \
@@ -230,6 +236,7 @@ void openEgl(Egl& egl, int device, std::string& chosen) {
   } else {
     const std::vector<EGLDeviceEXT> devices = eglDevices();
     const std::size_t index = std::size_t(device < 0 ? 0 : device);
+    if (devices.empty()) throw NoContext("EGL has neither the surfaceless platform nor a device");
     if (index >= devices.size()) {
       throw Error("--device " + std::to_string(index) + ": EGL lists " + std::to_string(devices.size()) +
                   " device(s) (see --list-devices)");
@@ -238,12 +245,12 @@ void openEgl(Egl& egl, int device, std::string& chosen) {
     chosen = "device " + std::to_string(index);
   }
   EGLint major = 0, minor = 0;
-  if (egl.display == EGL_NO_DISPLAY) throw Error(eglError("eglGetPlatformDisplayEXT (" + chosen + ")"));
+  if (egl.display == EGL_NO_DISPLAY) throw NoContext(eglError("eglGetPlatformDisplayEXT (" + chosen + ")"));
   if (!eglInitialize(egl.display, &major, &minor)) {
     egl.display = EGL_NO_DISPLAY;
-    throw Error(eglError("eglInitialize (" + chosen + ")"));
+    throw NoContext(eglError("eglInitialize (" + chosen + ")"));
   }
-  if (!eglBindAPI(EGL_OPENGL_API)) throw Error(eglError("eglBindAPI(EGL_OPENGL_API)"));
+  if (!eglBindAPI(EGL_OPENGL_API)) throw NoContext(eglError("eglBindAPI(EGL_OPENGL_API)"));
   // No surface is ever drawn: any config that renders desktop GL (or none,
   // with EGL_KHR_no_config_context) will do.
   EGLConfig config = EGL_NO_CONFIG_KHR;
@@ -251,15 +258,15 @@ void openEgl(Egl& egl, int device, std::string& chosen) {
     const EGLint wanted[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, 0, EGL_NONE};
     EGLint found = 0;
     if (!eglChooseConfig(egl.display, wanted, &config, 1, &found) || found < 1) {
-      throw Error(eglError("eglChooseConfig(EGL_OPENGL_BIT) (" + chosen + ")"));
+      throw NoContext(eglError("eglChooseConfig(EGL_OPENGL_BIT) (" + chosen + ")"));
     }
   }
   const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   egl.context = eglCreateContext(egl.display, config, EGL_NO_CONTEXT, attributes);
-  if (egl.context == EGL_NO_CONTEXT) throw Error(eglError("eglCreateContext(OpenGL 3.3 core) (" + chosen + ")"));
+  if (egl.context == EGL_NO_CONTEXT) throw NoContext(eglError("eglCreateContext(OpenGL 3.3 core) (" + chosen + ")"));
   if (!eglMakeCurrent(egl.display, EGL_NO_SURFACE, EGL_NO_SURFACE, egl.context)) {
-    throw Error(eglError("eglMakeCurrent(no surface) (" + chosen + ")"));
+    throw NoContext(eglError("eglMakeCurrent(no surface) (" + chosen + ")"));
   }
   loadGl();
 }
@@ -337,23 +344,28 @@ void setUniform(GLuint program, const std::string& name, const json& u, const st
     throw Error(where + ".value: expected " + std::to_string(components * count) + " numbers");
   }
   try {
-    if (type == "uint") return glUniform1uiv(location, count, value.get<std::vector<GLuint>>().data());
-    if (type == "int") return glUniform1iv(location, count, value.get<std::vector<GLint>>().data());
-    std::vector<float> v = value.get<std::vector<float>>();  // the floats Tessera uses, printed exactly
-    if (name == "clipFromModel" && zeroToOneByMatrix) {
-      // Column-major: row 2 of each column c becomes 2 z - w. Its rounding
-      // (one float product and difference) is why depth then differs slightly.
-      for (std::size_t c = 0; c < 4; ++c) v[4 * c + 2] = 2.0f * v[4 * c + 2] - v[4 * c + 3];
+    if (type == "uint") {
+      glUniform1uiv(location, count, value.get<std::vector<GLuint>>().data());
+    } else if (type == "int") {
+      glUniform1iv(location, count, value.get<std::vector<GLint>>().data());
+    } else {
+      std::vector<float> v = value.get<std::vector<float>>();  // the floats Tessera uses, printed exactly
+      if (name == "clipFromModel" && zeroToOneByMatrix) {
+        // Column-major: row 2 of each column c becomes 2 z - w. Its rounding
+        // (one float product and difference) is why depth then differs slightly.
+        for (std::size_t c = 0; c < 4; ++c) v[4 * c + 2] = 2.0f * v[4 * c + 2] - v[4 * c + 3];
+      }
+      if (type == "float") glUniform1fv(location, count, v.data());
+      if (type == "vec2") glUniform2fv(location, count, v.data());
+      if (type == "vec3") glUniform3fv(location, count, v.data());
+      if (type == "vec4") glUniform4fv(location, count, v.data());
+      if (type == "mat3") glUniformMatrix3fv(location, count, GL_FALSE, v.data());
+      if (type == "mat4") glUniformMatrix4fv(location, count, GL_FALSE, v.data());
     }
-    if (type == "float") glUniform1fv(location, count, v.data());
-    if (type == "vec2") glUniform2fv(location, count, v.data());
-    if (type == "vec3") glUniform3fv(location, count, v.data());
-    if (type == "vec4") glUniform4fv(location, count, v.data());
-    if (type == "mat3") glUniformMatrix3fv(location, count, GL_FALSE, v.data());
-    if (type == "mat4") glUniformMatrix4fv(location, count, GL_FALSE, v.data());
   } catch (const json::exception& e) {
     throw Error(where + ".value: " + e.what());
   }
+  if (glGetError() != GL_NO_ERROR) throw Error(where + ": glUniform failed: is \"" + type + "\" the shader's type?");
 }
 
 // One program of uniforms.json: compile, link, upload object<i>.bin, set the
@@ -383,7 +395,13 @@ void drawProgram(const fs::path& dir, const json& p, const std::string& where, b
                 get<std::string>(files, "fragment", where) + "): GLSL link error:\n" + log);
   }
   glUseProgram(program);
-  for (const auto& [name, u] : at(p, "uniforms", where).items()) {
+  const json& uniforms = at(p, "uniforms", where);
+  if (zeroToOneByMatrix && (get<std::string>(at(uniforms, "clipFromModel", where + ".uniforms"), "type",
+                                             where + ".uniforms.clipFromModel") != "mat4" ||
+                            get<int>(uniforms["clipFromModel"], "array", where + ".uniforms.clipFromModel") != 0)) {
+    throw Error(where + ".uniforms.clipFromModel: a mat4 is needed to draw zero_to_one without glClipControl");
+  }
+  for (const auto& [name, u] : uniforms.items()) {
     setUniform(program, name, u, where + ".uniforms." + name, zeroToOneByMatrix);
   }
 
@@ -439,6 +457,7 @@ void drawProgram(const fs::path& dir, const json& p, const std::string& where, b
     throw Error(gw + ".draw.call: unknown \"" + call + "\" (elements or arrays)");
   }
   glBindVertexArray(0);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw Error(where + ": OpenGL error " + std::to_string(e));
 }
 
 struct Frame {
@@ -639,7 +658,7 @@ const char* kUsage =
     "  --list-devices           list the EGL devices and exit\n"
     "  --no-clip-control        draw clip_depth zero_to_one as a strict 3.3 host does\n"
     "The tessera executable: $TESSERA, else the one beside tessera-gl.\n"
-    "Exit status: 0 success, 1 error, 2 usage error.\n";
+    "Exit status: 0 success, 1 error, 2 usage error, 3 no OpenGL 3.3 core context.\n";
 
 }  // namespace
 
@@ -706,6 +725,9 @@ int main(int argc, char** argv) {
     const Frame frame = draw(dir, uniforms, allowClipControl);
     writeOutputs(frame, out, depthFile, idsFile);
     return 0;
+  } catch (const NoContext& e) {
+    std::fprintf(stderr, "tessera-gl: no OpenGL context: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tessera-gl: %s\n", e.what());
     return 1;
