@@ -32,12 +32,13 @@ if(PkgConfig_FOUND)
 endif()
 
 if(TesseraRunners_EGL_FOUND AND TesseraRunners_GL_FOUND AND TesseraRunners_OIIO_FOUND AND nlohmann_json_FOUND)
-  # tessera-gl: one file, warnings on, no fast math (the colours are compared to 60 dB).
+  # tessera-gl: one file; no FMA contraction, so that its float arithmetic (the
+  # z' = 2z - w of a strict 3.3 host) rounds the same with every compiler.
   add_executable(tessera-gl gl/tessera_gl.cpp)
   target_link_libraries(tessera-gl PRIVATE
     PkgConfig::TesseraRunners_EGL PkgConfig::TesseraRunners_GL PkgConfig::TesseraRunners_OIIO
     nlohmann_json::nlohmann_json)
-  target_compile_options(tessera-gl PRIVATE -Wall -Wextra)
+  target_compile_options(tessera-gl PRIVATE -Wall -Wextra -ffp-contract=off)
 else()
   message(STATUS "tessera-gl not built: needs pkg-config's egl and opengl (or gl) "
                  "(libegl-dev, libopengl-dev), OpenImageIO (libopenimageio-dev) and nlohmann_json (nlohmann-json3-dev)")
