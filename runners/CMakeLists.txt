@@ -1,11 +1,14 @@
 # runners/: programs that draw a `tessera glsl` export on a GPU API and
 # write the images `tessera render` writes, for cross-checks (tests/runners).
 # They depend on the export format only: no Tessera header or library.
-#   tessera-gl  desktop OpenGL 3.3 core on headless EGL (runners/gl/)
-# Builds inside Tessera (add_subdirectory(runners)) or on its own:
+#   tessera_runner_common  what both share (common/): command line, export, image files
+#   tessera-gl             desktop OpenGL 3.3 core on headless EGL (gl/)
+# Each runner is built only when its packages are found (a STATUS message
+# says what is missing otherwise). Builds inside Tessera
+# (add_subdirectory(runners)) or on its own:
 #   cmake -S runners -B build-runners -G Ninja && ninja -C build-runners
 cmake_minimum_required(VERSION 3.22)
-if(NOT PROJECT_NAME)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(TesseraRunners LANGUAGES CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,33 +16,51 @@ if(NOT PROJECT_NAME)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
   endif()
-  if(NOT CMAKE_RUNTIME_OUTPUT_DIRECTORY)
-    set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-  endif()
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 
-find_package(PkgConfig)
-find_package(nlohmann_json 3.10 QUIET)
+# -ffp-contract=off: no FMA contraction, so that the runners' own float
+# arithmetic (the depth-range premultiplies of clipFromModel) rounds the same
+# with every compiler, as in Tessera's build.
+set(tessera_runner_options -Wall -Wextra -ffp-contract=off)
+
+# --- packages. Imported targets under TesseraRunners_* names, distinct from
+# the main project's (its PkgConfig::OpenImageIO).
+find_package(PkgConfig QUIET)
+find_package(nlohmann_json 3.10 QUIET)      # nlohmann-json3-dev
 if(PkgConfig_FOUND)
-  pkg_check_modules(TesseraRunners_EGL QUIET IMPORTED_TARGET egl)
-  # The desktop GL library without GLX (libglvnd's libOpenGL), else the legacy libGL.
+  # libopenimageio-dev through pkg-config: Debian 12's OpenImageIOConfig.cmake
+  # names /usr/include/opencv4 and fails without libopencv-dev.
+  pkg_check_modules(TesseraRunners_OIIO QUIET IMPORTED_TARGET OpenImageIO)
+  pkg_check_modules(TesseraRunners_EGL QUIET IMPORTED_TARGET egl)   # libegl-dev
+  # The desktop GL library without GLX (libglvnd's libOpenGL: libopengl-dev), else the legacy libGL.
   pkg_check_modules(TesseraRunners_GL QUIET IMPORTED_TARGET opengl)
   if(NOT TesseraRunners_GL_FOUND)
     pkg_check_modules(TesseraRunners_GL QUIET IMPORTED_TARGET gl)
   endif()
-  # Debian 12's OpenImageIOConfig.cmake is broken; its pkg-config file works.
-  pkg_check_modules(TesseraRunners_OIIO QUIET IMPORTED_TARGET OpenImageIO)
 endif()
 
-if(TesseraRunners_EGL_FOUND AND TesseraRunners_GL_FOUND AND TesseraRunners_OIIO_FOUND AND nlohmann_json_FOUND)
-  # tessera-gl: one file; no FMA contraction, so that its float arithmetic (the
-  # z' = 2z - w of a strict 3.3 host) rounds the same with every compiler.
+# --- tessera_runner_common
+if(NOT TesseraRunners_OIIO_FOUND OR NOT nlohmann_json_FOUND)
+  message(STATUS "runners (tessera-gl) not built: needs OpenImageIO (pkg-config OpenImageIO: "
+                 "libopenimageio-dev) and nlohmann_json (nlohmann-json3-dev)")
+  return()
+endif()
+add_library(tessera_runner_common STATIC
+  common/runner.cpp common/export.cpp common/tessera_glsl.cpp common/image_files.cpp)
+target_include_directories(tessera_runner_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "common/runner.h"
+target_link_libraries(tessera_runner_common
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::TesseraRunners_OIIO)
+target_compile_options(tessera_runner_common PRIVATE ${tessera_runner_options})
+
+# --- tessera-gl (one file for now; not yet on tessera_runner_common)
+if(TesseraRunners_EGL_FOUND AND TesseraRunners_GL_FOUND)
   add_executable(tessera-gl gl/tessera_gl.cpp)
   target_link_libraries(tessera-gl PRIVATE
     PkgConfig::TesseraRunners_EGL PkgConfig::TesseraRunners_GL PkgConfig::TesseraRunners_OIIO
     nlohmann_json::nlohmann_json)
-  target_compile_options(tessera-gl PRIVATE -Wall -Wextra -ffp-contract=off)
+  target_compile_options(tessera-gl PRIVATE ${tessera_runner_options})
 else()
-  message(STATUS "tessera-gl not built: needs pkg-config's egl and opengl (or gl) "
-                 "(libegl-dev, libopengl-dev), OpenImageIO (libopenimageio-dev) and nlohmann_json (nlohmann-json3-dev)")
+  message(STATUS "tessera-gl not built: needs pkg-config's egl and opengl (or gl) (libegl-dev, libopengl-dev)")
 endif()
