@@ -54,12 +54,11 @@ target_link_libraries(tessera_runner_common
   PRIVATE PkgConfig::TesseraRunners_OIIO)
 target_compile_options(tessera_runner_common PRIVATE ${tessera_runner_options})
 
-# --- tessera-gl (one file for now; not yet on tessera_runner_common)
+# --- tessera-gl
 if(TesseraRunners_EGL_FOUND AND TesseraRunners_GL_FOUND)
-  add_executable(tessera-gl gl/tessera_gl.cpp)
-  target_link_libraries(tessera-gl PRIVATE
-    PkgConfig::TesseraRunners_EGL PkgConfig::TesseraRunners_GL PkgConfig::TesseraRunners_OIIO
-    nlohmann_json::nlohmann_json)
+  add_executable(tessera-gl gl/tessera_gl.cpp gl/egl_context.cpp)
+  target_link_libraries(tessera-gl PRIVATE tessera_runner_common
+    PkgConfig::TesseraRunners_EGL PkgConfig::TesseraRunners_GL)
   target_compile_options(tessera-gl PRIVATE ${tessera_runner_options})
 else()
   message(STATUS "tessera-gl not built: needs pkg-config's egl and opengl (or gl) (libegl-dev, libopengl-dev)")
