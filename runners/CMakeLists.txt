@@ -3,6 +3,7 @@
 # They depend on the export format only: no Tessera header or library.
 #   tessera_runner_common  what both share (common/): command line, export, image files
 #   tessera-gl             desktop OpenGL 3.3 core on headless EGL (gl/)
+#   tessera-vk             Vulkan 1.1, offscreen (vk/)
 # Each runner is built only when its packages are found (a STATUS message
 # says what is missing otherwise). Builds inside Tessera
 # (add_subdirectory(runners)) or on its own:
@@ -39,10 +40,18 @@ if(PkgConfig_FOUND)
     pkg_check_modules(TesseraRunners_GL QUIET IMPORTED_TARGET gl)
   endif()
 endif()
+find_package(Vulkan QUIET)                  # libvulkan-dev
+# glslang-dev: GLSL to SPIR-V in-process through glslang's C interface
+# (glslang_c_interface.h). Its CMake config works on Debian 12 (glslang 12,
+# static libraries). Not libshaderc: Debian 12's libshaderc.so leaves every
+# glslang symbol undefined, and linking glslang 12's static libraries under it
+# gives a program that crashes in shaderc_compile_into_spv (another glslang ABI).
+find_package(Threads QUIET)                 # glslang::OSDependent needs Threads::Threads
+find_package(glslang CONFIG QUIET)
 
 # --- tessera_runner_common
 if(NOT TesseraRunners_OIIO_FOUND OR NOT nlohmann_json_FOUND)
-  message(STATUS "runners (tessera-gl) not built: needs OpenImageIO (pkg-config OpenImageIO: "
+  message(STATUS "runners (tessera-gl, tessera-vk) not built: needs OpenImageIO (pkg-config OpenImageIO: "
                  "libopenimageio-dev) and nlohmann_json (nlohmann-json3-dev)")
   return()
 endif()
@@ -62,4 +71,15 @@ if(TesseraRunners_EGL_FOUND AND TesseraRunners_GL_FOUND)
   target_compile_options(tessera-gl PRIVATE ${tessera_runner_options})
 else()
   message(STATUS "tessera-gl not built: needs pkg-config's egl and opengl (or gl) (libegl-dev, libopengl-dev)")
+endif()
+
+# --- tessera-vk
+if(Vulkan_FOUND AND glslang_FOUND AND TARGET glslang::glslang-default-resource-limits)
+  add_executable(tessera-vk vk/tessera_vk.cpp vk/vk_device.cpp vk/vk_pipeline.cpp)
+  target_link_libraries(tessera-vk PRIVATE tessera_runner_common Vulkan::Vulkan
+    glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+  # {VK_STRUCTURE_TYPE_...} initializers leave the other members zero on purpose.
+  target_compile_options(tessera-vk PRIVATE ${tessera_runner_options} -Wno-missing-field-initializers)
+else()
+  message(STATUS "tessera-vk not built: needs Vulkan (libvulkan-dev) and glslang with its C interface (glslang-dev)")
 endif()
