@@ -3,7 +3,7 @@
 # a GPU API) and by Tessera, compared with glsl::crossCheck. Built when at
 # least one runner target exists (and tessera_glsl_osmesa, which holds
 # crossCheck); skips a runner that finds no device (its exit status 3).
-# One line per runner (the same command line as tessera-gl):
+# One line per runner (all take runners/common's command line):
 set(tessera_runner_targets
   tessera-gl
   tessera-vk
@@ -28,5 +28,5 @@ if(tessera_runner_paths AND TARGET tessera_glsl_osmesa)
   add_dependencies(tessera_runner_tests tessera ${tessera_runners_found})
   gtest_discover_tests(tessera_runner_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 else()
-  message(STATUS "no runner (runners/: tessera-gl) or no tessera_glsl_osmesa: tessera_runner_tests not built")
+  message(STATUS "no runner (runners/: tessera-gl, tessera-vk) or no tessera_glsl_osmesa: tessera_runner_tests not built")
 endif()

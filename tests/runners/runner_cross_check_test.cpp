@@ -1,7 +1,7 @@
 // Every reference scene (scenes/*.json, bench/scenes/*.json) at 192x144,
 // drawn by Tessera in-process and by each runner of runners/ (tessera-gl:
-// OpenGL on headless EGL; any runner with the same command line) as a child
-// process, which runs `tessera glsl` itself and writes float RGBA and
+// OpenGL on headless EGL; tessera-vk: Vulkan; they share one command line) as
+// a child process, which runs `tessera glsl` itself and writes float RGBA and
 // primitive-ID EXRs. glsl::crossCheck compares them as
 // tests/glsl/llvmpipe_cross_check_test.cpp does for OSMesa: over the pixels
 // covered in both the colours agree to at least 60 dB PSNR; a pixel covered
