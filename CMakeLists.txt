@@ -69,6 +69,9 @@ add_subdirectory(reference)
 add_subdirectory(compare)
 add_subdirectory(glsl)
 add_subdirectory(app)
+# The GPU runners (tessera-gl, tessera-vk, the minimal host), each built when
+# its packages are found; before tests/, which checks for their targets.
+add_subdirectory(runners)
 # cmake --install: headers, libraries, the CLI and the Tessera package config
 # (find_package(Tessera) gives Tessera::raster, Tessera::shading, ...).
 include(cmake/TesseraPackage.cmake)

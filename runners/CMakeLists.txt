@@ -83,3 +83,6 @@ if(Vulkan_FOUND AND glslang_FOUND AND TARGET glslang::glslang-default-resource-l
 else()
   message(STATUS "tessera-vk not built: needs Vulkan (libvulkan-dev) and glslang with its C interface (glslang-dev)")
 endif()
+
+# The host written from glsl/README.md alone (runners/minimal/README.md).
+add_subdirectory(minimal)

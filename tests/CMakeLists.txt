@@ -16,6 +16,7 @@ add_subdirectory(compare)
 add_subdirectory(fuzz)
 add_subdirectory(glsl)
 add_subdirectory(app)
+add_subdirectory(runners)
 add_subdirectory(package)
 
 # The room order (cmake/CheckLayering.cmake): every #include points down it,

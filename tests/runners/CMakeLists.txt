@@ -30,3 +30,12 @@ if(tessera_runner_paths AND TARGET tessera_glsl_osmesa)
 else()
   message(STATUS "no runner (runners/: tessera-gl, tessera-vk) or no tessera_glsl_osmesa: tessera_runner_tests not built")
 endif()
+
+# The minimal host (runners/minimal), written from the docs alone, on every
+# scene of scenes/ against tessera render (skipped, 77, without EGL).
+if(TARGET minimal_gl_host)
+  add_test(NAME runners.minimal_host
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/minimal_host_test.sh $<TARGET_FILE:tessera>
+                   $<TARGET_FILE:minimal_gl_host> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(runners.minimal_host PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
