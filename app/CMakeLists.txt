@@ -3,8 +3,8 @@
 # main.cpp lists every subcommand for cli::dispatch. Every other room lies
 # below this one (cmake/CheckLayering.cmake); nothing links tessera_app but
 # the executable and its tests.
-add_library(tessera_app render_command.cpp)
-target_link_libraries(tessera_app PUBLIC tessera_scenes tessera_cli PRIVATE tessera_warnings)
+add_library(tessera_app info_command.cpp render_command.cpp)
+target_link_libraries(tessera_app PUBLIC tessera_scenes tessera_cli PRIVATE nlohmann_json::nlohmann_json tessera_warnings)
 
 add_executable(tessera main.cpp)
 target_link_libraries(tessera PRIVATE tessera_app tessera_reference tessera_compare tessera_glsl tessera_warnings)

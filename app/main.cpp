@@ -16,12 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "app/info_command.h"
+#include "app/render_command.h"
 #include "cli/dispatch.h"
 #include "compare/diff_command.h"
 #include "glsl/glsl_command.h"
 #include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
-#include "app/render_command.h"
 
 namespace {
 
@@ -41,6 +42,8 @@ int run(int argc, char** argv) {
        }},
       {"glsl", "the scene's lighting as GLSL 330/450 shaders and their uniforms", glsl::glslHelp,
        glsl::runGlslCommand},
+      {"info", "what rendering a scene will do: paths, compiled-in features, counts, memory", app::infoHelp,
+       app::infoCommand},
   };
   const std::vector<std::string> args(argv + 1, argv + argc);
   return cli::dispatch("tessera — a tiled, deterministic CPU triangle rasterizer", TESSERA_VERSION, commands, args,
