@@ -294,6 +294,19 @@ std::vector<float> OsmesaRenderer::readColor() const {
   return out;
 }
 
+std::vector<float> OsmesaRenderer::readDepth() const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const std::size_t row = std::size_t(width_);
+  std::vector<float> bottomUp(row * std::size_t(height_));
+  glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, bottomUp.data());
+  std::vector<float> out(bottomUp.size());
+  for (int y = 0; y < height_; ++y) {
+    std::memcpy(&out[std::size_t(y) * row], &bottomUp[std::size_t(height_ - 1 - y) * row], row * sizeof(float));
+  }
+  return out;
+}
+
 std::vector<std::uint32_t> OsmesaRenderer::readPrimitiveIds() const {
   if (!impl_->target.primitiveIds) throw std::logic_error("render target has no primitive-ID attachment");
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->fbo);

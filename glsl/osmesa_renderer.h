@@ -58,6 +58,9 @@ class OsmesaRenderer {
   int height() const { return height_; }
   // The last frame, rows top to bottom: RGBA floats clamped to [0, 1].
   std::vector<float> readColor() const;
+  // Window depths of the last frame, rows top to bottom (32-bit float for a
+  // depthBits 32 target; a 24-bit one is read back as floats).
+  std::vector<float> readDepth() const;
   // Primitive IDs, rows top to bottom; requires target.primitiveIds.
   std::vector<std::uint32_t> readPrimitiveIds() const;
 

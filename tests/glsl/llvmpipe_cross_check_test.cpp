@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "compare/depth_ties.h"
+#include "compare/float_compare.h"
 #include "glsl/cross_check.h"
 #include "glsl/osmesa_renderer.h"
 #include "raster/framebuffer.h"
@@ -89,6 +91,29 @@ TEST_P(LlvmpipeCrossCheck, MatchesTessera) {
   EXPECT_EQ(check.coverageFar, 0u) << check.coverageChecked << " coverage differences checked, farthest "
                                    << check.maxCoverageEdgeDistance << " px from an edge";
   EXPECT_EQ(check.coverageChecked, ids.onlyA.count + ids.onlyB.count) << "every coverage difference is checked";
+
+  // The depth-tie rule's default (compare/depth_ties.h, 32 ULPs): every pixel
+  // covered in both by different triangles is explained, near an edge
+  // (crossCheck) or a tie, the two stored depths within 32 ULPs.
+  const std::vector<float> glDepth = gl->readDepth();
+  std::size_t differentPixels = 0, ties = 0;
+  std::uint64_t farthestTie = 0;
+  for (std::size_t i = 0; i < glIds.size(); ++i) {
+    const std::uint32_t a = fb.primitiveIds()[i], b = glIds[i];
+    if (a == raster::kNoPrimitive || b == raster::kNoPrimitive || a == b) continue;
+    ++differentPixels;
+    const std::uint64_t ulps = compare::ulpDistance(fb.depths()[i], glDepth[i]);
+    if (ulps <= compare::kDefaultTieUlps) {
+      ++ties;
+      farthestTie = std::max(farthestTie, ulps);
+    }
+  }
+  EXPECT_EQ(differentPixels, ids.different.count);
+  EXPECT_GE(ties + check.differentNearEdge, differentPixels)
+      << ties << " ties (farthest " << farthestTie << " ULPs) and " << check.differentNearEdge << " near an edge";
+  std::printf("%-32s different-triangle pixels %zu: ties within %u ULPs %zu (farthest %llu), near an edge %zu\n",
+              GetParam().c_str(), differentPixels, compare::kDefaultTieUlps, ties,
+              (unsigned long long)farthestTie, check.differentNearEdge);
 }
 
 // Every shading path, both specular models and two-sided lighting on one
