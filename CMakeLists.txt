@@ -4,12 +4,13 @@ project(Tessera VERSION 0.1.0 LANGUAGES CXX)
 # Tessera: a tiled, deterministic CPU triangle rasterizer with pluggable shaders.
 # Rooms (top-level directories), from the bottom up; a room includes headers
 # of rooms below it only (cmake/CheckLayering.cmake, a test, checks it):
-#   cli -> raster -> shading -> image -> compare -> scenes -> reference -> glsl -> app
+#   cli -> raster -> shading -> image -> compare -> scenes -> reference -> glsl -> suite -> app
 # Targets and their one-way dependencies (arrows point at dependencies):
 #   tessera (app/) -> tessera_app (the render command) -> tessera_scenes -> tessera_shading -> tessera_raster -> glm
 #   tessera (CLI) -> tessera_reference (ground truth, `tessera truth`) -> tessera_scenes
 #   tessera (CLI) -> tessera_compare (`tessera diff`; images only, no pipeline)
 #   tessera (CLI) -> tessera_glsl (`tessera glsl`: the lighting as GLSL) -> tessera_scenes
+#   tessera (CLI) -> tessera_suite (`tessera suite export`: the conformance corpus) -> tessera_glsl
 #   tessera_scenes, tessera_compare -> tessera_cli (CLI11 option parsing, generated help,
 #                                    UsageError; StagedFile, the all-or-nothing output files)
 #   tessera_scenes, tessera_compare -> tessera_codec (image files: the loader of
@@ -68,6 +69,7 @@ add_subdirectory(scenes)
 add_subdirectory(reference)
 add_subdirectory(compare)
 add_subdirectory(glsl)
+add_subdirectory(suite)
 add_subdirectory(app)
 # The GPU runners (tessera-gl, tessera-vk, the minimal host), each built when
 # its packages are found; before tests/, which checks for their targets.

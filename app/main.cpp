@@ -2,7 +2,7 @@
 // (cli/dispatch.h), which parses the top level through CLI11 (--help,
 // --version, the command's name) and hands every later word to the command
 // (render: app/render_command.h; truth, accuracy: reference/; diff:
-// compare/; glsl: glsl/), each of which parses its own options with its own
+// compare/; glsl: glsl/; suite: suite/), each of which parses its own options with its own
 // CLI11 App and generates its own help from them (cli/help.h).
 // Exit status: 0 success; 1 an input or output error (scene file, mesh,
 // image file); 2 a usage error (bad option or value, a repeated option, an
@@ -23,6 +23,7 @@
 #include "glsl/glsl_command.h"
 #include "reference/accuracy_command.h"
 #include "reference/truth_command.h"
+#include "suite/export_command.h"
 
 namespace {
 
@@ -44,6 +45,8 @@ int run(int argc, char** argv) {
        glsl::runGlslCommand},
       {"info", "what rendering a scene will do: paths, compiled-in features, counts, memory", app::infoHelp,
        app::infoCommand},
+      {"suite", "the conformance corpus for GPU backends: suite export DIR", suite::suiteHelp,
+       suite::runSuiteCommand},
   };
   const std::vector<std::string> args(argv + 1, argv + argc);
   return cli::dispatch("tessera — a tiled, deterministic CPU triangle rasterizer", TESSERA_VERSION, commands, args,

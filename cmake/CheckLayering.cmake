@@ -2,7 +2,7 @@
 #
 # Tessera's rooms (top-level directories of libraries), from the bottom up;
 # a room includes headers of its own and of rooms below it only:
-#   cli -> raster -> shading -> image -> compare -> scenes -> reference -> glsl -> app
+#   cli -> raster -> shading -> image -> compare -> scenes -> reference -> glsl -> suite -> app
 # (the README's "Architecture" and docs/architecture.md draw the same order;
 # each room's CMakeLists.txt links only rooms below it). Tests follow their
 # room: tests/<room>/ may include rooms up to <room> and tests/; tests/support
@@ -15,7 +15,7 @@
 # upward include is caught). Prints every upward include, then fails.
 cmake_minimum_required(VERSION 3.22)
 
-set(rooms cli raster shading image compare scenes reference glsl app)
+set(rooms cli raster shading image compare scenes reference glsl suite app)
 
 if(NOT DEFINED SOURCE_DIR)
   message(FATAL_ERROR "CheckLayering.cmake: pass -DSOURCE_DIR=<repository root>")
