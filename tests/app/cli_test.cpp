@@ -48,7 +48,7 @@ TEST(Cli, HelpDescribesCommands) {
   const CliResult top = runCli(dir, {"--help"});
   EXPECT_EQ(top.exitCode, 0);
   EXPECT_TRUE(top.out.starts_with("usage: tessera [options] COMMAND ...\n")) << top.out;
-  for (const char* command : {"render", "truth", "accuracy", "diff", "glsl"}) {
+  for (const char* command : {"render", "truth", "accuracy", "diff", "glsl", "suite"}) {
     const CliResult help = runCli(dir, {command, "--help"});
     EXPECT_EQ(help.exitCode, 0) << command;
     const std::string usage = help.out.substr(0, help.out.find('\n'));
