@@ -51,20 +51,6 @@ std::unique_ptr<CLI::App> infoApp(InfoWords& w) {
   return app;
 }
 
-const char* pathName(shading::ShadingPath path) {
-  switch (path) {
-    case shading::ShadingPath::Flat: return "flat";
-    case shading::ShadingPath::FlatConstant: return "flat_constant";
-    case shading::ShadingPath::Gouraud: return "gouraud";
-    case shading::ShadingPath::Phong: return "phong";
-  }
-  return "?";
-}
-
-const char* specularModelName(shading::SpecularModel m) {
-  return m == shading::SpecularModel::Blinn ? "blinn" : "phong";
-}
-
 }  // namespace
 
 std::string infoHelp() {
@@ -104,7 +90,7 @@ int infoCommand(std::span<const std::string> args, std::ostream& out, std::ostre
     report["isa"] = std::string(raster::isaName(isa));
     report["threads"] = threads;
     report["lights"] = scene.lighting.lights.size();
-    report["specular_model"] = specularModelName(scene.lighting.specularModel);
+    report["specular_model"] = shading::specularModelName(scene.lighting.specularModel);
     json objects = json::array();
     const std::vector<scenes::MeshCounts> counts = scenes::meshCounts(scene);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -114,7 +100,7 @@ int infoCommand(std::span<const std::string> args, std::ostream& out, std::ostre
           scene.lighting, scene.camera.eyeFromWorld, object.surface.front, object.surface.back);
       objects.push_back({{"index", i},
                          {"name", object.name},
-                         {"shading", pathName(object.surface.path)},
+                         {"shading", shading::shadingPathName(object.surface.path)},
                          {"triangles", counts[i].triangles},
                          {"vertices", counts[i].vertices},
                          {"two_sided", object.surface.back.has_value()},
@@ -139,7 +125,7 @@ int infoCommand(std::span<const std::string> args, std::ostream& out, std::ostre
     }
     out << (*w.scene) << ": " << scene.image.width << "x" << scene.image.height << ", "
         << scene.objects.size() << " object(s), " << scene.lighting.lights.size() << " light(s), "
-        << specularModelName(scene.lighting.specularModel) << " specular; runs on " << raster::isaName(isa)
+        << shading::specularModelName(scene.lighting.specularModel) << " specular; runs on " << raster::isaName(isa)
         << ", " << threads << " thread(s)\n";
     for (const json& o : objects) {
       const json& f = o["features"];

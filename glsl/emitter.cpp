@@ -203,7 +203,7 @@ std::string lightingFunctions(const PreparedLighting& lighting) {
 std::string vertexShader(Dialect dialect, const GlslProgram& program, const PreparedLighting& lighting) {
   const bool twoSided = program.twoSided;
   std::string s = header(dialect);
-  s += "// Tessera " + std::string(shadingPathName(program.path)) + " path, object " + std::to_string(program.object) + " (" +
+  s += "// Tessera " + std::string(shading::shadingPathName(program.path)) + " path, object " + std::to_string(program.object) + " (" +
        program.objectName + "): vertex stage.\n";
   for (const VertexAttribute& a : program.layout.attributes) {
     s += "layout(location = " + std::to_string(a.location) + ") in vec3 " + a.name + ";\n";
@@ -259,7 +259,7 @@ std::string vertexShader(Dialect dialect, const GlslProgram& program, const Prep
 std::string fragmentShader(Dialect dialect, const GlslProgram& program, const PreparedLighting& lighting) {
   const bool twoSided = program.twoSided;
   std::string s = header(dialect);
-  s += "// Tessera " + std::string(shadingPathName(program.path)) + " path, object " + std::to_string(program.object) + " (" +
+  s += "// Tessera " + std::string(shading::shadingPathName(program.path)) + " path, object " + std::to_string(program.object) + " (" +
        program.objectName + "): fragment stage.\n";
   s += "// Outputs: linear RGBA, unclamped (clamped by the framebuffer write, as Tessera's);\n"
        "// the primitive ID as tessera render --primitive-ids counts it.\n";
@@ -303,16 +303,6 @@ std::vector<float> matrixValues(const glm::mat3& m) {
 }  // namespace
 
 std::string programStem(const GlslProgram& program) { return "object" + std::to_string(program.object); }
-
-const char* shadingPathName(ShadingPath path) {
-  switch (path) {
-    case ShadingPath::Flat: return "flat";
-    case ShadingPath::FlatConstant: return "flat_constant";
-    case ShadingPath::Gouraud: return "gouraud";
-    case ShadingPath::Phong: return "phong";
-  }
-  return "?";
-}
 
 GlslProgram emitProgram(const scenes::Scene& scene, std::size_t objectIndex, std::uint32_t firstPrimitiveId) {
   const scenes::SceneObject& object = scene.objects.at(objectIndex);

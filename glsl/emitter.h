@@ -69,10 +69,6 @@ struct GlslProgram {
 std::vector<GlslProgram> emitScene(const scenes::Scene& scene);
 GlslProgram emitProgram(const scenes::Scene& scene, std::size_t objectIndex, std::uint32_t firstPrimitiveId);
 
-// The scene file's name of a shading path: "flat", "flat_constant",
-// "gouraud", "phong".
-const char* shadingPathName(shading::ShadingPath path);
-
 // File stem of a program's shaders: "object<i>" (files <stem>.330.vert,
 // <stem>.330.frag, <stem>.450.vert, <stem>.450.frag).
 std::string programStem(const GlslProgram& program);

@@ -129,10 +129,10 @@ std::string uniformsJson(const scenes::Scene& scene, const std::vector<GlslProgr
     json program;
     program["object"] = p.object;
     program["name"] = p.objectName;
-    program["shading"] = shadingPathName(p.path);
+    program["shading"] = shading::shadingPathName(p.path);
     program["two_sided"] = p.twoSided;
     program["specular_model"] =
-        scene.lighting.specularModel == shading::SpecularModel::Blinn ? "blinn" : "phong";
+        shading::specularModelName(scene.lighting.specularModel);
     program["features"] = {{"specular", p.features.hasSpecular},
                            {"attenuation", p.features.hasAttenuation},
                            {"spot", p.features.hasSpot}};

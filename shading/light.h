@@ -76,4 +76,9 @@ enum class ShadingPath {
   Phong,         // per fragment: eye-space position and normal interpolated
 };
 
+// The scene file's names: "flat", "flat_constant", "gouraud", "phong"; and
+// "phong" (r.v), "blinn" (n.h). Defined in lighting.cpp.
+const char* shadingPathName(ShadingPath path);
+const char* specularModelName(SpecularModel model);
+
 }  // namespace tessera::shading

@@ -109,6 +109,18 @@ bool anySpecular(const BasicMaterialTerms<T>& terms) {
 
 }  // namespace
 
+const char* shadingPathName(ShadingPath path) {
+  switch (path) {
+    case ShadingPath::Flat: return "flat";
+    case ShadingPath::FlatConstant: return "flat_constant";
+    case ShadingPath::Gouraud: return "gouraud";
+    case ShadingPath::Phong: return "phong";
+  }
+  return "?";
+}
+
+const char* specularModelName(SpecularModel model) { return model == SpecularModel::Blinn ? "blinn" : "phong"; }
+
 const char* lightPositionProblem(const glm::vec4& position) {
   if (!allFinite(position)) return "position is not finite";
   if (position.w != 0.0f && position.w != 1.0f) return "position w must be 0 (directional) or 1 (positional)";
