@@ -5,6 +5,10 @@ add_library(tessera_shading
   fragment_kernels_sse4.cpp
   fragment_kernels_avx2.cpp
   fragment_kernels_avx512.cpp
+  fragment_kernels_fast_scalar.cpp
+  fragment_kernels_fast_sse4.cpp
+  fragment_kernels_fast_avx2.cpp
+  fragment_kernels_fast_avx512.cpp
   lighting.cpp
   lighting_kernels.cpp
   lighting_kernels_scalar.cpp
@@ -17,4 +21,4 @@ add_library(tessera_shading
 )
 target_link_libraries(tessera_shading PUBLIC tessera_raster PRIVATE tessera_warnings)
 # The scalar kernels: the portable reference path, without auto-vectorization.
-set_source_files_properties(fragment_kernels_scalar.cpp lighting_kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")
+set_source_files_properties(fragment_kernels_scalar.cpp fragment_kernels_fast_scalar.cpp lighting_kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-fno-tree-slp-vectorize")

@@ -1,6 +1,9 @@
-// builtin_shaders.h — the list of fragment shader types that are compiled
-// once per instruction set (fragment_kernels_*.cpp), and how a target's
-// table of their deferred pass-2 kernels is built.
+// builtin_shaders.h — the lists of fragment shader types that are compiled
+// once per instruction set (fragment_kernels_*.cpp: the exact tier and the
+// other built-ins; fragment_kernels_fast_*.cpp: the fast-math Phong
+// shaders, in files of their own so each compiles in parallel with, and no
+// slower than, the exact ones), and how a target's table of their deferred
+// pass-2 kernels is built.
 #pragma once
 
 #include <array>
@@ -23,11 +26,13 @@ namespace tessera::shading {
 template <class... T>
 struct TypeList {};
 
-template <bool kTwoSided, LightingFeatures... kF>
-using PhongShadersFor = TypeList<PhongFragmentShader<kF, kTwoSided>...>;
+template <MathTier kMath, bool kTwoSided, LightingFeatures... kF>
+using PhongShadersFor = TypeList<PhongFragmentShader<kF, kTwoSided, kMath>...>;
 
 template <class... A, class... B, class... C, class... D>
 TypeList<A..., B..., C..., D...> concatTypeLists(TypeList<A...>, TypeList<B...>, TypeList<C...>, TypeList<D...>);
+template <class... A, class... B>
+TypeList<A..., B...> concatTypeLists(TypeList<A...>, TypeList<B...>);
 
 // Every LightingFeatures value dispatchLightingFeatures can produce.
 #define TESSERA_ALL_LIGHTING_FEATURES                                                                        \
@@ -37,10 +42,15 @@ TypeList<A..., B..., C..., D...> concatTypeLists(TypeList<A...>, TypeList<B...>,
       LightingFeatures{true, true, false}, LightingFeatures{true, true, true}
 
 using BuiltinFragmentShaders =
-    decltype(concatTypeLists(PhongShadersFor<false, TESSERA_ALL_LIGHTING_FEATURES>{},
-                             PhongShadersFor<true, TESSERA_ALL_LIGHTING_FEATURES>{},
+    decltype(concatTypeLists(PhongShadersFor<MathTier::Exact, false, TESSERA_ALL_LIGHTING_FEATURES>{},
+                             PhongShadersFor<MathTier::Exact, true, TESSERA_ALL_LIGHTING_FEATURES>{},
                              TypeList<ColorFragmentShader<false>, ColorFragmentShader<true>>{},
                              TypeList<FlatConstantFragmentShader<false>, FlatConstantFragmentShader<true>>{}));
+// The fast tier's Phong shaders (shading/math_tier.h): the only built-ins
+// whose arithmetic depends on the tier.
+using FastFragmentShaders =
+    decltype(concatTypeLists(PhongShadersFor<MathTier::Fast, false, TESSERA_ALL_LIGHTING_FEATURES>{},
+                             PhongShadersFor<MathTier::Fast, true, TESSERA_ALL_LIGHTING_FEATURES>{}));
 #undef TESSERA_ALL_LIGHTING_FEATURES
 
 template <class... T>
@@ -48,6 +58,7 @@ constexpr std::size_t typeListSize(TypeList<T...>) {
   return sizeof...(T);
 }
 inline constexpr std::size_t kBuiltinFragmentShaderCount = typeListSize(BuiltinFragmentShaders{});
+inline constexpr std::size_t kFastFragmentShaderCount = typeListSize(FastFragmentShaders{});
 
 // Position of FS in the list.
 template <class FS, class... T>
@@ -60,6 +71,7 @@ constexpr std::size_t typeListIndex(TypeList<T...>) {
 }
 
 using ShadeKernelTable = std::array<raster::ShadeDeferredFn, kBuiltinFragmentShaderCount>;
+using FastShadeKernelTable = std::array<raster::ShadeDeferredFn, kFastFragmentShaderCount>;
 
 // Pass 2 of the built-in shader FS for one target: shadeDeferredBody at
 // the target's packet width (kWideWidth for shaders that take 16 lanes,
@@ -79,7 +91,7 @@ std::uint64_t shadeBuiltin(const raster::TileJob& job, const raster::TileScratch
 // rather than a macro: the attribute must be written on the entry itself,
 // which is the only line a target's file repeats.
 template <class Target, class... FS>
-constexpr ShadeKernelTable shadeKernelTable(TypeList<FS...>) {
+constexpr std::array<raster::ShadeDeferredFn, sizeof...(FS)> shadeKernelTable(TypeList<FS...>) {
   return {&Target::template shade<FS>...};
 }
 
@@ -87,5 +99,9 @@ namespace scalar { const ShadeKernelTable& shadeKernels(); }
 namespace sse4 { const ShadeKernelTable& shadeKernels(); }
 namespace avx2 { const ShadeKernelTable& shadeKernels(); }
 namespace avx512 { const ShadeKernelTable& shadeKernels(); }
+namespace scalar { const FastShadeKernelTable& fastShadeKernels(); }
+namespace sse4 { const FastShadeKernelTable& fastShadeKernels(); }
+namespace avx2 { const FastShadeKernelTable& fastShadeKernels(); }
+namespace avx512 { const FastShadeKernelTable& fastShadeKernels(); }
 
 }  // namespace tessera::shading

@@ -1,6 +1,6 @@
 // draw_inputs.h — what a lit draw takes besides the renderer and the
 // lights: the mesh, the camera and the surface (materials, shading path,
-// precision). Kept apart from lit_draw.h so that what only describes a
+// precision, math tier). Kept apart from lit_draw.h so that what only describes a
 // scene (scenes/shapes.h, the mesh loader) does not pull in the rasterizer.
 #pragma once
 
@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "shading/light.h"
+#include "shading/math_tier.h"
 
 namespace tessera::shading {
 
@@ -39,6 +40,7 @@ struct Surface {
   std::optional<Material> back;  // set: two-sided lighting with this back material
   ShadingPath path = ShadingPath::Phong;
   Precision precision = Precision::Float;
+  MathTier math = MathTier::Exact;  // Precision::Float only (`--math`); drawLitMesh refuses Fast with Double
 };
 
 }  // namespace tessera::shading

@@ -89,6 +89,9 @@ bool PreparedMesh::matches(const Mesh& mesh) const {
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,
                  const Mesh& mesh, const glm::mat4& worldFromModel, const Camera& camera,
                  const LightingEnvironment& lighting, const Surface& surface, std::uint32_t firstPrimitiveId) {
+  if (surface.precision == Precision::Double && surface.math == MathTier::Fast) {
+    throw std::invalid_argument("the fast math tier applies to float precision only (the double path has no fast tier)");
+  }
   if (surface.precision == Precision::Double) {
     // The double-precision reference path builds its own inputs per draw
     // (lit_draw_double.cpp) and validates the mesh there.
@@ -175,8 +178,15 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
         }
         case ShadingPath::Phong: {
           renderer.addApplicationMs(timer.lapMs());
-          renderer.draw(fb, state, mesh.litVertices(), indices, PhongVertexShader{&transforms},
-                        PhongFragmentShader<kF, kTwoSided>{&prepared}, firstPrimitiveId);
+          // The math tier matters only here: the per-fragment lighting
+          // (shading/math_tier.h); the other paths light in exact float.
+          if (surface.math == MathTier::Fast) {
+            renderer.draw(fb, state, mesh.litVertices(), indices, PhongVertexShader{&transforms},
+                          PhongFragmentShader<kF, kTwoSided, MathTier::Fast>{&prepared}, firstPrimitiveId);
+          } else {
+            renderer.draw(fb, state, mesh.litVertices(), indices, PhongVertexShader{&transforms},
+                          PhongFragmentShader<kF, kTwoSided>{&prepared}, firstPrimitiveId);
+          }
           break;
         }
       }

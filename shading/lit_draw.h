@@ -16,7 +16,7 @@
 namespace tessera::shading {
 
 // Throws std::invalid_argument on a mesh whose normals do not match its
-// positions, or on index errors. Prepares the mesh for this call only (a
+// positions, on index errors, or on MathTier::Fast with Precision::Double. Prepares the mesh for this call only (a
 // PreparedMesh, timed as the renderer's msApplication); a mesh drawn in many
 // frames is prepared once instead (shading/prepared_mesh.h).
 void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const raster::RasterState& state,

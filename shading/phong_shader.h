@@ -51,7 +51,10 @@ struct PhongVertexShader {
   }
 };
 
-template <LightingFeatures kF, bool kTwoSided>
+// kMath: the math tier of the per-fragment lighting (shading/math_tier.h);
+// the fast instantiations have their own per-target kernel tables
+// (shading/builtin_shaders.h, fragment_kernels_fast_*.cpp).
+template <LightingFeatures kF, bool kTwoSided, MathTier kMath = MathTier::Exact>
 struct PhongFragmentShader {
   template <class F>
   using Varyings = PhongVaryings<F>;
@@ -72,17 +75,17 @@ struct PhongFragmentShader {
                                                       const raster::BasicFragmentContext<N>& ctx) const {
     using FloatLanes = raster::BasicFloatLanes<N>;
     // The lecture's NN = normalize(N): interpolation shortens unit normals.
-    const LaneVec3<FloatLanes> n = safeNormalize(in.normalEye);
+    const LaneVec3<FloatLanes> n = safeNormalizeFor<kMath>(in.normalEye);
     if constexpr (kTwoSided) {
       // Two-sided: back faces are lit with the flipped normal and the back
       // material (the facing is the same for all lanes of a packet).
-      if (!ctx.frontFacing) return evaluateLighting<kF, FloatLanes>(*lighting, *lighting->back, in.posEye, -n);
+      if (!ctx.frontFacing) return evaluateLighting<kF, FloatLanes, kMath>(*lighting, *lighting->back, in.posEye, -n);
     } else {
       (void)ctx;
     }
     // One-sided (OpenGL's default): every face, front or back, is lit with
     // the front material and the unflipped normal.
-    return evaluateLighting<kF, FloatLanes>(*lighting, lighting->front, in.posEye, n);
+    return evaluateLighting<kF, FloatLanes, kMath>(*lighting, lighting->front, in.posEye, n);
   }
 };
 

@@ -1,0 +1,25 @@
+// The fast-math Phong shaders' deferred pass 2 (shading/math_tier.h) for the
+// avx2 target: the same entries as fragment_kernels_avx2.cpp, over
+// FastFragmentShaders.
+#include <cstdint>
+
+#include "raster/kernel_targets.h"
+#include "shading/builtin_shaders.h"
+
+namespace tessera::shading::avx2 {
+namespace {
+struct Avx2Fast {
+  template <class FS>
+  TESSERA_TARGET_AVX2 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
+                                    const void* fs, raster::Framebuffer& fb) {
+    return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
+  }
+};
+}  // namespace
+
+const FastShadeKernelTable& fastShadeKernels() {
+  static constexpr FastShadeKernelTable kTable = shadeKernelTable<Avx2Fast>(FastFragmentShaders{});
+  return kTable;
+}
+
+}  // namespace tessera::shading::avx2
