@@ -62,7 +62,7 @@ std::vector<PathRole> outputPaths(const RenderCommandOptions& args) {
 // The words of a `tessera render` command line, before their checks.
 struct RenderWords {
   std::optional<std::string> scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers,
-      pngCompression, precision, drawOrder, maxMemory;
+      pngCompression, precision, math, drawOrder, maxMemory;
 };
 
 // The render command's options, bound to `w` (values) and `r` (flags); its
@@ -120,6 +120,12 @@ std::unique_ptr<CLI::App> renderApp(RenderWords& w, RenderCommandOptions& r) {
                 "float (default) or double: the vertex and fragment\n"
                 "lighting of every path in double, same coverage;\n"
                 "varyings are still interpolated in float");
+  cli::addValue(*app, "--math", w.math, "M",
+                "exact (default) or fast: the Phong path's per-fragment\n"
+                "pow with whole exponents up to 1024 by squaring in\n"
+                "float (error bound in docs/fast-math.md); the same\n"
+                "bytes on every --isa, thread count and tile size;\n"
+                "float precision only");
   cli::addValue(*app, "--draw-order", w.drawOrder, "O",
                 "depth (default): the objects nearest first where that\n"
                 "gives the bytes of the file's order for sure (depth\n"
@@ -140,7 +146,7 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
   RenderCommandOptions r;
   cli::parse(*renderApp(w, r), args);
   auto& [scene, output, threads, tileSize, isa, size, repeat, stats, primitiveIds, depth, exrLayers, pngCompression,
-         precision, drawOrder, maxMemory] = w;
+         precision, math, drawOrder, maxMemory] = w;
 
   if (scene) r.scene = fs::path(*scene);
   if (output) r.output = fs::path(*output);
@@ -167,6 +173,18 @@ RenderCommandOptions parseRenderArguments(std::span<const std::string> args) {
       r.precision = shading::Precision::Double;
     } else {
       throw UsageError("--precision: '" + *precision + "' is not float or double");
+    }
+  }
+  if (math) {
+    if (*math == "exact") {
+      r.math = shading::MathTier::Exact;
+    } else if (*math == "fast") {
+      r.math = shading::MathTier::Fast;
+    } else {
+      throw UsageError("--math: '" + *math + "' is not exact or fast");
+    }
+    if (r.math == shading::MathTier::Fast && r.precision == shading::Precision::Double) {
+      throw UsageError("--math fast applies to --precision float only (the double path has one tier)");
     }
   }
   if (drawOrder) {
@@ -253,7 +271,10 @@ int runRender(const RenderCommandOptions& args, std::ostream& out, std::ostream&
                      args.tileSize, args.primitiveIds.has_value() || args.exrLayers.has_value(),
                      !isEightBit(imageFormatFor(*args.output))},
                     args.maxMemory);
-  for (SceneObject& object : scene.objects) object.surface.precision = args.precision;
+  for (SceneObject& object : scene.objects) {
+    object.surface.precision = args.precision;
+    object.surface.math = args.math;
+  }
   prepareObjects(scene);  // once per scene, not per frame
   std::vector<PathRole> meshes;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {

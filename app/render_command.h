@@ -45,6 +45,7 @@ struct RenderCommandOptions {
   bool srgb = false;
   std::optional<int> pngCompression;
   shading::Precision precision = shading::Precision::Float;
+  shading::MathTier math = shading::MathTier::Exact;  // --math exact|fast (shading/math_tier.h)
   scenes::DrawOrder drawOrder = scenes::DrawOrder::FrontToBack;   // --draw-order file|depth (scenes/render.h)
   std::uint64_t maxMemory = scenes::defaultMaxMemory();   // --max-memory (scenes/memory_budget.h)
   bool help = false;

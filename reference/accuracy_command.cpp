@@ -98,7 +98,9 @@ std::unique_ptr<CLI::App> accuracyApp(AccuracyWords& w, AccuracyOptions& r) {
                 "shininess is converted for the other model (x4 / /4)");
   cli::addValue(*app, "--tessellations", w.tessellations, "LIST",
                 "comma list of STACKSxSLICES (default 8x16,16x32,...,1024x2048)");
-  cli::addValue(*app, "--precisions", w.precisions, "LIST", "comma list of float,double (default both)");
+  cli::addValue(*app, "--precisions", w.precisions, "LIST",
+                "comma list of float,fast,double (default float,double);\n"
+                "fast: float with `tessera render --math fast`");
   cli::addValue(*app, "--heat-map", w.heatMap, "CASE=FILE",
                 "also write the per-pixel error of CASE\n"
                 "(PATH,MODEL,STACKSxSLICES,PRECISION) to FILE: a text line\n"
@@ -125,7 +127,7 @@ AccuracyOptions parseAccuracyArguments(std::span<const std::string> args) {
   if (repeat) r.repeat = scenes::parseIntOption("--repeat", *repeat, 1, 1000);
   if (paths) r.paths = parseChoices("--paths", *paths, {"flat_constant", "flat", "gouraud", "phong"});
   if (models) r.models = parseChoices("--models", *models, {"phong", "blinn"});
-  if (precisions) r.precisions = parseChoices("--precisions", *precisions, {"float", "double"});
+  if (precisions) r.precisions = parseChoices("--precisions", *precisions, {"float", "fast", "double"});
   if (tessellations) {
     r.tessellations.clear();
     for (const std::string& t : splitList(*tessellations)) r.tessellations.push_back(parseTessellation("--tessellations", t));
@@ -356,6 +358,7 @@ int run(const AccuracyOptions& args, std::ostream& err) {
     for (scenes::SceneObject& o : scene.objects) {
       o.surface.path = pathOf(c.path);
       o.surface.precision = c.precision == "double" ? shading::Precision::Double : shading::Precision::Float;
+      o.surface.math = c.precision == "fast" ? shading::MathTier::Fast : shading::MathTier::Exact;
     }
 
     // Timing: as `tessera render --repeat K` without primitive IDs.

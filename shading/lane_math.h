@@ -1,7 +1,7 @@
 // lane_math.h — the few lane-generic vector helpers shading needs beyond
 // raster/lane_vec.h: broadcasting uniforms into lanes, a normalize that
-// cannot produce NaN (exact and fast tier), lane-wise selection of vectors,
-// and the per-tier choice of normalize, reciprocal and pow.
+// cannot produce NaN, lane-wise selection of vectors, and the per-tier
+// choice of pow.
 // Inputs: LaneVec3<F> / glm values; outputs: LaneVec3<F> / LaneVec4<F>.
 // Does not: add operations to raster/ (its lane types stay minimal).
 #pragma once
@@ -49,39 +49,9 @@ inline LaneVec3<F> safeNormalize(const LaneVec3<F>& a) {
   return a * inv;
 }
 
-// The fast tier's safeNormalize (shading/math_tier.h): a times
-// fastRsqrt(dot(a, a)), relative error at most 7.3e-7 (raster/
-// lane_fast_math.h) on top of the dot product's roundings, no square root,
-// no division. The same guard G1 as safeNormalize, on the same test
-// (docs/numerics.md): zero, and any vector whose square underflows, gives
-// the zero vector; denormal squares are inside fastRsqrt's domain.
-template <class F>
-inline LaneVec3<F> fastSafeNormalize(const LaneVec3<F>& a) {
-  using raster::lanesFastRsqrt;
-  using raster::lanesSelect;
-  const F lengthSquared = dot(a, a);
-  return a * lanesSelect(lengthSquared > F(0), lanesFastRsqrt(lengthSquared), F(0));
-}
-
-// The tier's normalize, reciprocal (x >= 1e-30, the attenuation's clamped
-// denominator) and pow with a per-draw exponent (lanesPowUniformExponent's
-// domain). Exact is the only tier for double (the ground truth).
-template <MathTier kMath, class F>
-inline LaneVec3<F> safeNormalizeFor(const LaneVec3<F>& a) {
-  if constexpr (kMath == MathTier::Fast) {
-    return fastSafeNormalize(a);
-  } else {
-    return safeNormalize(a);
-  }
-}
-template <MathTier kMath, class F>
-inline F reciprocalFor(const F& a) {
-  if constexpr (kMath == MathTier::Fast) {
-    return raster::lanesFastReciprocal(a);
-  } else {
-    return F(1.0f) / a;
-  }
-}
+// The tier's pow with a per-draw exponent (lanesPowUniformExponent's
+// domain: base >= 0 finite, exponent >= 0 finite). Exact is the only tier
+// for double (the ground truth).
 template <MathTier kMath, class F, class E>
 inline F powUniformExponentFor(const F& base, E exponent) {
   if constexpr (kMath == MathTier::Fast) {

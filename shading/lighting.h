@@ -11,7 +11,6 @@
 // front/back materials (the shaders do), or transform geometry.
 #pragma once
 
-#include <limits>
 #include <optional>
 #include <vector>
 
@@ -120,8 +119,8 @@ inline constexpr float kMinAttenuationDenominator = 1e-30f;
 // F = double with double tables (T = double) for the ground truth. kF must
 // contain every feature of lighting.features (a superset gives the same
 // bits, just slower). kMath = MathTier::Fast (float tables only) takes the
-// fast tier's normalize, reciprocal and pow (shading/lane_math.h: the
-// ...For helpers; bounds in docs/fast-math.md), with the same guards.
+// fast tier's pow (powUniformExponentFor, shading/lane_math.h; its bound in
+// docs/fast-math.md); everything else is the same code in both tiers.
 template <LightingFeatures kF, class F, MathTier kMath = MathTier::Exact, class T>
 LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
                              const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
@@ -137,7 +136,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
   // untransformed model-space vertex; we use the eye-space point, as its own
   // text ("after applying the model view matrix, the eye point become the
   // origin") requires.
-  const LaneVec3<F> v = safeNormalizeFor<kMath>(-posEye);
+  const LaneVec3<F> v = safeNormalize(-posEye);
 
   // emission + global ambient*k_a + sum_i k_a*L_ia (lecture, "Ambient
   // Reflection": I_a = k_a L_a summed over the sources, plus "the global
@@ -157,24 +156,15 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     if (light.positional) {
       const LaneVec3<F> toLight = broadcast<F>(light.position) - posEye;
       const F dSquared = dot(toLight, toLight);
-      F d;
-      if constexpr (kMath == MathTier::Fast) {
-        // 1/d and d from one fastRsqrt, G3 on d^2 > 0 (the same lanes as d >
-        // 0); d^2 = +inf keeps d = +inf (inf * fastRsqrt(inf) = inf * 0 = NaN).
-        const F inverseD = raster::lanesFastRsqrt(dSquared);
-        d = lanesSelect(dSquared < F(std::numeric_limits<float>::infinity()), dSquared * inverseD, dSquared);
-        l = toLight * lanesSelect(dSquared > F(0.0f), inverseD, F(0.0f));
-      } else {
-        d = lanesSqrt(dSquared);
-        // 1/d with d = 0 (light on the surface) replaced by 0, so l = 0 there.
-        l = toLight * lanesSelect(d > F(0.0f), F(1.0f) / d, F(0.0f));
-      }
+      const F d = lanesSqrt(dSquared);
+      // 1/d with d = 0 (light on the surface) replaced by 0, so l = 0 there.
+      l = toLight * lanesSelect(d > F(0.0f), F(1.0f) / d, F(0.0f));
       if constexpr (kF.hasAttenuation) {
         // f(d) = 1/(a + b d + c d^2) (lecture, "Point Sources": "for a softer
         // effect"); only positional lights are attenuated.
         const F denominator =
             F(light.attenuation.x) + F(light.attenuation.y) * d + F(light.attenuation.z) * dSquared;
-        attenuation = reciprocalFor<kMath>(lanesMax(denominator, F(kMinAttenuationDenominator)));
+        attenuation = F(1.0f) / lanesMax(denominator, F(kMinAttenuationDenominator));
       }
     } else {
       l = broadcast<F>(light.position);
@@ -209,7 +199,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
         const LaneVec3<F> reflected = (F(2.0f) * lDotN) * n - l;
         cosine = dot(reflected, v);
       } else {
-        const LaneVec3<F> half = safeNormalizeFor<kMath>(l + v);
+        const LaneVec3<F> half = safeNormalize(l + v);
         cosine = dot(n, half);
       }
       // A light behind the face (l.n <= 0) gives no highlight either: r.v or

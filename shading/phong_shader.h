@@ -75,7 +75,7 @@ struct PhongFragmentShader {
                                                       const raster::BasicFragmentContext<N>& ctx) const {
     using FloatLanes = raster::BasicFloatLanes<N>;
     // The lecture's NN = normalize(N): interpolation shortens unit normals.
-    const LaneVec3<FloatLanes> n = safeNormalizeFor<kMath>(in.normalEye);
+    const LaneVec3<FloatLanes> n = safeNormalize(in.normalEye);
     if constexpr (kTwoSided) {
       // Two-sided: back faces are lit with the flipped normal and the back
       // material (the facing is the same for all lanes of a packet).

@@ -3,8 +3,8 @@
 
   tools/plot_accuracy.py curves CSV OUT.png [--title T] [--time ms_median|ms_min]
       error (RMSE over the pixels covered in both) against median frame time,
-      log-log, one curve per shading path and precision (solid float, dashed
-      double; dotted with open squares: Mesa llvmpipe, rows of
+      log-log, one curve per shading path and precision (solid float,
+      dash-dotted fast, dashed double; dotted with open squares: Mesa llvmpipe, rows of
       bench/llvmpipe_accuracy.cpp), one panel per specular model; points
       labelled with the sphere's stacks.
   tools/plot_accuracy.py heat HEATFILE OUT.png [--title T]
@@ -38,7 +38,8 @@ def curves(args):
     r0 = rows[0]
     for ax, model in zip(axes[0], models):
         for path in PATHS:
-            for precision, style, marker in (("float", "-", "o"), ("double", "--", "x"), ("llvmpipe", ":", "s")):
+            for precision, style, marker in (("float", "-", "o"), ("fast", "-.", "^"), ("double", "--", "x"),
+                                             ("llvmpipe", ":", "s")):
                 sel = [r for r in rows if r["model"] == model and r["path"] == path and r["precision"] == precision]
                 sel.sort(key=lambda r: int(r["stacks"]))
                 if not sel:

@@ -96,7 +96,7 @@ TEST(RenderArguments, HelpListsEveryOption) {
   tessera::testing::expectHelpListsExactly(renderHelp(),
                                            {"-o", "--output", "--threads", "--tile-size", "--isa", "--size", "--repeat",
                                             "--stats", "--primitive-ids", "--depth", "--exr-layers", "--half", "--srgb",
-                                            "--png-compression", "--precision", "--draw-order", "--max-memory", "-h", "--help"},
+                                            "--png-compression", "--precision", "--math", "--draw-order", "--max-memory", "-h", "--help"},
                                            usageError);
 }
 
@@ -118,6 +118,8 @@ TEST(RenderArguments, BadValuesAreUsageErrorsNamingTheOption) {
       {{"--repeat", "0"}, "--repeat"},
       {{"--png-compression", "10"}, "--png-compression"},
       {{"--precision", "quad"}, "--precision: 'quad' is not float or double"},
+      {{"--math", "sloppy"}, "--math: 'sloppy' is not exact or fast"},
+      {{"--precision", "double", "--math", "fast"}, "--math fast applies to --precision float only"},
       {{"--draw-order", "sideways"}, "--draw-order: 'sideways' is not depth or file"},
       {{"--frobnicate"}, "unknown option '--frobnicate' (see tessera render --help)"},
       {{"--threads"}, "--threads needs a value"},
@@ -194,6 +196,20 @@ TEST(RenderCommand, PrecisionDoubleRendersTheSameCoverage) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
   }
   const PrimitiveIdImage a = readPrimitiveIds(dir / "float.tif"), b = readPrimitiveIds(dir / "double.tif");
+  EXPECT_EQ(a.ids, b.ids);
+  EXPECT_GT(std::count_if(a.ids.begin(), a.ids.end(), [](std::uint32_t id) { return id != 0xFFFFFFFFu; }), 100);
+}
+
+// --math fast renders the same coverage (primitive IDs) as exact: the tier
+// changes the lighting's arithmetic only.
+TEST(RenderCommand, MathFastRendersTheSameCoverage) {
+  TempDir dir("render_math");
+  for (const std::string math : {"exact", "fast"}) {
+    const Result r = render({"-o", in(dir, math + ".png"), "--size", "64x48", "--math", math, "--primitive-ids",
+                             in(dir, math + ".tif")});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const PrimitiveIdImage a = readPrimitiveIds(dir / "exact.tif"), b = readPrimitiveIds(dir / "fast.tif");
   EXPECT_EQ(a.ids, b.ids);
   EXPECT_GT(std::count_if(a.ids.begin(), a.ids.end(), [](std::uint32_t id) { return id != 0xFFFFFFFFu; }), 100);
 }

@@ -71,6 +71,34 @@ TEST(AccuracyCommand, AppendsRowsResumesAndWritesTheTable) {
   EXPECT_NE(r.err.find("0 case(s) measured"), std::string::npos) << r.err;
 }
 
+// `fast` is a value of --precisions: the fast math tier (shading/math_tier.h)
+// measured beside float, with the same coverage (compared pixels, coverage
+// difference) and an error against the truth within 1 % of float's.
+TEST(AccuracyCommand, FastIsAPrecisionBesideFloat) {
+  TempDir dir("accuracy_fast");
+  const fs::path scene = dir.path() / "s.json", csv = dir.path() / "a.csv";
+  std::ofstream(scene) << kScene;
+  const Result r = run({scene.string(), "--csv", csv.string(), "--threads", "1", "--repeat", "1", "--paths", "phong",
+                        "--models", "blinn", "--tessellations", "16x32", "--precisions", "float,fast"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 3u);
+  auto field = [](const std::string& row, int index) {
+    std::size_t begin = 0;
+    for (int i = 0; i < index; ++i) begin = row.find(',', begin) + 1;
+    return row.substr(begin, row.find(',', begin) - begin);
+  };
+  // Columns: 10 precision, 13 compared_pixels, 14 rmse, 19 coverage_diff, 20 nonfinite.
+  EXPECT_EQ(field(rows[1], 10), "float");
+  EXPECT_EQ(field(rows[2], 10), "fast");
+  EXPECT_EQ(field(rows[1], 13), field(rows[2], 13));
+  EXPECT_EQ(field(rows[1], 19), field(rows[2], 19));
+  EXPECT_EQ(field(rows[2], 20), "0");
+  const double exact = std::stod(field(rows[1], 14)), fast = std::stod(field(rows[2], 14));
+  EXPECT_GT(exact, 0.0);
+  EXPECT_NEAR(fast, exact, 0.01 * exact);
+}
+
 // An output naming the scene file (however spelt) or another output is a
 // usage error before anything is written: the scene keeps its bytes and no
 // CSV, table or heat map appears.

@@ -1,8 +1,9 @@
 // fast_math_test.cpp — the fast math tier (shading/math_tier.h) in the
 // lighting equation and the Phong path: the stiff cases of docs/numerics.md
 // stay finite and keep their guards' results, random configurations stay
-// within an error bound of the exact tier derived from the kernels' bounds,
-// a rendered image is the same bytes for every thread count, tile size and
+// within an error bound of the exact tier derived from the kernel's bound
+// (only the whole-exponent pow differs: raster/lane_fast_math.h), a
+// rendered image is the same bytes for every thread count, tile size and
 // target, within one 8-bit level of exact and not identical to it (so the
 // tier is really taken), and Fast with Double precision is refused.
 #include <cmath>
@@ -52,17 +53,17 @@ LightingEnvironment env1(const Light& light, SpecularModel model = SpecularModel
   return env;
 }
 
-// The equation as the Phong fragment shader runs it in tier kMath: the
-// interpolated normal normalized by the tier's normalize first. Scalar
-// float, and every lane of a FloatLanes packet (asserted identical).
+// The equation as the Phong fragment shader runs it in tier kMath, after
+// safeNormalize of the interpolated normal. Scalar float, and every lane of
+// a FloatLanes packet (asserted identical).
 template <MathTier kMath>
 LaneVec4<float> eval(const LightingEnvironment& env, const Material& m, glm::vec3 p, glm::vec3 n) {
   const PreparedLighting prepared = prepareLighting<float>(env, glm::mat4(1.0f), m, std::nullopt);
   const LaneVec4<float> scalar = evaluateLighting<kAllLightingFeatures, float, kMath>(
-      prepared, prepared.front, LaneVec3<float>{p.x, p.y, p.z}, safeNormalizeFor<kMath>(LaneVec3<float>{n.x, n.y, n.z}));
+      prepared, prepared.front, LaneVec3<float>{p.x, p.y, p.z}, safeNormalize(LaneVec3<float>{n.x, n.y, n.z}));
   const LaneVec4<FloatLanes> lanes = evaluateLighting<kAllLightingFeatures, FloatLanes, kMath>(
       prepared, prepared.front, LaneVec3<FloatLanes>{FloatLanes(p.x), FloatLanes(p.y), FloatLanes(p.z)},
-      safeNormalizeFor<kMath>(LaneVec3<FloatLanes>{FloatLanes(n.x), FloatLanes(n.y), FloatLanes(n.z)}));
+      safeNormalize(LaneVec3<FloatLanes>{FloatLanes(n.x), FloatLanes(n.y), FloatLanes(n.z)}));
   for (int i = 0; i < kLanes; ++i) {
     EXPECT_EQ(std::memcmp(&scalar.x, &lanes.x.v[i], sizeof(float)), 0) << "lane " << i;
     EXPECT_EQ(std::memcmp(&scalar.y, &lanes.y.v[i], sizeof(float)), 0) << "lane " << i;
@@ -73,14 +74,16 @@ LaneVec4<float> eval(const LightingEnvironment& env, const Material& m, glm::vec
 
 bool finite3(const LaneVec4<float>& c) { return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z); }
 
-// How far the fast tier may be from exact, per channel. Each normalized
-// vector carries fastRsqrt's 7.3e-7 and the reciprocals 1.52e-6
-// (raster/lane_fast_math.h), so a cosine moves by a few 1e-6, and cos^e by
-// e times that relative; squaring adds gamma_{e-1} <= e 2^-24. 1e-5 (1 + e)
-// per unit of colour covers that with the float roundings of both tiers;
-// a missing Newton step (6.5e-4) or a wrong magic constant exceeds it.
+// How far the fast tier may be from exact, per channel: only the pow
+// differs, by gamma_{e-1} <= e 2^-24 relative (raster/lane_fast_math.h) for
+// whole e <= 1024 (the exact kernel's own 0.5 ULP on top), and the rest of
+// the equation is the same code, which passes the difference on scaled by
+// factors of at most a few units of colour here, plus a few roundings of the
+// sums. 8 2^-24 (1 + e) per unit of colour allows that; a pow off by 1e-4
+// relative (the mutation issue 25 names) exceeds it at e = 64 wherever the
+// highlight is above 0.3.
 float fastTolerance(float exponent, float exact) {
-  return 1e-5f * (1.0f + exponent) * std::max(1.0f, std::fabs(exact));
+  return 8.0f * 0x1p-24f * (1.0f + exponent) * std::max(1.0f, std::fabs(exact));
 }
 
 void expectNearExact(const LaneVec4<float>& fast, const LaneVec4<float>& exact, float exponent, const char* what) {
