@@ -1,6 +1,7 @@
 // lane_math.h — the few lane-generic vector helpers shading needs beyond
 // raster/lane_vec.h: broadcasting uniforms into lanes, a normalize that
-// cannot produce NaN, and lane-wise selection of vectors.
+// cannot produce NaN, lane-wise selection of vectors, and the per-tier
+// choice of pow.
 // Inputs: LaneVec3<F> / glm values; outputs: LaneVec3<F> / LaneVec4<F>.
 // Does not: add operations to raster/ (its lane types stay minimal).
 #pragma once
@@ -9,7 +10,9 @@
 #include <glm/vec4.hpp>
 
 #include "raster/lane_vec.h"
+#include "raster/lane_fast_math.h"
 #include "raster/lanes.h"
+#include "shading/math_tier.h"
 
 namespace tessera::shading {
 
@@ -44,6 +47,18 @@ inline LaneVec3<F> safeNormalize(const LaneVec3<F>& a) {
   const F lengthSquared = dot(a, a);
   const F inv = lanesSelect(lengthSquared > F(0), F(1) / lanesSqrt(lengthSquared), F(0));
   return a * inv;
+}
+
+// The tier's pow with a per-draw exponent (lanesPowUniformExponent's
+// domain: base >= 0 finite, exponent >= 0 finite). Exact is the only tier
+// for double (the ground truth).
+template <MathTier kMath, class F, class E>
+inline F powUniformExponentFor(const F& base, E exponent) {
+  if constexpr (kMath == MathTier::Fast) {
+    return raster::lanesFastPowUniformExponent(base, exponent);
+  } else {
+    return raster::lanesPowUniformExponent(base, exponent);
+  }
 }
 
 }  // namespace tessera::shading

@@ -22,6 +22,7 @@
 #include "raster/lanes.h"
 #include "shading/lane_math.h"
 #include "shading/light.h"
+#include "shading/math_tier.h"
 
 namespace tessera::shading {
 
@@ -117,12 +118,13 @@ inline constexpr float kMinAttenuationDenominator = 1e-30f;
 // raster::FloatLanes with float tables (T = float), bit-identical per lane;
 // F = double with double tables (T = double) for the ground truth. kF must
 // contain every feature of lighting.features (a superset gives the same
-// bits, just slower).
-template <LightingFeatures kF, class F, class T>
+// bits, just slower). kMath = MathTier::Fast (float tables only) takes the
+// fast tier's pow (powUniformExponentFor, shading/lane_math.h; its bound in
+// docs/fast-math.md); everything else is the same code in both tiers.
+template <LightingFeatures kF, class F, MathTier kMath = MathTier::Exact, class T>
 LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
                              const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
   using raster::lanesMax;
-  using raster::lanesPowUniformExponent;
   using raster::lanesSelect;
   using raster::lanesSqrt;
 
@@ -177,7 +179,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
         // Base in [0, 1] (never NaN: lanesMax(NaN, 0) = 0), exponent >= 0
         // finite (prepareLighting checks it) and the same for every lane:
         // lanesPowUniformExponent's domain.
-        const F falloff = lanesPowUniformExponent(lanesMax(cosTheta, F(0.0f)), light.spotExponent);
+        const F falloff = powUniformExponentFor<kMath>(lanesMax(cosTheta, F(0.0f)), light.spotExponent);
         attenuation = attenuation * lanesSelect(cosTheta >= F(light.spotCosCutoff), falloff, F(0.0f));
       }
     }
@@ -203,7 +205,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
       // A light behind the face (l.n <= 0) gives no highlight either: r.v or
       // n.h can be positive there, but the light does not reach the surface.
       const F specular =
-          lanesSelect(lDotN > F(0.0f), lanesPowUniformExponent(lanesMax(cosine, F(0.0f)), m.shininess), F(0.0f));
+          lanesSelect(lDotN > F(0.0f), powUniformExponentFor<kMath>(lanesMax(cosine, F(0.0f)), m.shininess), F(0.0f));
       const glm::vec<3, T>& ksLs = m.specularProducts[i];
       r = r + F(ksLs.r) * specular;
       g = g + F(ksLs.g) * specular;
