@@ -147,11 +147,28 @@ Coverage triangleCoverage(const RasterTriangle& t, int px, int py, int subpixelB
   return Coverage::Full;
 }
 
+namespace {
+
+// Which side of the line a -> b point c lies on: +1 left, -1 right, 0 on it
+// or too near it to tell in double. The products are rounded, so a
+// determinant within 1e-15 of their magnitudes (Shewchuk's orient2d filter
+// bound is 3.3e-16 of it) has no certain sign; such a vertex is taken to be
+// on the line. Only ever makes the shared-edge rule fire less (below).
+int sideOfLine(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double left = (bx - ax) * (cy - ay), right = (by - ay) * (cx - ax);
+  const double det = left - right;
+  const double bound = 1e-15 * (std::abs(left) + std::abs(right));
+  return det > bound ? 1 : det < -bound ? -1 : 0;
+}
+
+}  // namespace
+
 void markSharedEdges(std::span<RasterTriangle> triangles) {
   struct EdgeKey {
     double ax, ay, bx, by;  // end points, the lexicographically smaller first
     std::size_t triangle;
     int edge;
+    int side;  // where the triangle's third vertex lies against a -> b (sideOfLine)
     auto points() const { return std::tie(ax, ay, bx, by); }
   };
   std::vector<EdgeKey> keys;
@@ -160,22 +177,36 @@ void markSharedEdges(std::span<RasterTriangle> triangles) {
     for (int k = 0; k < 3; ++k) {
       t.sharedEdge[k] = false;
       if (!t.required) continue;
-      const int n = (k + 1) % 3;
+      const int n = (k + 1) % 3, third = (k + 2) % 3;
       double ax = t.x[k], ay = t.y[k], bx = t.x[n], by = t.y[n];
       if (ax == bx && ay == by) continue;  // no edge
       if (std::tie(bx, by) < std::tie(ax, ay)) {
         std::swap(ax, bx);
         std::swap(ay, by);
       }
-      keys.push_back({ax, ay, bx, by, i, k});
+      keys.push_back({ax, ay, bx, by, i, k, sideOfLine(ax, ay, bx, by, t.x[third], t.y[third])});
     }
   }
   std::sort(keys.begin(), keys.end(), [](const EdgeKey& a, const EdgeKey& b) { return a.points() < b.points(); });
+  // The rule's premise (raster_verify.h): two triangles on opposite sides of
+  // the edge, as the two halves of a quad split along its diagonal, the only
+  // edges dEQP marks (tcuRasterizationVerifier.cpp: a wide line's two
+  // triangles, sharedEdge on the diagonal). Two on the same side, a mesh
+  // folded over the edge (a cube's silhouette with culling off: a front and
+  // a back face), cover the same side of it, and a centre just beyond it
+  // belongs to neither, so their common edge is not marked.
   for (std::size_t first = 0; first < keys.size();) {
     std::size_t last = first + 1;
-    while (last < keys.size() && keys[last].points() == keys[first].points()) ++last;
-    if (last - first >= 2) {
-      for (std::size_t j = first; j < last; ++j) triangles[keys[j].triangle].sharedEdge[keys[j].edge] = true;
+    bool left = keys[first].side > 0, right = keys[first].side < 0;
+    while (last < keys.size() && keys[last].points() == keys[first].points()) {
+      left = left || keys[last].side > 0;
+      right = right || keys[last].side < 0;
+      ++last;
+    }
+    if (left && right) {
+      for (std::size_t j = first; j < last; ++j) {
+        if (keys[j].side != 0) triangles[keys[j].triangle].sharedEdge[keys[j].edge] = true;
+      }
     }
     first = last;
   }

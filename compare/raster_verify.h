@@ -40,7 +40,8 @@ struct RasterTriangle {
   // one's shared-edge partner.
   bool required = true;
   // Edge k (vertex k to vertex k+1 mod 3) is also an edge of another
-  // required triangle (TriangleSceneSpec::sharedEdge): markSharedEdges.
+  // required triangle, on its other side (TriangleSceneSpec::sharedEdge):
+  // markSharedEdges.
   bool sharedEdge[3] = {false, false, false};
 };
 
@@ -64,8 +65,12 @@ Coverage triangleCoverage(const RasterTriangle& t, int px, int py, int subpixelB
 
 // Sets sharedEdge on every edge of a required triangle that is, with the
 // same two end points exactly (either direction), an edge of another
-// required triangle; clears it elsewhere. Vertices the pipeline computed
-// once (a mesh's shared vertices, a clipped fan's) give equal doubles.
+// required triangle lying on the other side of it; clears it elsewhere.
+// Vertices the pipeline computed once (a mesh's shared vertices, a clipped
+// fan's) give equal doubles. Two triangles on the same side of a common
+// edge (a mesh folded over it: a silhouette edge with culling off) do not
+// share it: a pixel centre just beyond it is in neither, so the shared-edge
+// rule's "one of the two must draw it" does not hold there.
 void markSharedEdges(std::span<RasterTriangle> triangles);
 
 // The drawn pixels of a candidate's primitive-ID image: id != kNoId.

@@ -1,7 +1,7 @@
 // compare/raster_verify.h on hand-built triangles and drawn masks: dEQP's
 // coverage classes at known pixels, missing and unexpected pixels, the weak
 // allowance, the empty-image rule, the shared-edge rule (a crack on a shared
-// edge fails), optional triangles, the subpixel grid's effect, the error
+// edge fails; a folded edge is not shared), optional triangles, the subpixel grid's effect, the error
 // picture's colours.
 #include <cstdint>
 #include <vector>
@@ -247,6 +247,47 @@ TEST(RasterVerify, OptionalTrianglesAreNeverMissingAndShareNoEdge) {
   // Required, the second triangle's interior is missing.
   tris[1].required = true;
   EXPECT_GT(verifyRasterization(tris, firstOnly, 8, RasterVerifyMode::Strict).missing, 50u);
+}
+
+// A fold: two triangles on the same side of their common edge (2, 2) ->
+// (18, 3), as a cube's front and back face meet at its silhouette with
+// culling off (random.s42.0012: triangles 1737 and 1738). The edge's line
+// is y = 2 + (x - 2) / 16: at x = 10.5 it is at 2.53125, so the centre
+// (10.5, 2.5) of pixel (10, 2) lies 1/32 px beyond it, outside both
+// triangles (their third vertices lie below it, far from the pixel), and
+// (10.5, 3.5) of pixel (10, 3) 0.97 px inside both. At 2 subpixel bits the
+// +-3-subpixel box is +-3/4 px, so pixel (10, 2) is PARTIAL for each
+// triangle, near only their common edge: marked as shared, the rule would
+// make it FULL ("one of the two must draw it"), and a rasterizer drawing
+// the exact centres would miss it.
+TEST(RasterVerify, AFoldedEdgeIsNotShared) {
+  std::vector<RasterTriangle> tris{triangle(2, 2, 18, 3, 10, 14), triangle(18, 3, 2, 2, 6, 12)};
+  markSharedEdges(tris);
+  for (const RasterTriangle& t : tris) {
+    for (bool shared : t.sharedEdge) EXPECT_FALSE(shared);
+  }
+  // The same edge with the second triangle on its other side is shared.
+  std::vector<RasterTriangle> split{triangle(2, 2, 18, 3, 10, 14), triangle(18, 3, 2, 2, 10, -10)};
+  markSharedEdges(split);
+  EXPECT_TRUE(split[0].sharedEdge[0]);
+  EXPECT_TRUE(split[1].sharedEdge[0]);
+
+  // The centres inside either triangle: what an exact rasterizer draws.
+  Mask drawn = emptyMask(20, 16);
+  for (const RasterTriangle& t : tris) {
+    const Mask m = centresInside(t, 20, 16);
+    for (std::size_t p = 0; p < m.covered.size(); ++p) drawn.covered[p] = drawn.covered[p] || m.covered[p];
+  }
+  ASSERT_FALSE(drawn.covered[2 * 20 + 10]);  // (10, 2): beyond the edge
+  ASSERT_TRUE(drawn.covered[3 * 20 + 10]);   // (10, 3): inside
+  EXPECT_EQ(triangleCoverage(tris[0], 10, 2, 2), Coverage::Partial);
+  EXPECT_EQ(triangleCoverage(tris[1], 10, 2, 2), Coverage::Partial);
+  const RasterVerifyResult coarse = verifyRasterization(tris, drawn, 2, RasterVerifyMode::Strict);
+  EXPECT_EQ(coarse.coverage[2 * 20 + 10], Coverage::Partial);
+  EXPECT_EQ(coarse.sharedEdgePixels, 0u);
+  EXPECT_EQ(coarse.missing, 0u);
+  EXPECT_TRUE(coarse.passed);
+  EXPECT_TRUE(verifyRasterization(tris, drawn, 8, RasterVerifyMode::Strict).passed);
 }
 
 TEST(RasterVerify, SharedEdgesNeedTheSameEndPoints) {
