@@ -4,7 +4,8 @@
 // at 8 bits; Tessera at --subpixel-bits 4 passes the weak check at 4 bits on
 // corpus scenes whose exact IDs (`tessera diff --ids`) differ from the 8-bit
 // reference; a drawing shifted by a pixel fails; depth that empties pixels
-// (func never) is handled; the command's outputs and usage errors.
+// (func never) is handled; a folded silhouette edge asks for no pixel
+// beyond it; the command's outputs and usage errors.
 #include "suite/check_raster_command.h"
 #include "suite/export_command.h"
 
@@ -27,6 +28,7 @@
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
 #include "suite/corpus.h"
+#include "suite/random_scenes.h"
 #include "tests/support/cli_process.h"
 #include "tests/support/in_process.h"
 #include "tests/support/temp_dir.h"
@@ -148,6 +150,30 @@ TEST(CheckRaster, DepthThatEmptiesPixelsIsNotRequired) {
   EXPECT_FALSE(r.passed);
   EXPECT_GT(r.unexpected, 100u);
   EXPECT_TRUE(check(always, drawn, 8, RasterVerifyMode::Strict).passed);
+}
+
+// random.s42.0012 at its corpus size, 192 x 144: a cube drawn with culling
+// off, whose front and back faces meet at silhouette edges. The centre of
+// pixel (171, 138) lies 4.2e-4 px beyond the edge that triangles 1737 and
+// 1738 share, both lying on its other side (Tessera's snapped edge value
+// there is -4585 in each, in 1/256 px units with |(a, b)| = 24408), so
+// neither covers it and Tessera leaves it empty; the centre of (170, 137)
+// lies 1.16 px inside both, where Tessera (as lavapipe and llvmpipe) draws
+// the nearer, 1738. The verifier must leave (171, 138)
+// PARTIAL: counting that folded edge as shared made it, and 3 more such
+// pixels, FULL and missing.
+TEST(CheckRaster, AFoldedSilhouetteEdgeIsNotRequiredBeyondIt) {
+  tessera::scenes::Scene scene =
+      tessera::scenes::parseScene(tessera::suite::randomSceneJson(42, 12), "random.s42.0012.json");
+  ASSERT_EQ(scene.image.width, 192);
+  ASSERT_EQ(scene.image.height, 144);
+  tessera::scenes::prepareObjects(scene);
+  const tessera::compare::IdImage ids = renderIds(scene, 8);
+  EXPECT_EQ(ids.ids[138 * 192 + 171], tessera::compare::kNoId);
+  EXPECT_EQ(ids.ids[137 * 192 + 170], 1738u);
+  const RasterVerifyResult r = check(scene, ids, 8, RasterVerifyMode::Strict);
+  EXPECT_TRUE(r.passed) << counts(r);
+  EXPECT_EQ(r.coverage[138 * 192 + 171], tessera::compare::Coverage::Partial);
 }
 
 // Culling at the candidate's grid: back faces are left out (the mirrored
