@@ -18,6 +18,7 @@ import csv
 import sys
 
 import matplotlib
+import matplotlib.lines
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -26,6 +27,9 @@ from matplotlib.colors import LogNorm  # noqa: E402
 
 PATH_COLOURS = {"flat_constant": "tab:gray", "flat": "tab:orange", "gouraud": "tab:blue", "phong": "tab:green"}
 PATHS = ["flat_constant", "flat", "gouraud", "phong"]
+# Each precision's line style and marker: solid float, dash-dotted fast (the
+# fast math tier, docs/fast-math.md), dashed double, dotted llvmpipe.
+PRECISIONS = [("float", "-", "o"), ("fast", "-.", "^"), ("double", "--", "x"), ("llvmpipe", ":", "s")]
 
 
 def curves(args):
@@ -34,20 +38,21 @@ def curves(args):
     if not rows:
         sys.exit(f"{args.input}: no rows")
     models = [m for m in ("phong", "blinn") if any(r["model"] == m for r in rows)]
-    fig, axes = plt.subplots(1, len(models), figsize=(6.5 * len(models), 5.2), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(models), figsize=(6.5 * len(models), 6.0), squeeze=False, sharey=True)
     r0 = rows[0]
+    handles = {}  # (path, precision) -> a line of that series, for the legend
     for ax, model in zip(axes[0], models):
         for path in PATHS:
-            for precision, style, marker in (("float", "-", "o"), ("fast", "-.", "^"), ("double", "--", "x"),
-                                             ("llvmpipe", ":", "s")):
+            for precision, style, marker in PRECISIONS:
                 sel = [r for r in rows if r["model"] == model and r["path"] == path and r["precision"] == precision]
                 sel.sort(key=lambda r: int(r["stacks"]))
                 if not sel:
                     continue
                 t = [float(r[args.time]) for r in sel]
                 e = [max(float(r["rmse"]), 1e-9) for r in sel]
-                ax.plot(t, e, style, marker=marker, color=PATH_COLOURS[path], label=f"{path} {precision}",
-                        markersize=4, markerfacecolor="none" if precision == "llvmpipe" else None)
+                (handles[(path, precision)],) = ax.plot(
+                    t, e, style, marker=marker, color=PATH_COLOURS[path], label=f"{path} {precision}", markersize=4,
+                    markerfacecolor="none" if precision == "llvmpipe" else None)
                 if precision == "float":
                     for r, x, y in zip(sel, t, e):
                         ax.annotate(r["stacks"], (x, y), fontsize=6, xytext=(2, 2), textcoords="offset points",
@@ -58,10 +63,20 @@ def curves(args):
         ax.set_xlabel(("median" if args.time == "ms_median" else "minimum") + " frame time [ms]")
         ax.set_title(f"specular model: {model}")
     axes[0][0].set_ylabel("RMSE vs ground truth (pixels covered in both)")
-    axes[0][-1].legend(fontsize=7, ncol=3)
+    # One legend for both panels, below them (inside a panel it hid the
+    # finest tessellations' points, where float, fast and double part): a
+    # column per path, a row per precision, a blank where a path has no such
+    # rows (fast is the Phong path's only), so that each row reads as one
+    # precision.
+    paths = [p for p in PATHS if any(k[0] == p for k in handles)]
+    blank = matplotlib.lines.Line2D([], [], linestyle="none")
+    entries = [(handles[(p, q)], f"{p} {q}") if (p, q) in handles else (blank, "")
+               for p in paths for q, _, _ in PRECISIONS]
+    fig.legend([h for h, _ in entries], [label for _, label in entries], loc="lower center", fontsize=7,
+               ncol=len(paths), frameon=False)
     fig.suptitle(args.title or f"{r0['scene']}: {r0['width']}x{r0['height']}, {r0['threads']} thread(s), "
                  f"{'median' if args.time == 'ms_median' else 'minimum'} of {r0['repeat']} frames; labels: sphere stacks (slices = 2x)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.11, 1, 1))
     fig.savefig(args.output, dpi=110)
 
 
