@@ -9,8 +9,17 @@ target_compile_definitions(tessera-bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_S
 # tessera-vs-llvmpipe: the side-by-side benchmark against Mesa llvmpipe
 # (OSMesa, the emitted GLSL shaders); built when osmesa is found.
 if(TARGET tessera_glsl_osmesa)
-  add_executable(tessera-vs-llvmpipe tessera_vs_llvmpipe.cpp)
+  add_executable(tessera-vs-llvmpipe tessera_vs_llvmpipe.cpp vs_llvmpipe_report.cpp)
   target_link_libraries(tessera-vs-llvmpipe PRIVATE tessera_glsl_osmesa tessera_warnings)
+  # Its --math option (tests/bench/vs_llvmpipe_options_test.sh: a bad value,
+  # the columns of each choice, header and row in step, the fast-vs-exact
+  # count against idiff on `tessera render` PNGs); no timing is asserted.
+  if(TESSERA_BUILD_TESTS)
+    add_test(NAME bench.vs_llvmpipe_options
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/bench/vs_llvmpipe_options_test.sh $<TARGET_FILE:tessera-vs-llvmpipe>
+                     $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR}/bench/scenes/fullscreen-phong-1080p.json)
+    set_tests_properties(bench.vs_llvmpipe_options PROPERTIES TIMEOUT 120)
+  endif()
   # llvmpipe-accuracy: llvmpipe's curve for docs/accuracy (the sweep of
   # `tessera accuracy`, rendered through OSMesa, against the ground truth).
   add_executable(llvmpipe-accuracy llvmpipe_accuracy.cpp)

@@ -15,11 +15,18 @@
 // framebuffer, llvmpipe into an RGBA8 + 24-bit depth framebuffer object (what
 // an application would use). Then one more frame of each with primitive IDs
 // (llvmpipe: RGBA32F, 32-bit float depth) for the image difference.
-// Output: a summary, or one Markdown table row (--markdown) or CSV row (--csv).
+// --math fast times Tessera's fast math tier (docs/fast-math.md) instead of
+// exact, --math both times the two tiers in the same rounds (exact, then
+// fast, then llvmpipe) and compares them at 8 bits. The image difference
+// against llvmpipe is always the exact tier's (the reference arithmetic).
+// Output: a summary, or one Markdown table row (--markdown) or CSV row (--csv),
+// formatted by vs_llvmpipe_report.cpp.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -28,20 +35,25 @@
 #include <thread>
 #include <vector>
 
+#include "bench/vs_llvmpipe_report.h"
 #include "glsl/cross_check.h"
 #include "glsl/osmesa_renderer.h"
 #include "raster/framebuffer.h"
 #include "raster/renderer.h"
 #include "scenes/render.h"
 #include "scenes/scene_file.h"
+#include "shading/math_tier.h"
 
 namespace {
 
 using namespace tessera;
+using bench::MathChoice;
+using bench::Timing;
 
 constexpr const char* kHelp =
     "usage: tessera-vs-llvmpipe SCENE.json [--threads N] [--frames K] [--warmup W] [--rounds R] [--size WxH]\n"
-    "                           [--no-one-thread] [--markdown [--header]] [--csv [--header]] [--label TEXT]\n"
+    "                           [--math exact|fast|both] [--no-one-thread] [--markdown [--header]]\n"
+    "                           [--csv [--header]] [--label TEXT]\n"
     "\n"
     "Renders SCENE.json with Tessera and with Mesa llvmpipe (OSMesa, the emitted GLSL 330\n"
     "shaders, LP_NUM_THREADS = N) in the same run; prints the median and minimum frame time\n"
@@ -53,6 +65,11 @@ constexpr const char* kHelp =
     "1 thread and the scaling 1 -> N (median at 1 / median at N), and its peak resident\n"
     "size (VmHWM after its N-thread warm-up frames, before llvmpipe starts).\n"
     "  --threads N   Tessera threads and LP_NUM_THREADS (default: hardware threads)\n"
+    "  --math M      Tessera's math tier (docs/fast-math.md): exact (default), fast, or both:\n"
+    "                the two tiers timed in the same rounds, with the fast columns beside\n"
+    "                the exact ones and the 8-bit pixels where fast differs from exact (count\n"
+    "                and largest difference in levels). The image difference against llvmpipe\n"
+    "                is the exact tier's in every case.\n"
     "  --no-one-thread  skip the 1-thread frames (the slowest part on heavy scenes)\n"
     "  --markdown    one Markdown table row (--header: the header line first)\n"
     "  --csv         one CSV row (--header: the header line first)\n"
@@ -67,9 +84,12 @@ int parsePositive(std::string_view option, std::string_view text) {
   return value;
 }
 
-struct Timing {
-  double median = 0, min = 0;
-};
+MathChoice parseMath(std::string_view text) {
+  if (text == "exact") return MathChoice::Exact;
+  if (text == "fast") return MathChoice::Fast;
+  if (text == "both") return MathChoice::Both;
+  throw std::invalid_argument("--math: '" + std::string(text) + "' is not exact, fast or both");
+}
 
 Timing summarize(std::vector<double> ms) {
   Timing t;
@@ -78,17 +98,84 @@ Timing summarize(std::vector<double> ms) {
   return t;
 }
 
-// Tessera at `threads` threads, into RGBA8 colour as llvmpipe's timed
-// frames are (its GL_RGBA8 target below; `tessera render -o x.png` draws
-// into the same plane).
+// The tier of every object, as `tessera render --math` sets it
+// (app/render_command.cpp). The tier is read at draw time only
+// (shading::drawLitMesh), not by prepareObjects, so the two tiers share
+// one scene and its prepared arrays, set before each frame.
+void setMath(scenes::Scene& scene, shading::MathTier math) {
+  for (scenes::SceneObject& object : scene.objects) object.surface.math = math;
+}
+
+// Tessera at `threads` threads in one math tier, into RGBA8 colour as
+// llvmpipe's timed frames are (its GL_RGBA8 target below; `tessera render
+// -o x.png` draws into the same plane, whose bytes are the PNG's).
 struct TesseraSide {
+  shading::MathTier math;
   raster::Renderer renderer;
   raster::Framebuffer fb;
-  TesseraSide(const scenes::Scene& scene, int threads)
-      : renderer({.threads = threads}),
+  TesseraSide(const scenes::Scene& scene, int threads, shading::MathTier tier)
+      : math(tier),
+        renderer({.threads = threads}),
         fb(scene.image.width, scene.image.height, raster::PrimitiveIdPlane::No, raster::ColorPlane::Unorm8) {}
-  double frame(const scenes::Scene& scene) { return scenes::renderScene(scene, renderer, fb).msFrame; }
+  double frame(scenes::Scene& scene) {
+    setMath(scene, math);
+    return scenes::renderScene(scene, renderer, fb).msFrame;
+  }
 };
+
+// One tier's renderers (N threads, and 1 thread unless skipped) and the
+// frames they timed.
+struct TierRun {
+  TesseraSide side;
+  std::optional<TesseraSide> oneThreadSide;
+  std::vector<double> ms, oneThreadMs;
+
+  // Constructs the N-thread renderer and draws its warm-up frames.
+  TierRun(scenes::Scene& scene, int threads, shading::MathTier math, int warmup) : side(scene, threads, math) {
+    for (int k = 0; k < warmup; ++k) side.frame(scene);
+  }
+  void startOneThread(scenes::Scene& scene, int warmup) {
+    oneThreadSide.emplace(scene, 1, side.math);
+    for (int k = 0; k < warmup; ++k) oneThreadSide->frame(scene);
+  }
+  // This tier's part of a round: one untimed frame (the other renderers'
+  // frames evicted its framebuffer and tables from the caches), then
+  // `count` timed ones, at N threads and then at 1.
+  void round(scenes::Scene& scene, int count) {
+    side.frame(scene);
+    for (int k = 0; k < count; ++k) ms.push_back(side.frame(scene));
+    if (oneThreadSide) {
+      oneThreadSide->frame(scene);
+      for (int k = 0; k < count; ++k) oneThreadMs.push_back(oneThreadSide->frame(scene));
+    }
+  }
+  bench::TierTimes times(int threads) const {
+    bench::TierTimes t{summarize(ms), std::nullopt};
+    if (oneThreadSide) t.oneThread = summarize(oneThreadMs);
+    if (threads == 1) t.oneThread = t.frames;  // the N-thread run is the 1-thread run
+    return t;
+  }
+};
+
+// Fast against exact in the 8-bit colour plane the timed frames leave (the
+// last timed frame of each; the frames are deterministic, so any frame of a
+// tier has the same bytes): exactly the pixels of `tessera render -o x.png
+// --math fast` against `--math exact` (tools/fast_vs_exact.sh compares those
+// files). Every channel, alpha included, as the PNG holds it.
+bench::EightBitDifference eightBitDifference(const raster::Framebuffer& fast, const raster::Framebuffer& exact) {
+  const std::vector<std::uint32_t>& a = fast.rgba8Pixels();
+  const std::vector<std::uint32_t>& b = exact.rgba8Pixels();
+  bench::EightBitDifference d;
+  d.pixels = a.size();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == b[i]) continue;
+    ++d.differing;
+    for (int shift = 0; shift < 32; shift += 8) {
+      d.maxLevels = std::max(d.maxLevels, std::abs(int((a[i] >> shift) & 0xFFu) - int((b[i] >> shift) & 0xFFu)));
+    }
+  }
+  return d;
+}
 
 // A size field of /proc/self/status in MiB: "VmHWM" (the peak resident
 // size so far) or "VmRSS" (now); 0 where it cannot be read (not Linux).
@@ -111,6 +198,7 @@ int run(int argc, char** argv) {
   int frames = 10, warmup = 2, rounds = 5;
   std::optional<std::pair<int, int>> size;
   bool markdown = false, csv = false, header = false, oneThread = true;
+  MathChoice math = MathChoice::Exact;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     auto value = [&]() -> std::string_view {
@@ -133,6 +221,8 @@ int run(int argc, char** argv) {
       const std::size_t x = text.find('x');
       if (x == std::string_view::npos) throw std::invalid_argument("--size: not WIDTHxHEIGHT");
       size = {parsePositive("--size", text.substr(0, x)), parsePositive("--size", text.substr(x + 1))};
+    } else if (arg == "--math") {
+      math = parseMath(value());
     } else if (arg == "--no-one-thread") {
       oneThread = false;
     } else if (arg == "--markdown") {
@@ -149,17 +239,8 @@ int run(int argc, char** argv) {
       throw std::invalid_argument("unexpected argument '" + std::string(arg) + "' (see --help)");
     }
   }
-  if (header && markdown) {
-    std::puts("| scene | size | triangles | Tessera ms (median / min) | llvmpipe ms (median / min) | llvmpipe / Tessera | "
-              "Tessera 1-thread ms | scaling 1 -> N | Tessera peak MiB (at start) | "
-              "PSNR dB (covered in both) | RMSE | max abs | only Tessera / only llvmpipe px |");
-    std::puts("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-  }
-  if (header && csv) {
-    std::puts("scene,width,height,threads,triangles,tessera_ms_median,tessera_ms_min,llvmpipe_ms_median,llvmpipe_ms_min,"
-              "ratio,tessera_1thread_ms_median,scaling,tessera_peak_mib,start_mib,psnr_db,rmse,max_abs,only_tessera,only_llvmpipe,"
-              "different_triangle");
-  }
+  if (header && markdown) bench::printMarkdownHeader(math);
+  if (header && csv) bench::printCsvHeader(math);
   if (!sceneFile) {
     if (header) return 0;
     throw std::invalid_argument("missing SCENE.json (see --help)");
@@ -176,14 +257,17 @@ int run(int argc, char** argv) {
   const int width = scene.image.width, height = scene.image.height;
 
   // Tessera's warm-up first, so that its peak resident size holds none of
-  // llvmpipe's (its frames allocate nothing once warm).
-  TesseraSide tessera(scene, threads);
-  for (int k = 0; k < warmup; ++k) tessera.frame(scene);
+  // llvmpipe's (its frames allocate nothing once warm); with both tiers, the
+  // peak is taken after the first one's, so that it is one renderer's, as
+  // with one tier.
+  std::optional<TierRun> exact, fast;
+  if (math != MathChoice::Fast) exact.emplace(scene, threads, shading::MathTier::Exact, warmup);
+  if (math == MathChoice::Fast) fast.emplace(scene, threads, shading::MathTier::Fast, warmup);
   const double peakMiB = statusMiB("VmHWM");
-  std::optional<TesseraSide> tesseraOneThread;
+  if (math == MathChoice::Both) fast.emplace(scene, threads, shading::MathTier::Fast, warmup);
   if (oneThread && threads > 1) {
-    tesseraOneThread.emplace(scene, 1);
-    for (int k = 0; k < warmup; ++k) tesseraOneThread->frame(scene);
+    if (exact) exact->startOneThread(scene, warmup);
+    if (fast) fast->startOneThread(scene, warmup);
   }
 
   // llvmpipe: LP_NUM_THREADS is set by create(), before Mesa creates its screen.
@@ -204,73 +288,52 @@ int run(int argc, char** argv) {
   // The timed frames, in rounds that alternate the renderers; each round
   // starts each with one untimed frame (the other one's frames evicted its
   // framebuffer and tables from the caches).
-  std::vector<double> tesseraMs, oneThreadFrameMs, llvmpipeMs;
+  std::vector<double> llvmpipeMs;
   const int perRound = (frames + rounds - 1) / rounds;
   for (int r = 0; r < rounds; ++r) {
     const int count = std::min(perRound, frames - r * perRound);
     if (count <= 0) break;
-    tessera.frame(scene);
-    for (int k = 0; k < count; ++k) tesseraMs.push_back(tessera.frame(scene));
-    if (tesseraOneThread) {
-      tesseraOneThread->frame(scene);
-      for (int k = 0; k < count; ++k) oneThreadFrameMs.push_back(tesseraOneThread->frame(scene));
-    }
+    if (exact) exact->round(scene, count);
+    if (fast) fast->round(scene, count);
     llvmpipeFrame();
     for (int k = 0; k < count; ++k) llvmpipeMs.push_back(llvmpipeFrame());
   }
-  std::optional<Timing> oneThreadTiming;
-  if (tesseraOneThread) oneThreadTiming = summarize(oneThreadFrameMs);
 
-  // The image difference, from one frame of each with primitive IDs.
+  bench::Report report;
+  report.math = math;
+  if (exact) report.exact = exact->times(threads);
+  if (fast) report.fast = fast->times(threads);
+  if (exact && fast) report.fastVsExact = eightBitDifference(fast->side.fb, exact->side.fb);
+
+  // The image difference, from one frame of each with primitive IDs; the
+  // exact tier's in every case.
+  setMath(scene, shading::MathTier::Exact);
   raster::Renderer renderer({.threads = threads});
   raster::Framebuffer fb(width, height, raster::PrimitiveIdPlane::Yes);
   scenes::renderScene(scene, renderer, fb);
   gl->setTarget(glsl::OsmesaTarget{.floatColor = true, .depthBits = 32, .primitiveIds = true});
   gl->renderFrame();
-  const glsl::CrossCheck check = glsl::crossCheck(scene, glsl::interleave(fb.colors()), fb.primitiveIds(),
-                                                  gl->readColor(), gl->readPrimitiveIds(), 1.0 / 256.0);
+  report.check = glsl::crossCheck(scene, glsl::interleave(fb.colors()), fb.primitiveIds(), gl->readColor(),
+                                  gl->readPrimitiveIds(), 1.0 / 256.0);
 
-  const Timing t = summarize(tesseraMs), l = summarize(llvmpipeMs);
-  const double ratio = l.median / t.median;
-  if (threads == 1) oneThreadTiming = t;  // the N-thread run is the 1-thread run
-  const double oneThreadMs = oneThreadTiming ? oneThreadTiming->median : 0.0;
-  const double scaling = oneThreadTiming ? oneThreadTiming->median / t.median : 0.0;
-  // Markdown cells for the optional 1-thread figures ("-" when skipped).
-  char oneThreadCell[32] = "-", scalingCell[32] = "-";
-  if (oneThreadTiming) {
-    std::snprintf(oneThreadCell, sizeof oneThreadCell, "%.1f", oneThreadMs);
-    std::snprintf(scalingCell, sizeof scalingCell, "%.2fx", scaling);
-  }
-  const std::string name = label.value_or(std::filesystem::path(*sceneFile).stem().string());
-  const unsigned long long triangles = scenes::triangleCount(scene);
-  const compare::ErrorStats& e = check.color.overall;
+  report.name = label.value_or(std::filesystem::path(*sceneFile).stem().string());
+  report.width = width;
+  report.height = height;
+  report.threads = threads;
+  report.frames = frames;
+  report.warmup = warmup;
+  report.triangles = scenes::triangleCount(scene);
+  report.llvmpipe = summarize(llvmpipeMs);
+  report.llvmpipeRenderer = gl->rendererName();
+  report.llvmpipeVersion = gl->glVersion();
+  report.peakMiB = peakMiB;
+  report.startMiB = startMiB;
   if (markdown) {
-    std::printf("| %s | %dx%d | %llu | %.1f / %.1f | %.1f / %.1f | %.1fx | %s | %s | %.0f (%.0f) | %.1f | %.2g | %.3g | %zu / %zu |\n",
-                name.c_str(), width, height, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadCell,
-                scalingCell, peakMiB, startMiB, e.psnr, e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count);
+    bench::printMarkdownRow(report);
   } else if (csv) {
-    std::printf("%s,%d,%d,%d,%llu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.2f,%.6g,%.6g,%zu,%zu,%zu\n", name.c_str(), width,
-                height, threads, triangles, t.median, t.min, l.median, l.min, ratio, oneThreadMs, scaling, peakMiB, startMiB,
-                e.psnr,
-                e.rmse, e.maxAbs, check.ids.onlyA.count, check.ids.onlyB.count, check.ids.different.count);
+    bench::printCsvRow(report);
   } else {
-    std::printf("%s: %dx%d, %llu triangles, %d thread(s), %d frames after %d warm-up\n", name.c_str(), width, height,
-                triangles, threads, frames, warmup);
-    std::printf("  Tessera   median %8.2f ms  min %8.2f ms\n", t.median, t.min);
-    std::printf("  llvmpipe  median %8.2f ms  min %8.2f ms  (%s, %s)\n", l.median, l.min, gl->rendererName().c_str(),
-                gl->glVersion().c_str());
-    std::printf("  ratio llvmpipe / Tessera (medians) %.2fx\n", ratio);
-    if (oneThreadTiming) {
-      std::printf("  Tessera 1 thread median %8.2f ms  scaling 1 -> %d threads %.2fx\n", oneThreadMs, threads, scaling);
-    }
-    std::printf("  Tessera peak resident size %.0f MiB (VmHWM, before llvmpipe starts; %.0f MiB at start)\n", peakMiB,
-                startMiB);
-    std::printf("  image difference over %zu pixels covered in both: RMSE %.3g, max abs %.3g, PSNR %.2f dB\n",
-                check.color.comparedPixels, e.rmse, e.maxAbs, e.psnr);
-    std::printf("  coverage: only Tessera %zu, only llvmpipe %zu (farthest %.4f px from an edge; %zu beyond 1/256 px), "
-                "different triangle %zu\n",
-                check.ids.onlyA.count, check.ids.onlyB.count, check.maxCoverageEdgeDistance, check.coverageFar,
-                check.ids.different.count);
+    bench::printSummary(report);
   }
   return 0;
 }
