@@ -85,7 +85,7 @@ struct FrameStats {
   std::uint64_t trianglesIn = 0;          // triangles submitted
   std::uint64_t verticesShaded = 0;       // vertex-shader runs: each chunk's vertex range (a vertex in two
                                           // chunks' ranges runs twice), or every vertex once
-  std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several) and snapping
+  std::uint64_t trianglesRasterized = 0;  // after culling, clipping (a clipped triangle may become several), snapping, and dropping small ones between pixel centres
   std::uint64_t fragmentsShaded = 0;      // fragment-shader lanes run on real pixels: the visible pixels
                                           // (deferred order), or every depth-passing fragment (immediate)
   std::uint64_t tilesBehind = 0;          // tiles a draw (batch) left out, its triangles there all behind

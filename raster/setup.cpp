@@ -134,6 +134,31 @@ EdgeFunction makeEdge(const Corner& i, const Corner& j) {
   return e;
 }
 
+// Largest pixel-centre box (in pixels) whose centres setup tests one by one
+// for coverage. Most kept triangles of a dense mesh are smaller than a pixel
+// and their box holds one to four centres, none of them covered (the
+// 4.2M-triangle sphere at 1080p keeps 1.04M triangles that shade 356k
+// fragments): dropping those here saves their attribute planes, binning and
+// pass 1. Sixteen tests of three edges cost less than the planes alone.
+constexpr std::int64_t kMaxCentresTestedAtSetup = 16;
+
+// Whether some pixel centre of `box` is covered: E > threshold for all three
+// edges, exactly coverage.h's rule (its "covered set"), so a triangle for
+// which this is false writes no fragment in any pass. Boxes above
+// kMaxCentresTestedAtSetup centres count as covering one.
+bool coversSomeCentre(const EdgeFunction (&edge)[3], const PixelCentreBox& box) {
+  if ((box.maxX - box.minX + 1) * (box.maxY - box.minY + 1) > kMaxCentresTestedAtSetup) return true;
+  const std::int64_t t0 = edge[0].threshold(), t1 = edge[1].threshold(), t2 = edge[2].threshold();
+  for (std::int64_t py = box.minY; py <= box.maxY; ++py) {
+    const std::int64_t y = py * kSubpixelOne + kSubpixelHalf;
+    for (std::int64_t px = box.minX; px <= box.maxX; ++px) {
+      const std::int64_t x = px * kSubpixelOne + kSubpixelHalf;
+      if (edge[0].at(x, y) > t0 && edge[1].at(x, y) > t1 && edge[2].at(x, y) > t2) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 SnappedVertex snapVertex(const float* v, const Viewport& viewport) {
@@ -183,6 +208,7 @@ void setupSnappedTriangle(const SnappedVertex (&snapped)[3], const float* const 
   t.edge[0] = makeEdge(p[1], p[2]);
   t.edge[1] = makeEdge(p[2], p[0]);
   t.edge[2] = makeEdge(p[0], p[1]);
+  if (!coversSomeCentre(t.edge, box)) return;  // between pixel centres: no fragment anywhere
   t.invDoubleArea = float(1.0 / double(std::abs(doubleArea)));
   for (int k = 0; k < 3; ++k) t.zWindow[k] = p[k].zWindow;
   const float z0 = p[0].zWindow, z1 = p[1].zWindow, z2 = p[2].zWindow;

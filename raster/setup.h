@@ -220,10 +220,11 @@ inline PixelCentreBox pixelCentreBox(const SnappedVertex& v0, const SnappedVerte
           std::min<std::int64_t>(viewport.height - 1, floorDivSubpixel(maxYf - kSubpixelHalf))};
 }
 
-// Whether setupSnappedTriangle appends a triangle for these corners: non-zero
-// area, not culled, some pixel centre inside the box. Cheap enough to run
-// before the call (Renderer::draw does): most triangles of a dense mesh are
-// culled or fall between pixel centres.
+// Whether setupSnappedTriangle may append a triangle for these corners:
+// non-zero area, not culled, some pixel centre inside the box (it also drops
+// a small triangle that covers none of its box's centres). Cheap enough to
+// run before the call (Renderer::draw does): most triangles of a dense mesh
+// are culled or fall between pixel centres.
 inline bool snappedTriangleKept(const SnappedVertex& v0, const SnappedVertex& v1, const SnappedVertex& v2,
                                 const Viewport& viewport, CullMode cull) {
   const std::int64_t doubleArea = snappedDoubleArea(v0, v1, v2);
@@ -235,7 +236,8 @@ inline bool snappedTriangleKept(const SnappedVertex& v0, const SnappedVertex& v1
 
 // Sets up one clipped triangle (vertices as laid out by clip.h) and appends
 // it to `out` unless it is culled, has zero area after snapping, or covers no
-// pixel centre's bounding box inside the framebuffer.
+// pixel centre's bounding box inside the framebuffer, or (a box of at most
+// 16 centres, setup.cpp) covers none of its box's centres.
 void setupTriangle(const float* v0, const float* v1, const float* v2, int varyingFloats, const Viewport& viewport,
                    CullMode cull, std::uint32_t primitiveId, SetupChunk& out);
 

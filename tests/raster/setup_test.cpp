@@ -192,17 +192,18 @@ TEST(Snapping, RoundHalfAwayFromZeroMatchesLlround) {
   for (double v : values) ASSERT_EQ(roundHalfAwayFromZero(v), std::llround(v)) << v;
 }
 
-// The pipeline's rejection before setup (snappedTriangleKept) must drop
-// exactly the triangles setupSnappedTriangle drops: random snapped corners
-// (tiny ones near pixel centres, degenerate ones, ones off screen, large
-// ones), every cull mode, against what setup appends and against a brute
-// force of its rule (non-zero area, facing, a pixel centre 256 px + 128
-// inside the corners' extent in both axes).
-TEST(SetupRejection, SnappedTriangleKeptIsWhatSetupAppends) {
+// The pipeline's rejection before setup (snappedTriangleKept) and setup's
+// own: random snapped corners (tiny ones near pixel centres, degenerate ones,
+// ones off screen, large ones), every cull mode, against a brute force of
+// the rule. snappedTriangleKept: non-zero area, facing, a pixel centre
+// 256 px + 128 inside the corners' extent in both axes. Setup appends such a
+// triangle unless its box holds at most 16 centres and none of them is
+// covered, decided by the independent oracle (reference_raster.h).
+TEST(SetupRejection, SetupAppendsKeptTrianglesThatCoverACentre) {
   const raster::Viewport viewport{40, 24};
   std::mt19937 rng(11);
   std::uniform_int_distribution<std::int32_t> coarse(-20 * 256, 60 * 256), fine(-300, 300), pick(0, 3);
-  int kept = 0, dropped = 0;
+  int kept = 0, dropped = 0, droppedBetweenCentres = 0;
   for (int i = 0; i < 60000; ++i) {
     raster::SnappedVertex v[3];
     const std::int32_t cx = coarse(rng), cy = coarse(rng);
@@ -214,30 +215,40 @@ TEST(SetupRejection, SnappedTriangleKeptIsWhatSetupAppends) {
     if (kind == 3) v[2] = v[1];  // degenerate
     const std::int64_t area = (std::int64_t(v[1].x) - v[0].x) * (std::int64_t(v[2].y) - v[0].y) -
                               (std::int64_t(v[1].y) - v[0].y) * (std::int64_t(v[2].x) - v[0].x);
-    const auto centreWithin = [](std::int32_t a, std::int32_t b, std::int32_t c, int size) {
+    // The pixels p of [0, size) whose centre 256 p + 128 lies in the corners' extent.
+    const auto centresWithin = [](std::int32_t a, std::int32_t b, std::int32_t c, int size) {
       const std::int32_t lo = std::min({a, b, c}), hi = std::max({a, b, c});
+      std::vector<int> pixels;
       for (int p = 0; p < size; ++p) {
-        if (256 * p + 128 >= lo && 256 * p + 128 <= hi) return true;
+        if (256 * p + 128 >= lo && 256 * p + 128 <= hi) pixels.push_back(p);
       }
-      return false;
+      return pixels;
     };
-    const bool someCentre = centreWithin(v[0].x, v[1].x, v[2].x, viewport.width) &&
-                            centreWithin(v[0].y, v[1].y, v[2].y, viewport.height);
+    const std::vector<int> columns = centresWithin(v[0].x, v[1].x, v[2].x, viewport.width);
+    const std::vector<int> rows = centresWithin(v[0].y, v[1].y, v[2].y, viewport.height);
+    const bool someCentre = !columns.empty() && !rows.empty();
+    bool coversACentre = columns.size() * rows.size() > 16;  // not tested at setup
+    const FixedPoint a{v[0].x, v[0].y}, b{v[1].x, v[1].y}, c{v[2].x, v[2].y};
+    for (const int py : rows) {
+      for (const int px : columns) coversACentre = coversACentre || (area != 0 && coversPixelCentre(a, b, c, px, py));
+    }
     for (raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back, raster::CullMode::Front}) {
       const bool facingKept = cull == raster::CullMode::None || (cull == raster::CullMode::Back) == (area < 0);
-      const bool expected = area != 0 && facingKept && someCentre;
+      const bool expectedKept = area != 0 && facingKept && someCentre;
       raster::SetupChunk chunk;
       chunk.reset(0);
       const float* const varyings[3] = {nullptr, nullptr, nullptr};
       raster::setupSnappedTriangle(v, varyings, 0, viewport, cull, 0, chunk);
       const bool appended = chunk.triangles.size() == 1;
-      ASSERT_EQ(raster::snappedTriangleKept(v[0], v[1], v[2], viewport, cull), appended) << i;
-      ASSERT_EQ(appended, expected) << i;
+      ASSERT_EQ(raster::snappedTriangleKept(v[0], v[1], v[2], viewport, cull), expectedKept) << i;
+      ASSERT_EQ(appended, expectedKept && coversACentre) << i;
       (appended ? kept : dropped) += 1;
+      if (expectedKept && !appended) ++droppedBetweenCentres;
     }
   }
-  EXPECT_GT(kept, 10000);  // both outcomes well exercised
+  EXPECT_GT(kept, 5000);  // every outcome well exercised
   EXPECT_GT(dropped, 10000);
+  EXPECT_GT(droppedBetweenCentres, 1000);
 }
 
 }  // namespace
