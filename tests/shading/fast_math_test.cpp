@@ -21,6 +21,7 @@
 #include "raster/isa.h"
 #include "shading/lighting.h"
 #include "tests/shading/render_fixture.h"
+#include "tests/shading/stiff_scene_parts.h"
 
 namespace tessera::shading {
 namespace {
@@ -28,30 +29,9 @@ namespace {
 using raster::FloatLanes;
 using raster::kLanes;
 
-Light point(glm::vec3 at, glm::vec3 attenuation = {1.0f, 0.0f, 0.0f}) {
-  Light l;
-  l.position = glm::vec4(at, 1.0f);
-  l.attenuation = attenuation;
-  l.ambient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  return l;
-}
-
-Material shiny(float shininess) {
-  Material m;
-  m.ambient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
-  m.specular = glm::vec4(1.0f);
-  m.shininess = shininess;
-  return m;
-}
-
-LightingEnvironment env1(const Light& light, SpecularModel model = SpecularModel::Blinn) {
-  LightingEnvironment env;
-  env.globalAmbient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  env.lights = {light};
-  env.specularModel = model;
-  return env;
-}
+using testing_parts::env1;
+using testing_parts::point;
+using testing_parts::shiny;
 
 // The equation as the Phong fragment shader runs it in tier kMath, after
 // safeNormalize of the interpolated normal. Scalar float, and every lane of

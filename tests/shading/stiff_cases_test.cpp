@@ -17,6 +17,7 @@
 #include "shading/lighting.h"
 #include "tests/shading/lighting_reference.h"
 #include "tests/shading/render_fixture.h"
+#include "tests/shading/stiff_scene_parts.h"
 
 namespace tessera::shading {
 namespace {
@@ -29,30 +30,9 @@ bool finite4(const LaneVec4<F>& c) {
   return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
 }
 
-Light point(glm::vec3 at, glm::vec3 attenuation = {1.0f, 0.0f, 0.0f}) {
-  Light l;
-  l.position = glm::vec4(at, 1.0f);
-  l.attenuation = attenuation;
-  l.ambient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  return l;
-}
-
-Material shiny(float shininess) {
-  Material m;
-  m.ambient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  m.diffuse = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
-  m.specular = glm::vec4(1.0f);
-  m.shininess = shininess;
-  return m;
-}
-
-LightingEnvironment env1(const Light& light, SpecularModel model = SpecularModel::Blinn) {
-  LightingEnvironment env;
-  env.globalAmbient = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-  env.lights = {light};
-  env.specularModel = model;
-  return env;
-}
+using testing_parts::env1;
+using testing_parts::point;
+using testing_parts::shiny;
 
 LaneVec4<float> evalFloat(const LightingEnvironment& env, const Material& m, glm::vec3 p, glm::vec3 n) {
   const PreparedLighting prepared = prepareLighting<float>(env, glm::mat4(1.0f), m, std::nullopt);
