@@ -145,10 +145,7 @@ int runMergeCommand(std::span<const std::string> args, std::ostream& out, std::o
       if (!isSuccess(r.status)) return 1;
     }
     return 0;
-  } catch (const UsageError& e) {
-    err << who << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // usage errors (cli::UsageError) included: exit 2 either way
     err << who << e.what() << "\n";
     return 2;
   }

@@ -259,10 +259,7 @@ int runSuite(const RunOptions& o, std::ostream& out, std::ostream& err) {
       return 3;
     }
     return allSuccess ? 0 : 1;
-  } catch (const cli::UsageError& e) {
-    err << who << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // usage errors (cli::UsageError) included: exit 2 either way
     err << who << e.what() << "\n";
     return 2;
   }
