@@ -30,3 +30,18 @@
                         "prefer-vector-width=512"),                                                   \
                  TESSERA_KERNEL_FLATTEN))
 #define TESSERA_TARGET_SCALAR __attribute__((TESSERA_KERNEL_FLATTEN))
+
+// The built-in fragment shaders' pass-2 entries for the scalar and SSE4
+// targets (shading/fragment_kernels_{scalar,sse4}.cpp, and the fast tier's)
+// leave out `flatten`. With it, GCC took 220-310 s per file in Release
+// (2-packet-wide vectors split into SSE pairs, in functions of 100 KB of
+// code), half the Release build's compile time, against 25-30 s without;
+// and the out-of-line functions such an entry calls are baseline code,
+// which for the scalar target is its own code and for SSE4 gives the same
+// bits (only correctly rounded operations, no FMA). Measured at 1 thread,
+// alternated (--isa scalar / sse4, same bytes): scalar as fast as with
+// `flatten` (full-screen layer 107 against 107 ms, bunny in Phong 60-77
+// against 79-89 ms), SSE4 12 % slower on the full-screen layer (117 against
+// 105 ms) and 10-30 % faster on the bunny (59-78 against 85-87 ms).
+#define TESSERA_SHADE_TARGET_SSE4 __attribute__((target("sse4.2,popcnt")))
+#define TESSERA_SHADE_TARGET_SCALAR

@@ -46,12 +46,21 @@ using BuiltinFragmentShaders =
                              PhongShadersFor<MathTier::Exact, true, TESSERA_ALL_LIGHTING_FEATURES>{},
                              TypeList<ColorFragmentShader<false>, ColorFragmentShader<true>>{},
                              TypeList<FlatConstantFragmentShader<false>, FlatConstantFragmentShader<true>>{}));
-// The fast tier's Phong shaders (shading/math_tier.h): the only built-ins
-// whose arithmetic depends on the tier.
+// The lighting features with a pow (specular or spot): the only ones whose
+// arithmetic depends on the math tier (shading/math_tier.h).
+#define TESSERA_POW_LIGHTING_FEATURES                                                                        \
+  LightingFeatures{false, false, true}, LightingFeatures{false, true, true},                                \
+      LightingFeatures{true, false, false}, LightingFeatures{true, false, true},                            \
+      LightingFeatures{true, true, false}, LightingFeatures{true, true, true}
+
+// The fast tier's Phong shaders that differ from the exact ones: those with
+// a pow (PhongFragmentShader::shadeKernel takes the exact kernel for the
+// others, the same code).
 using FastFragmentShaders =
-    decltype(concatTypeLists(PhongShadersFor<MathTier::Fast, false, TESSERA_ALL_LIGHTING_FEATURES>{},
-                             PhongShadersFor<MathTier::Fast, true, TESSERA_ALL_LIGHTING_FEATURES>{}));
+    decltype(concatTypeLists(PhongShadersFor<MathTier::Fast, false, TESSERA_POW_LIGHTING_FEATURES>{},
+                             PhongShadersFor<MathTier::Fast, true, TESSERA_POW_LIGHTING_FEATURES>{}));
 #undef TESSERA_ALL_LIGHTING_FEATURES
+#undef TESSERA_POW_LIGHTING_FEATURES
 
 template <class... T>
 constexpr std::size_t typeListSize(TypeList<T...>) {

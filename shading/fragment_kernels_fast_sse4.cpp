@@ -10,7 +10,7 @@ namespace tessera::shading::sse4 {
 namespace {
 struct Sse4Fast {
   template <class FS>
-  TESSERA_TARGET_SSE4 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
+  TESSERA_SHADE_TARGET_SSE4 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
     return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
   }

@@ -9,7 +9,7 @@ namespace tessera::shading::scalar {
 namespace {
 struct Scalar {
   template <class FS>
-  TESSERA_TARGET_SCALAR static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
+  TESSERA_SHADE_TARGET_SCALAR static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
     return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
   }

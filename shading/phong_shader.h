@@ -61,8 +61,17 @@ struct PhongFragmentShader {
 
   const PreparedLighting* lighting;  // lighting->back is set iff kTwoSided
 
-  // Compiled once per instruction set (shading/fragment_kernels.h).
-  static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) { return builtinShadeKernel<PhongFragmentShader>(isa); }
+  // Compiled once per instruction set (shading/fragment_kernels.h). The
+  // tiers differ only in pow (specular and spot): without either, the fast
+  // tier runs the exact kernel, the same code (and one fewer instantiation
+  // to compile per target).
+  static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) {
+    if constexpr (kMath == MathTier::Fast && !kF.hasSpecular && !kF.hasSpot) {
+      return builtinShadeKernel<PhongFragmentShader<kF, kTwoSided, MathTier::Exact>>(isa);
+    } else {
+      return builtinShadeKernel<PhongFragmentShader>(isa);
+    }
+  }
   // Per lane a function of its varyings and the facing only: small
   // triangles may share packets (raster/shader_api.h).
   static constexpr bool kPacketsMayMixTriangles = true;
