@@ -9,12 +9,13 @@
 # moves by 1.5x from one minute to the next here, which is why a ratio of two
 # separate runs means little. Builds the floor benchmark in BUILD_DIR if it
 # is not there.
-# Usage, from the repository root: tools/floor_ratio.sh [BUILD_DIR]
+# Usage, from the repository root: [MATH=exact|fast] tools/floor_ratio.sh [BUILD_DIR]
 set -eu
 build=${1:-build}
 rounds=${ROUNDS:-7}
 repeat=${REPEAT:-10}
 threads=${THREADS:-2}
+math=${MATH:-exact}  # the tier rendered: exact or fast (tessera render --math)
 floor_bin="$build/bin/tessera_shading_floor_bench"
 [ -x "$floor_bin" ] || cmake --build "$build" --target tessera_shading_floor_bench >/dev/null
 out=$(mktemp -d)
@@ -25,7 +26,7 @@ floor_ms() {  # -> the floor's median ms per frame at $threads threads
 }
 for i in $(seq "$rounds"); do
   "$build/bin/tessera" render bench/scenes/fullscreen-phong-1080p.json -o "$out/img.png" --repeat "$repeat" \
-    --threads "$threads" --stats "$out/s.json" >/dev/null 2>&1
+    --threads "$threads" --math "$math" --stats "$out/s.json" >/dev/null 2>&1
   raster=$(python3 -c "import json; print('%.2f' % json.load(open('$out/s.json'))['ms_per_stage']['raster'])")
   floor=$(floor_ms)
   echo "round $i: raster $raster ms, floor $floor ms"
@@ -37,4 +38,4 @@ raster = statistics.median(float(r[0].split()[0]) for r in rows)
 floor = statistics.median(float(r[1].split()[0]) for r in rows)
 print("median raster %.2f ms, median floor %.2f ms: raster / floor = %.2fx" % (raster, floor, raster / floor))
 PY
-echo "$threads threads, $(nproc) CPUs: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "--math $math, $threads threads, $(nproc) CPUs: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load $(cut -d' ' -f1-3 /proc/loadavg)"
