@@ -71,16 +71,12 @@ std::vector<std::string> split(std::string_view text) {
 }
 
 shading::ShadingPath pathOf(const std::string& name) {
-  if (name == "flat_constant") return shading::ShadingPath::FlatConstant;
-  if (name == "flat") return shading::ShadingPath::Flat;
-  if (name == "gouraud") return shading::ShadingPath::Gouraud;
-  if (name == "phong") return shading::ShadingPath::Phong;
+  if (const auto path = shading::shadingPathNamed(name)) return *path;
   throw std::invalid_argument("--paths: unknown path '" + name + "'");
 }
 
 shading::SpecularModel modelOf(const std::string& name) {
-  if (name == "phong") return shading::SpecularModel::Phong;
-  if (name == "blinn") return shading::SpecularModel::Blinn;
+  if (const auto model = shading::specularModelNamed(name)) return *model;
   throw std::invalid_argument("--models: unknown model '" + name + "'");
 }
 

@@ -155,16 +155,10 @@ AccuracyOptions parseAccuracyArguments(std::span<const std::string> args) {
 
 namespace {
 
-shading::ShadingPath pathOf(const std::string& name) {
-  if (name == "flat_constant") return shading::ShadingPath::FlatConstant;
-  if (name == "flat") return shading::ShadingPath::Flat;
-  if (name == "gouraud") return shading::ShadingPath::Gouraud;
-  return shading::ShadingPath::Phong;
-}
+// Names parseChoices has checked against the lists above.
+shading::ShadingPath pathOf(const std::string& name) { return shading::shadingPathNamed(name).value(); }
 
-shading::SpecularModel modelOf(const std::string& name) {
-  return name == "phong" ? shading::SpecularModel::Phong : shading::SpecularModel::Blinn;
-}
+shading::SpecularModel modelOf(const std::string& name) { return shading::specularModelNamed(name).value(); }
 
 // The scene lit with `model`; a shininess tuned for the scene's own model is
 // converted for the other one (so the highlight keeps about its size).

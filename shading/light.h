@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -80,5 +81,8 @@ enum class ShadingPath {
 // "phong" (r.v), "blinn" (n.h). Defined in lighting.cpp.
 const char* shadingPathName(ShadingPath path);
 const char* specularModelName(SpecularModel model);
+// The inverses: the value whose name is `name`, none for another string.
+std::optional<ShadingPath> shadingPathNamed(std::string_view name);
+std::optional<SpecularModel> specularModelNamed(std::string_view name);
 
 }  // namespace tessera::shading

@@ -121,6 +121,21 @@ const char* shadingPathName(ShadingPath path) {
 
 const char* specularModelName(SpecularModel model) { return model == SpecularModel::Blinn ? "blinn" : "phong"; }
 
+// By the names above, so that a name and its value cannot disagree.
+std::optional<ShadingPath> shadingPathNamed(std::string_view name) {
+  for (ShadingPath path : {ShadingPath::Flat, ShadingPath::FlatConstant, ShadingPath::Gouraud, ShadingPath::Phong}) {
+    if (name == shadingPathName(path)) return path;
+  }
+  return std::nullopt;
+}
+
+std::optional<SpecularModel> specularModelNamed(std::string_view name) {
+  for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
+    if (name == specularModelName(model)) return model;
+  }
+  return std::nullopt;
+}
+
 const char* lightPositionProblem(const glm::vec4& position) {
   if (!allFinite(position)) return "position is not finite";
   if (position.w != 0.0f && position.w != 1.0f) return "position w must be 0 (directional) or 1 (positional)";

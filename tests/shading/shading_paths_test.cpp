@@ -4,6 +4,7 @@
 // the same everywhere); with a point light they differ.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -105,6 +106,30 @@ TEST(ShadingPaths, PointLightPathsDiffer) {
   m.shininess = 60.0f;
   EXPECT_GT(maxDifference(render(scene, env, m, ShadingPath::Gouraud), render(scene, env, m, ShadingPath::Phong), &common),
             5e-2);
+}
+
+// The names a scene file uses for "shading" and "specular_model"
+// (scenes/parse_lights_materials.cpp), written out here, against both
+// directions of the mapping the commands parse with.
+TEST(ShadingNames, EachNameGivesItsValueAndBack) {
+  const std::pair<const char*, ShadingPath> paths[] = {{"flat", ShadingPath::Flat},
+                                                       {"flat_constant", ShadingPath::FlatConstant},
+                                                       {"gouraud", ShadingPath::Gouraud},
+                                                       {"phong", ShadingPath::Phong}};
+  for (const auto& [name, path] : paths) {
+    EXPECT_STREQ(shadingPathName(path), name);
+    EXPECT_EQ(shadingPathNamed(name), path) << name;
+  }
+  const std::pair<const char*, SpecularModel> models[] = {{"phong", SpecularModel::Phong},
+                                                          {"blinn", SpecularModel::Blinn}};
+  for (const auto& [name, model] : models) {
+    EXPECT_STREQ(specularModelName(model), name);
+    EXPECT_EQ(specularModelNamed(name), model) << name;
+  }
+  for (const char* other : {"", "Phong", "flat-constant", "phong ", "blinn_phong"}) {
+    EXPECT_FALSE(shadingPathNamed(other).has_value()) << other;
+    EXPECT_FALSE(specularModelNamed(other).has_value()) << other;
+  }
 }
 
 }  // namespace
