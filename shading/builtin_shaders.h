@@ -46,8 +46,10 @@ using BuiltinFragmentShaders =
                              PhongShadersFor<MathTier::Exact, true, TESSERA_ALL_LIGHTING_FEATURES>{},
                              TypeList<ColorFragmentShader<false>, ColorFragmentShader<true>>{},
                              TypeList<FlatConstantFragmentShader<false>, FlatConstantFragmentShader<true>>{}));
-// The lighting features with a pow (specular or spot): the only ones whose
-// arithmetic depends on the math tier (shading/math_tier.h).
+// The lighting features with a pow (lightingHasPow): the only ones whose
+// arithmetic depends on the math tier. A set missing here that
+// lightingHasPow accepts fails to compile (builtinShadeKernel's
+// static_assert).
 #define TESSERA_POW_LIGHTING_FEATURES                                                                        \
   LightingFeatures{false, false, true}, LightingFeatures{false, true, true},                                \
       LightingFeatures{true, false, false}, LightingFeatures{true, false, true},                            \

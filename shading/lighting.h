@@ -39,6 +39,11 @@ struct LightingFeatures {
 };
 inline constexpr LightingFeatures kAllLightingFeatures{};
 
+// Whether a draw with features f evaluates a pow (the specular term or a
+// spot's falloff): the only arithmetic the math tiers do differently
+// (shading/math_tier.h), so without one the fast tier runs the exact code.
+constexpr bool lightingHasPow(const LightingFeatures& f) { return f.hasSpecular || f.hasSpot; }
+
 // The per-draw tables below are templates on their scalar type T: float for
 // every rasterizer path, double for the ground-truth renderer (reference/),
 // which evaluates the same equation in double. The float instantiations are

@@ -61,12 +61,11 @@ struct PhongFragmentShader {
 
   const PreparedLighting* lighting;  // lighting->back is set iff kTwoSided
 
-  // Compiled once per instruction set (shading/fragment_kernels.h). The
-  // tiers differ only in pow (specular and spot): without either, the fast
-  // tier runs the exact kernel, the same code (and one fewer instantiation
-  // to compile per target).
+  // Compiled once per instruction set (shading/fragment_kernels.h). Without
+  // a pow the fast tier runs the exact kernel, the same code (and one fewer
+  // instantiation to compile per target).
   static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) {
-    if constexpr (kMath == MathTier::Fast && !kF.hasSpecular && !kF.hasSpot) {
+    if constexpr (kMath == MathTier::Fast && !lightingHasPow(kF)) {
       return builtinShadeKernel<PhongFragmentShader<kF, kTwoSided, MathTier::Exact>>(isa);
     } else {
       return builtinShadeKernel<PhongFragmentShader>(isa);
