@@ -283,21 +283,28 @@ template <int N>
 // r | g << 8 | b << 16 | a << 24. The channels must already be in [0, 1]
 // (clampUnit), which is quantizeUnorm8's own clamp for such values.
 // Two exact computations of the same integer:
-// - 16 lanes (the AVX-512 packets): in 32-bit integers from the float's bits.
-//   A float c in [2^-9, 1] is m 2^(e - 150) (e its biased exponent, m its
-//   24-bit significand with the hidden bit), so with a = 255 m (< 2^32) and
-//   s = 150 - e (22..31 + 1):
-//     floor(255 c + 1/2) = floor((a + 2^(s-1)) / 2^s)
-//                        = floor((floor(a / 2^(s-1)) + 1) / 2),
-//   a shift by s - 1 (22..31), an add and a shift by 1. Below 2^-9, 255 c +
-//   1/2 < 1 (the first boundary, 1/510, is above 2^-9): 0. No conversion to
-//   double: GCC 12 widened each half of 8 floats with two 4-lane
-//   conversions and an insert, and the double form took a tenth of a
-//   full-screen Phong layer's pass 2 (perf).
+// - 16 lanes (the AVX-512 packets): one fused multiply-add per channel,
+//     z = fma(c, 255, 1.5 * 2^23),   byte = the low 8 bits of z's bits.
+//   Exact: 255 c + 1.5 * 2^23 lies in [2^23, 2^24), where floats are the
+//   integers, so the FMA's one rounding (to nearest, ties to even: the
+//   default mode, which nothing in Tessera changes) gives 1.5 * 2^23 +
+//   rint(255 c), whose bits are 0x4B400000 + rint(255 c). rint(255 c)
+//   equals floor(255 c + 1/2) except at a tie 255 c = k + 1/2 with k even;
+//   such a c is (2k + 1) / 510, a float only when 255 divides 2k + 1 <=
+//   511, i.e. c = 1/2, k = 127 (odd): rint(127.5) = 128 = floor(128). So no
+//   lane differs. Every AVX-512 CPU has the FMA (it is part of AVX-512F);
+//   std::fma in a lane loop compiles to vfmadd on that target and to a
+//   correctly rounded libm call elsewhere (the tests' 16-lane SSE4 variant).
+//   It replaced an integer form from the float's bits (a variable shift per
+//   channel, about 50 vector instructions a packet), which cost a quarter of
+//   the lighting-plus-pack loop of a Blinn-Phong packet (measured on the
+//   development machine's Zen 4, 1 thread, exact tier 6.6 -> 5.0 ms per
+//   2.07 Mpx, fast tier 5.7 -> 3.7 ms); the conversion to double before
+//   that took a tenth of a full-screen Phong layer's pass 2 (perf).
 // - 8 lanes (AVX2, SSE4 and the scalar target): in double, by halves of 4
 //   lanes, as quantizeUnorm8 does it (x = 255 c has at most 32 significant
-//   bits, exact in double; SSE4 has no per-lane variable shift for the form
-//   above).
+//   bits, exact in double; SSE4 and the scalar target have no FMA, and the
+//   AVX2 target is compiled without one).
 // tests/raster/lanes_test.cpp checks both against exact integers at
 // every rounding boundary and the 16-lane form at every float in [0, 1].
 // always_inline for the reason given at lanesPowUniformExponent.
@@ -307,18 +314,9 @@ template <int N>
   using UInt = typename LaneVectorTypes<N>::UInt;
   UInt packed = UInt{};
   if constexpr (N == 16) {
-    using Int = BasicMaskVector<N>;
     for (int c = 0; c < 4; ++c) {
-      const UInt bits = std::bit_cast<UInt>(rgba[c].v);
-      const Int biasedExponent = Int((bits >> 23) & 0xFFu);  // the sign bit is 0: c >= +0
-      const UInt significand = (bits & 0x7FFFFFu) | 0x800000u;
-      const UInt a = (significand << 8) - significand;  // 255 m < 2^32
-      const Int inRange = biasedExponent >= 118;        // c >= 2^-9
-      // s - 1 = 149 - e, in [22, 31] where inRange (e <= 127: c <= 1);
-      // clamped to 31 elsewhere so that no lane shifts by 32 or more.
-      const Int shift = 149 - (biasedExponent > 118 ? biasedExponent : Int{} + 118);
-      const UInt byte = ((a >> UInt(shift)) + 1u) >> 1;
-      packed |= (byte & UInt(inRange)) << (8 * c);
+      const BasicFloatLanes<N> z = lanesApply(rgba[c], [](float x) { return std::fma(x, 255.0f, 0x1.8p23f); });
+      packed |= (std::bit_cast<UInt>(z.v) & 0xFFu) << (8 * c);
     }
   } else {
     using Half = typename LaneVectorTypes<N>::HalfDouble;

@@ -18,10 +18,11 @@ if(OSMesa_FOUND)
   gtest_discover_tests(tessera_llvmpipe_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-# No fused multiply-add anywhere in the built code (raster/isa.h).
+# No fused multiply-add in the built code but the AVX-512 RGBA8 pack's
+# exact one (raster/isa.h, raster/lanes.h: lanesPackUnorm8), and no fma call
+# in the sources but that one.
 find_program(TESSERA_OBJDUMP objdump)
 if(TESSERA_OBJDUMP)
-  add_test(NAME NoFusedMultiplyAddInTheBinary
-           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${TESSERA_OBJDUMP} "-DFILES=$<TARGET_FILE:tessera>"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.cmake)
+  add_test(NAME NoFusedMultiplyAddOutsideTheRgba8Pack
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.sh ${TESSERA_OBJDUMP} $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR})
 endif()

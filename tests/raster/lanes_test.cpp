@@ -88,8 +88,8 @@ TEST(LanesPackUnorm8, BitIdenticalToExactRoundingOnEveryInstructionSet) {
   }
 }
 
-// The 16-lane form of lanesPackUnorm8 (integer shifts from the float's
-// bits) at every float in [0, 1], in all four channels, against the scalar
+// The 16-lane form of lanesPackUnorm8 (one FMA onto the integer grid of
+// [2^23, 2^24) per channel) at every float in [0, 1], in all four channels, against the scalar
 // quantizeUnorm8 (itself checked against exact integers above): an
 // exhaustive proof that the two computations agree. Returns the bits of the
 // first float where they differ, or -1.
@@ -116,6 +116,33 @@ TEST(LanesPackUnorm8, WideFormMatchesQuantizeUnorm8AtEveryFloatInTheUnitInterval
     GTEST_SKIP() << "AVX-512 not supported by this CPU";
   }
   EXPECT_EQ(firstPackMismatchAvx512(), -1);
+}
+
+// a * b + c in code compiled for AVX-512 (where the FMA instruction exists,
+// as in the AVX-512 kernels) with the flags every Tessera target gets
+// (-ffp-contract=off): rounded twice, never fused. With a = b = 1 + 2^-12
+// and c = -(1 + 2^-11), a b = 1 + 2^-11 + 2^-24 rounds to 1 + 2^-11 (a tie,
+// to even), so the sum is 0; fused it would be 2^-24. The binary-level
+// guard (no_fma.sh) allows FMA instructions in the AVX-512 kernels for the
+// RGBA8 pack; this is what keeps the rest of their arithmetic unfused.
+volatile float gMulAddInputs[3] = {1.0f + 0x1p-12f, 1.0f + 0x1p-12f, -(1.0f + 0x1p-11f)};
+[[gnu::target("avx512f,avx512vl,avx512dq,avx512bw,prefer-vector-width=512")]] void mulAddAvx512(float* out) {
+  const float a = gMulAddInputs[0], b = gMulAddInputs[1], c = gMulAddInputs[2];
+  out[0] = a * b + c;
+  BasicFloatLanes<kWideLanes> va(a), vb(b), vc(c);
+  const BasicFloatLanes<kWideLanes> r = va * vb + vc;
+  for (int l = 0; l < kWideLanes; ++l) out[1 + l] = r[l];
+}
+
+TEST(FloatContraction, NoneInAvx512Code) {
+  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl") ||
+      !__builtin_cpu_supports("avx512dq") || !__builtin_cpu_supports("avx512bw")) {
+    GTEST_SKIP() << "AVX-512 not supported by this CPU";
+  }
+  ASSERT_NE(std::fma(gMulAddInputs[0], gMulAddInputs[1], gMulAddInputs[2]), 0.0f);  // the inputs tell the two apart
+  float out[1 + kWideLanes];
+  mulAddAvx512(out);
+  for (float v : out) EXPECT_EQ(v, 0.0f);
 }
 
 }  // namespace
