@@ -151,8 +151,8 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
   // (color = ambient + attenuation * (diffuse + specular)) do not, and we follow the lecture.
   F red(m.constant.r), green(m.constant.g), blue(m.constant.b);
 
-  const std::size_t lightCount = lighting.lights.size();
-  for (std::size_t i = 0; i < lightCount; ++i) {
+  // Light i's term, added to red, green, blue.
+  auto addLight = [&](std::size_t i) [[gnu::always_inline]] {
     const BasicEyeLight<T>& light = lighting.lights[i];
 
     // l: unit vector from the point towards the light; d: the distance.
@@ -222,6 +222,18 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     red = red + attenuation * r;
     green = green + attenuation * g;
     blue = blue + attenuation * b;
+  };
+  // One light, the common case, without a loop: around a loop whose trip
+  // count it cannot see, GCC spilled every packet value live across it (the
+  // interpolated varyings, 14 zmm registers) and rebuilt the constants after
+  // it. Measured on the development machine's Zen 4, the Blinn-Phong packet
+  // loop (lighting and pack, 1 thread, 2.07 Mpx): exact 7.4 -> 7.0 ms, fast
+  // 5.6 -> 5.1 ms. The same operations in the same order either way.
+  const std::size_t lightCount = lighting.lights.size();
+  if (lightCount == 1) {
+    addLight(0);
+  } else {
+    for (std::size_t i = 0; i < lightCount; ++i) addLight(i);
   }
   return {red, green, blue, F(m.alpha)};
 }
