@@ -120,10 +120,72 @@ void BM_ShadingFloor_BlinnPhong1080p(benchmark::State& state) {
   state.counters["checksum"] = checksum;
 }
 
+// The same frame with every thread shading one tile-sized block of 64 x 64 pixels (the dome's
+// middle, its own copy per thread) over and over, as many pixels as the screen: the inputs and
+// outputs stay in the core's caches (9 arrays of 16 KB), as a tiled rasterizer's tile does. The
+// whole-screen floor above streams 75 MB a frame through memory, so on a slow-memory minute it
+// reads slower than a tile loop that does more (tools/floor_ratio.sh prints both).
+constexpr std::size_t kBlockPixels = 64 * 64;
+
+ShadingArrays makeBlock() {
+  const ShadingArrays screen = makeScreen();
+  ShadingArrays block;
+  for (auto* v : {&block.px, &block.py, &block.pz, &block.nx, &block.ny, &block.nz, &block.r, &block.g, &block.b}) {
+    v->resize(kBlockPixels);
+  }
+  const std::size_t x0 = kWidth / 2 - 32, y0 = kHeight / 2 - 32;
+  for (std::size_t y = 0; y < 64; ++y) {
+    for (std::size_t x = 0; x < 64; ++x) {
+      const std::size_t from = (y0 + y) * kWidth + x0 + x, to = y * 64 + x;
+      block.px[to] = screen.px[from];
+      block.py[to] = screen.py[from];
+      block.pz[to] = screen.pz[from];
+      block.nx[to] = screen.nx[from];
+      block.ny[to] = screen.ny[from];
+      block.nz[to] = screen.nz[from];
+    }
+  }
+  return block;
+}
+
+void BM_ShadingFloor_BlinnPhong1080pInCache(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  static std::vector<ShadingArrays> blocks;  // one per thread
+  while (blocks.size() < static_cast<std::size_t>(threads)) blocks.push_back(makeBlock());
+  const std::size_t blockCount = (kPixels + kBlockPixels - 1) / kBlockPixels;  // 507: the screen's pixels, rounded up
+  for (auto _ : state) {
+    std::vector<std::thread> workers;
+    for (int k = 0; k < threads; ++k) {
+      workers.emplace_back([k, threads, blockCount] {
+        for (std::size_t b = blockCount * k / threads; b < blockCount * (k + 1) / threads; ++b) {
+          shadeRange(blocks[k], 0, kBlockPixels);
+          benchmark::ClobberMemory();
+        }
+      });
+    }
+    for (auto& t : workers) t.join();
+    benchmark::DoNotOptimize(blocks.front().r.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * blockCount * kBlockPixels));
+}
+
 // 15 single frames per thread count, reported as their mean, median, spread and minimum: the
 // machine this was written on is shared, and a floor read in one minute may be 1.5x that of the
 // next, which is why tools/floor_ratio.sh alternates it with the render it is compared with.
 BENCHMARK(BM_ShadingFloor_BlinnPhong1080p)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1)
+    ->Repetitions(15)
+    ->ReportAggregatesOnly(true)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) {
+      return *std::min_element(v.begin(), v.end());
+    });
+
+BENCHMARK(BM_ShadingFloor_BlinnPhong1080pInCache)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)
