@@ -34,5 +34,13 @@ done
 floor_bin="$build/bin/tessera_shading_floor_bench"
 [ -x "$floor_bin" ] || cmake --build "$build" --target tessera_shading_floor_bench >/dev/null
 "$floor_bin" --benchmark_filter='/threads:2/' --benchmark_format=json 2>/dev/null |
-  python3 -c "import json,sys; a={b.get('aggregate_name'): b['real_time'] for b in json.load(sys.stdin)['benchmarks']}; print('shading floor, 2 threads: median %.2f ms, min %.2f ms' % (a['median'], a['min']))"
+  python3 -c "
+import json, sys
+runs = {}
+for b in json.load(sys.stdin)['benchmarks']:
+    if 'aggregate_name' in b:
+        runs.setdefault(b['run_name'].split('/')[0], {})[b['aggregate_name']] = b['real_time']
+for name, label in (('BM_ShadingFloor_BlinnPhong1080p', 'streaming'), ('BM_ShadingFloor_BlinnPhong1080pInCache', 'in cache')):
+    a = runs[name]
+    print('shading floor (%s), 2 threads: median %.2f ms, min %.2f ms' % (label, a['median'], a['min']))"
 echo "raster stage, ms, median of $repeat frames, $threads threads; $(nproc) CPUs: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); load $(cut -d' ' -f1-3 /proc/loadavg)"
