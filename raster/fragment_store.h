@@ -42,14 +42,15 @@ inline void storeRgbaRun(const FloatLanes (&rgba)[4], glm::vec4* destination) {
 // within a row) are one contiguous store, other lanes are written one by one.
 // laneIds, where not null, gives each lane's primitive ID (a packet of
 // several triangles' pixels, MixedPacketQueue); otherwise every lane's is
-// primitiveId.
-template <int N>
+// primitiveId. kFma: the RGBA8 pack's form (lanesPackUnorm8), true only
+// where the target has the FMA.
+template <int N, bool kFma = (N == kWideLanes)>
 void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId, const BasicFragmentContext<N>& ctx,
                  Framebuffer& fb, bool writePrimitiveIds, const std::uint32_t* laneIds = nullptr) {
   const bool unorm8 = fb.colorPlane() == ColorPlane::Unorm8;
   std::uint32_t packed[N];  // ColorPlane::Unorm8 pixels
   if (unorm8) {
-    const auto lanes = lanesPackUnorm8<N>(rgba);
+    const auto lanes = lanesPackUnorm8<N, kFma>(rgba);
     std::memcpy(packed, &lanes, sizeof packed);
   }
   for (int s = 0; s < N / kLanes; ++s) {
@@ -99,21 +100,21 @@ void storePacket(const BasicFloatLanes<N> (&rgba)[4], std::uint32_t primitiveId,
 // Interpolates the triangle's varyings at the packet's N lanes (screen
 // weights in `weights`), runs the fragment shader and writes the masked
 // lanes, run of 8 by run of 8.
-template <int N, int kVaryings, class FS>
+template <int N, int kVaryings, class FS, bool kFma = (N == kWideLanes)>
 void shadePacket(const TriangleVaryings<N, kVaryings>& t, const BasicFloatLanes<N> (&weights)[3],
                  const BasicFragmentContext<N>& ctx, const FS& fs, Framebuffer& fb, bool writePrimitiveIds) {
   BasicFloatLanes<N> rgba[4];
   shadeLanes(t, weights, ctx, fs, rgba);
-  storePacket<N>(rgba, t.primitiveId, ctx, fb, writePrimitiveIds);
+  storePacket<N, kFma>(rgba, t.primitiveId, ctx, fb, writePrimitiveIds);
 }
 
 // Writes N shaded pixels (x .. x + N - 1, y), every lane: one contiguous
 // store per plane.
-template <int N>
+template <int N, bool kFma = (N == kWideLanes)>
 inline void storeWholeRow(const BasicFloatLanes<N> (&rgba)[4], int x, int y, std::uint32_t primitiveId,
                           Framebuffer& fb, bool writePrimitiveIds) {
   if (fb.colorPlane() == ColorPlane::Unorm8) {
-    const auto packed = lanesPackUnorm8<N>(rgba);
+    const auto packed = lanesPackUnorm8<N, kFma>(rgba);
     std::memcpy(fb.rgba8Row(x, y), &packed, sizeof packed);
   } else {
     for (int s = 0; s < N / kLanes; ++s) {

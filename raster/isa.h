@@ -15,7 +15,8 @@
 //   scalar  portable C++, compiled without auto-vectorization: the reference
 //           path, and what a non-x86 build runs
 //   sse4    SSE4.2 + POPCNT (4 float lanes per register)
-//   avx2    AVX2 + BMI1/2 + LZCNT + F16C, deliberately without FMA (8 lanes)
+//   avx2    AVX2 + FMA + BMI1/2 + LZCNT + F16C (8 lanes; the FMA only for
+//           the exact RGBA8 pack)
 //   avx512  AVX-512 F/BW/DQ/VL on top of avx2 (16 lanes; packets stay 8
 //           pixels wide, see docs/simd.md)
 #pragma once

@@ -12,9 +12,11 @@
 // auto-vectorization.
 #pragma once
 
-// Target attributes of the kernel entries. No "fma": SSE4 has none, so FMA
-// on wider targets alone would break bit identity (and -ffp-contract=off
-// keeps the compiler from forming it where AVX-512F makes it available).
+// Target attributes of the kernel entries. AVX2 and AVX-512 have "fma"
+// (AVX-512F includes it) for the one FMA Tessera calls, the RGBA8 pack's,
+// which is exact (raster/lanes.h, lanesPackUnorm8); -ffp-contract=off keeps
+// the compiler from forming any other, which SSE4's lack of one would turn
+// into a difference between the targets' bits.
 // Sanitizer builds leave out `flatten`: inlining every shader into each
 // entry under ASan takes GCC more than ten minutes per file, and without it
 // the entries call the same (baseline-compiled) code, so results are the same.
@@ -24,7 +26,7 @@
 #define TESSERA_KERNEL_FLATTEN flatten
 #endif
 #define TESSERA_TARGET_SSE4 __attribute__((target("sse4.2,popcnt"), TESSERA_KERNEL_FLATTEN))
-#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN))
 #define TESSERA_TARGET_AVX512                                                                         \
   __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
                         "prefer-vector-width=512"),                                                   \

@@ -282,8 +282,10 @@ template <int N>
 // and channel quantizeUnorm8, floor(255 c + 1/2), packed
 // r | g << 8 | b << 16 | a << 24. The channels must already be in [0, 1]
 // (clampUnit), which is quantizeUnorm8's own clamp for such values.
-// Two exact computations of the same integer:
-// - 16 lanes (the AVX-512 packets): one fused multiply-add per channel,
+// Two exact computations of the same integer (kFma picks):
+// - kFma (16 lanes, the AVX-512 packets; 8 lanes in the AVX2 kernels, whose
+//   target has the FMA: fragment_kernels_avx2.cpp): one fused multiply-add
+//   per channel,
 //     z = fma(c, 255, 1.5 * 2^23),   byte = the low 8 bits of z's bits.
 //   Exact: 255 c + 1.5 * 2^23 lies in [2^23, 2^24), where floats are the
 //   integers, so the FMA's one rounding (to nearest, ties to even: the
@@ -293,27 +295,30 @@ template <int N>
 //   such a c is (2k + 1) / 510, a float only when 255 divides 2k + 1 <=
 //   511, i.e. c = 1/2, k = 127 (odd): rint(127.5) = 128 = floor(128). So no
 //   lane differs. Every AVX-512 CPU has the FMA (it is part of AVX-512F);
-//   std::fma in a lane loop compiles to vfmadd on that target and to a
-//   correctly rounded libm call elsewhere (the tests' 16-lane SSE4 variant).
+//   std::fma in a lane loop compiles to vfmadd on the AVX2 and AVX-512
+//   targets and to a correctly rounded libm call elsewhere (the tests'
+//   16-lane SSE4 variant).
 //   It replaced an integer form from the float's bits (a variable shift per
 //   channel, about 50 vector instructions a packet), which cost a quarter of
 //   the lighting-plus-pack loop of a Blinn-Phong packet (measured on the
 //   development machine's Zen 4, 1 thread, exact tier 6.6 -> 5.0 ms per
 //   2.07 Mpx, fast tier 5.7 -> 3.7 ms); the conversion to double before
-//   that took a tenth of a full-screen Phong layer's pass 2 (perf).
-// - 8 lanes (AVX2, SSE4 and the scalar target): in double, by halves of 4
-//   lanes, as quantizeUnorm8 does it (x = 255 c has at most 32 significant
-//   bits, exact in double; SSE4 and the scalar target have no FMA, and the
-//   AVX2 target is compiled without one).
+//   that took a tenth of a full-screen Phong layer's pass 2 (perf). In the
+//   AVX2 kernels' 8-lane packets, against the double form below: exact 13.0
+//   -> 9.7 ms, fast 11.5 -> 7.1 ms.
+// - otherwise (8 lanes: SSE4, the scalar target, the raster tile kernels):
+//   in double, by halves of 4 lanes, as quantizeUnorm8 does it (x = 255 c
+//   has at most 32 significant bits, exact in double).
 // tests/raster/lanes_test.cpp checks both against exact integers at
 // every rounding boundary and the 16-lane form at every float in [0, 1].
 // always_inline for the reason given at lanesPowUniformExponent.
-template <int N>
+template <int N, bool kFma = (N == 16)>
 [[gnu::always_inline]] inline typename LaneVectorTypes<N>::UInt lanesPackUnorm8(const BasicFloatLanes<N> (&rgba)[4]) {
   static_assert(N == 8 || N == 16);
+  static_assert(kFma || N == 8, "16-lane packets exist only on AVX-512, which has the FMA");
   using UInt = typename LaneVectorTypes<N>::UInt;
   UInt packed = UInt{};
-  if constexpr (N == 16) {
+  if constexpr (kFma) {
     for (int c = 0; c < 4; ++c) {
       const BasicFloatLanes<N> z = lanesApply(rgba[c], [](float x) { return std::fma(x, 255.0f, 0x1.8p23f); });
       packed |= (std::bit_cast<UInt>(z.v) & 0xFFu) << (8 * c);

@@ -54,7 +54,7 @@ struct MixedPacketQueue {
 
 // Shades the first `lanes` (1 .. N) queued pixels as one packet and writes
 // them. The unused lanes repeat the first pixel: finite, never written.
-template <class FS, int N, int kVaryings>
+template <class FS, int N, int kVaryings, bool kFma = (N == kWideLanes)>
 std::uint64_t shadeQueuedPacket(MixedPacketQueue<N, kVaryings>& q, int lanes, bool frontFacing, const FS& fs,
                                 Framebuffer& fb, bool writePrimitiveIds) {
   using L = BasicFloatLanes<N>;
@@ -79,7 +79,7 @@ std::uint64_t shadeQueuedPacket(MixedPacketQueue<N, kVaryings>& q, int lanes, bo
   }
   const LaneVec4<L> shaded = fs.shadeFragments(packet, ctx);
   const L rgba[4] = {clampUnit(shaded.x), clampUnit(shaded.y), clampUnit(shaded.z), clampUnit(shaded.w)};
-  storePacket<N>(rgba, ctx.primitiveId, ctx, fb, writePrimitiveIds, q.primitiveIds);
+  storePacket<N, kFma>(rgba, ctx.primitiveId, ctx, fb, writePrimitiveIds, q.primitiveIds);
   return std::uint64_t(lanes);
 }
 

@@ -79,14 +79,16 @@ inline void appendSetPixels(LaneMask bits, int xs, int y, int* x, int* rows, int
 // gathered N at a time (a pixel's result does not depend on its packet, its
 // lane or N). Weights are recomputed exactly (weightsOfRow /
 // weightsOfPixels). Returns the number of fragments shaded.
-template <class FS, int N = kLanes>
+// kFma: the RGBA8 pack's form (lanesPackUnorm8), true only where the
+// target has the FMA (the AVX2 and AVX-512 kernels).
+template <class FS, int N = kLanes, bool kFma = (N == kWideLanes)>
 std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb,
                                 const TilePaths& paths = kEveryTilePath) {
   static_assert(N == kLanes || N == 2 * kLanes);
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
   constexpr int kRuns = N / kLanes;
   using L = BasicFloatLanes<N>;
-  if (scratch.singleTriangle) return shadeSingleTriangle<FS, N>(job, scratch.slots.front(), fs, fb, paths);
+  if (scratch.singleTriangle) return shadeSingleTriangle<FS, N, kFma>(job, scratch.slots.front(), fs, fb, paths);
   const TileRect& rect = job.rect;
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
@@ -131,7 +133,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
           q.appendPixels(pixels - first < kLanes ? pixels - first : kLanes, vary, pixelX + first, pixelY + first,
                          t.primitiveId);
           if (q.count >= N) {
-            shaded += shadeQueuedPacket<FS>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
+            shaded += shadeQueuedPacket<FS, N, kVaryings, kFma>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
             q.dropPacket();
           }
         }
@@ -157,7 +159,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       }
       runs.mask = kAllLanesOf<N> >> (N - runCount * kLanes);
       const L weights[3] = {concatLanes<N>(runWeights[0]), concatLanes<N>(runWeights[1]), concatLanes<N>(runWeights[2])};
-      shadePacket<N, kVaryings, FS>(interpolation, weights, runs, fs, fb, job.writePrimitiveIds);
+      shadePacket<N, kVaryings, FS, kFma>(interpolation, weights, runs, fs, fb, job.writePrimitiveIds);
       shaded += std::uint64_t(runCount * kLanes);
       runCount = 0;
     };
@@ -184,7 +186,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
         for (int k = 0; k < 3; ++k) parts[k][r] = w[k];
       }
       const L weights[3] = {concatLanes<N>(parts[0]), concatLanes<N>(parts[1]), concatLanes<N>(parts[2])};
-      shadePacket<N, kVaryings, FS>(interpolation, weights, pending, fs, fb, job.writePrimitiveIds);
+      shadePacket<N, kVaryings, FS, kFma>(interpolation, weights, pending, fs, fb, job.writePrimitiveIds);
       shaded += std::uint64_t(pendingCount);
       pendingCount = 0;
     };
@@ -222,7 +224,8 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
   if constexpr (PacketsMayMixTriangles<FS>) {
     for (int facing = 0; facing < 2; ++facing) {
       if (queues[facing].count > 0) {
-        shaded += shadeQueuedPacket<FS>(queues[facing], queues[facing].count, facing == 1, fs, fb, job.writePrimitiveIds);
+        shaded += shadeQueuedPacket<FS, N, kVaryings, kFma>(queues[facing], queues[facing].count, facing == 1, fs, fb,
+                                                            job.writePrimitiveIds);
       }
     }
   }

@@ -30,7 +30,7 @@ namespace tessera::raster {
 // through memory between the two (a store-forwarding stall per packet, a
 // tenth of a full-screen Gouraud layer in perf) and were checked run by run
 // before the store.
-template <class FS, int N, bool kDepthPassesEverywhere>
+template <class FS, int N, bool kDepthPassesEverywhere, bool kFma = (N == kWideLanes)>
 std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std::uint32_t triangle, const FS& fs,
                                Framebuffer& fb) {
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
@@ -116,9 +116,9 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
       L rgba[4];
       shadeLanes(interpolation, weights, ctx, fs, rgba);
       if (mask == kAllLanesOf<N>) {
-        storeWholeRow<N>(rgba, x, y, t.primitiveId, fb, job.writePrimitiveIds);
+        storeWholeRow<N, kFma>(rgba, x, y, t.primitiveId, fb, job.writePrimitiveIds);
       } else {
-        storePacket<N>(rgba, t.primitiveId, ctx, fb, job.writePrimitiveIds);
+        storePacket<N, kFma>(rgba, t.primitiveId, ctx, fb, job.writePrimitiveIds);
       }
       shaded += std::uint64_t(std::popcount(mask));
     }
@@ -134,7 +134,7 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
 // Deferred order, pass 2 of a tile with one triangle (coverDeferredBody):
 // coverage, depth test and write as pass 1 does them, and each depth-passing
 // block row shaded at once, kRuns rows (with their own masks) per packet.
-template <class FS, int N>
+template <class FS, int N, bool kFma = (N == kWideLanes)>
 std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& slot, const FS& fs, Framebuffer& fb,
                                   const TilePaths& paths) {
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
@@ -142,9 +142,9 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   using L = BasicFloatLanes<N>;
   const SetupChunk& chunk = *slot.chunk;
   const SetupTriangle& t = chunk.triangles[slot.triangle];
-  if (job.depthPassesEverywhere) return shadeCoveredTile<FS, N, true>(job, chunk, slot.triangle, fs, fb);
+  if (job.depthPassesEverywhere) return shadeCoveredTile<FS, N, true, kFma>(job, chunk, slot.triangle, fs, fb);
   if (paths.coveredTile && (job.rect.x1 - job.rect.x0) % N == 0 && triangleCoversRect(t, job.rect)) {
-    return shadeCoveredTile<FS, N, false>(job, chunk, slot.triangle, fs, fb);
+    return shadeCoveredTile<FS, N, false, kFma>(job, chunk, slot.triangle, fs, fb);
   }
   const TriangleVaryings<N, kVaryings> interpolation(chunk, slot.triangle);
   BasicFragmentContext<N> packet;  // lanes written before each shade
@@ -160,7 +160,7 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
       for (int k = 0; k < 3; ++k) runWeights[k][r] = runWeights[k][0];
     }
     const L weights[3] = {concatLanes<N>(runWeights[0]), concatLanes<N>(runWeights[1]), concatLanes<N>(runWeights[2])};
-    shadePacket<N, kVaryings, FS>(interpolation, weights, packet, fs, fb, job.writePrimitiveIds);
+    shadePacket<N, kVaryings, FS, kFma>(interpolation, weights, packet, fs, fb, job.writePrimitiveIds);
     packet.mask = 0;
     runCount = 0;
   };

@@ -89,11 +89,12 @@ using FastShadeKernelTable = std::array<raster::ShadeDeferredFn, kFastFragmentSh
 // WideFragmentShader; 8 otherwise). Called from a per-target entry
 // (fragment_kernels_<target>.cpp), which carries the target attribute and
 // `flatten`, so this body and everything it calls is compiled for it.
-template <class FS, int kWideWidth>
+// kFma: the target has the FMA, for the RGBA8 pack (raster/lanes.h).
+template <class FS, int kWideWidth, bool kFma>
 std::uint64_t shadeBuiltin(const raster::TileJob& job, const raster::TileScratch& scratch, const void* fs,
                            raster::Framebuffer& fb) {
   constexpr int kWidth = raster::WideFragmentShader<FS> ? kWideWidth : raster::kLanes;
-  return raster::shadeDeferredBody<FS, kWidth>(job, scratch, *static_cast<const FS*>(fs), fb);
+  return raster::shadeDeferredBody<FS, kWidth, kFma>(job, scratch, *static_cast<const FS*>(fs), fb);
 }
 
 // The table of one target's entries, in BuiltinFragmentShaders' order:

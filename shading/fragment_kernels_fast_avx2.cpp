@@ -12,7 +12,7 @@ struct Avx2Fast {
   template <class FS>
   TESSERA_TARGET_AVX2 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
+    return shadeBuiltin<FS, raster::kLanes, true>(job, scratch, fs, fb);
   }
 };
 }  // namespace

@@ -12,7 +12,7 @@ struct Avx512Fast {
   template <class FS>
   TESSERA_TARGET_AVX512 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kWideLanes>(job, scratch, fs, fb);
+    return shadeBuiltin<FS, raster::kWideLanes, true>(job, scratch, fs, fb);
   }
 };
 }  // namespace

@@ -13,7 +13,7 @@ struct ScalarFast {
   template <class FS>
   TESSERA_SHADE_TARGET_SCALAR static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kLanes>(job, scratch, fs, fb);
+    return shadeBuiltin<FS, raster::kLanes, false>(job, scratch, fs, fb);
   }
 };
 }  // namespace

@@ -18,7 +18,7 @@ if(OSMesa_FOUND)
   gtest_discover_tests(tessera_llvmpipe_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-# No fused multiply-add in the built code but the AVX-512 RGBA8 pack's
+# No fused multiply-add in the built code but the AVX2 and AVX-512 RGBA8 pack's
 # exact one (raster/isa.h, raster/lanes.h: lanesPackUnorm8), and no fma call
 # in the sources but that one.
 find_program(TESSERA_OBJDUMP objdump)

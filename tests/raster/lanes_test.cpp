@@ -25,17 +25,18 @@ using tessera::testing::targetVariants;
 // set this CPU has, against the scalar quantizeUnorm8, and that against
 // floor(255 c + 1/2) in exact integers, around every rounding boundary
 // (the 33 floats nearest (n + 1/2) / 255 for every byte n) and at the ends.
-template <int N>
+template <int N, bool kFma = (N == kWideLanes)>
 [[gnu::always_inline]] inline void packLoop(const float* rgba, std::uint32_t* r) {
   BasicFloatLanes<N> planes[4];
   for (int c = 0; c < 4; ++c) std::memcpy(&planes[c].v, rgba + c * N, sizeof planes[c].v);
-  const auto packed = lanesPackUnorm8<N>(planes);
+  const auto packed = lanesPackUnorm8<N, kFma>(planes);
   std::memcpy(r, &packed, N * sizeof(std::uint32_t));
 }
 using PackFn = void (*)(const float*, std::uint32_t*);
 void packDefault(const float* rgba, std::uint32_t* r) { packLoop<kLanes>(rgba, r); }
 [[gnu::target("sse4.2")]] void packSse42(const float* rgba, std::uint32_t* r) { packLoop<kWideLanes>(rgba, r); }
-[[gnu::target("avx2")]] void packAvx2(const float* rgba, std::uint32_t* r) { packLoop<kLanes>(rgba, r); }
+// The AVX2 kernels' form: 8 lanes with the FMA (the default target's is the double one).
+[[gnu::target("avx2,fma")]] void packAvx2(const float* rgba, std::uint32_t* r) { packLoop<kLanes, true>(rgba, r); }
 [[gnu::target("avx512f,avx512vl,avx512dq")]] void packAvx512(const float* rgba, std::uint32_t* r) {
   packLoop<kWideLanes>(rgba, r);
 }
@@ -132,6 +133,21 @@ volatile float gMulAddInputs[3] = {1.0f + 0x1p-12f, 1.0f + 0x1p-12f, -(1.0f + 0x
   BasicFloatLanes<kWideLanes> va(a), vb(b), vc(c);
   const BasicFloatLanes<kWideLanes> r = va * vb + vc;
   for (int l = 0; l < kWideLanes; ++l) out[1 + l] = r[l];
+}
+// The same for the AVX2 kernels' target, which has the FMA too.
+[[gnu::target("avx2,fma")]] void mulAddAvx2(float* out) {
+  const float a = gMulAddInputs[0], b = gMulAddInputs[1], c = gMulAddInputs[2];
+  out[0] = a * b + c;
+  FloatLanes va(a), vb(b), vc(c);
+  const FloatLanes r = va * vb + vc;
+  for (int l = 0; l < kLanes; ++l) out[1 + l] = r[l];
+}
+
+TEST(FloatContraction, NoneInAvx2Code) {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) GTEST_SKIP() << "AVX2 with FMA not supported";
+  float out[1 + kLanes];
+  mulAddAvx2(out);
+  for (float v : out) EXPECT_EQ(v, 0.0f);
 }
 
 TEST(FloatContraction, NoneInAvx512Code) {

@@ -6,8 +6,10 @@
 # result. Fails when
 #   - the C++ sources under SOURCE_DIR call fma anywhere but that one line, or
 #   - the disassembly of BINARY has an FMA instruction in a function that is
-#     not an AVX-512 kernel (its symbol names avx512): the pack is inlined
-#     only there, so an FMA elsewhere is a contraction or a new fma call.
+#     not an AVX2 or AVX-512 kernel (its symbol names avx2 or avx512): the
+#     pack is inlined only there, so an FMA elsewhere is a contraction or a
+#     new fma call. Contraction inside those kernels is what
+#     FloatContraction.* (lanes_test.cpp) checks.
 # Usage: no_fma.sh OBJDUMP BINARY SOURCE_DIR
 set -eu
 objdump=$1 binary=$2 source_dir=$3
@@ -24,13 +26,13 @@ report=$("$objdump" -d --no-show-raw-insn "$binary" | awk '
   /^[0-9a-f]+ <.*>:$/ { fn = $2; next }
   /[ \t]vfn?m(add|sub|addsub|subadd)[0-9]+[ps][sd]/ {
     total++
-    if (tolower(fn) !~ /avx512/) { outside++; if (first == "") first = fn ": " $0 }
+    if (tolower(fn) !~ /avx(2|512)/) { outside++; if (first == "") first = fn ": " $0 }
   }
   END { printf "%d %d %s\n", total, outside, first }')
 set -- $report
 total=$1 outside=$2
 if [ "$outside" -ne 0 ]; then
-  echo "$binary: $outside FMA instruction(s) outside the AVX-512 kernels, e.g. ${report#* * }" >&2
+  echo "$binary: $outside FMA instruction(s) outside the AVX2 and AVX-512 kernels, e.g. ${report#* * }" >&2
   exit 1
 fi
-echo "$binary: $total FMA instructions, all in AVX-512 kernels (the RGBA8 pack); fma called only in lanesPackUnorm8"
+echo "$binary: $total FMA instructions, all in AVX2 and AVX-512 kernels (the RGBA8 pack); fma called only in lanesPackUnorm8"
