@@ -172,31 +172,19 @@ void BM_ShadingFloor_BlinnPhong1080pInCache(benchmark::State& state) {
 // 15 single frames per thread count, reported as their mean, median, spread and minimum: the
 // machine this was written on is shared, and a floor read in one minute may be 1.5x that of the
 // next, which is why tools/floor_ratio.sh alternates it with the render it is compared with.
-BENCHMARK(BM_ShadingFloor_BlinnPhong1080p)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(1)
-    ->Repetitions(15)
-    ->ReportAggregatesOnly(true)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) {
-      return *std::min_element(v.begin(), v.end());
-    });
-
-BENCHMARK(BM_ShadingFloor_BlinnPhong1080pInCache)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(1)
-    ->Repetitions(15)
-    ->ReportAggregatesOnly(true)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) {
-      return *std::min_element(v.begin(), v.end());
-    });
+void frameSettings(benchmark::internal::Benchmark* b) {
+  b->ArgName("threads")
+      ->Arg(1)
+      ->Arg(2)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(1)
+      ->Repetitions(15)
+      ->ReportAggregatesOnly(true)
+      ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+}
+BENCHMARK(BM_ShadingFloor_BlinnPhong1080p)->Apply(frameSettings);
+BENCHMARK(BM_ShadingFloor_BlinnPhong1080pInCache)->Apply(frameSettings);
 
 }  // namespace
 

@@ -7,8 +7,8 @@
 // `target` attribute with everything below it inlined (`flatten`), and a
 // CPUID check picks the copy at run time (raster/tile_kernels.h). The body
 // uses only correctly rounded IEEE operations in a fixed order (no FMA: the
-// build has -ffp-contract=off and nothing calls fma but the AVX-512 RGBA8
-// pack, whose one rounding is exact: lanesPackUnorm8 in lanes.h; no
+// build has -ffp-contract=off and nothing calls fma but the AVX2 and
+// AVX-512 RGBA8 pack, whose one rounding is exact: lanesPackUnorm8 in lanes.h; no
 // fast-math; no approximate reciprocals), so every target produces the same bits as the
 // scalar path; a test renders every reference scene on every target and
 // compares bytes.

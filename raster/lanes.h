@@ -312,7 +312,7 @@ template <int N>
 // tests/raster/lanes_test.cpp checks both against exact integers at
 // every rounding boundary and the 16-lane form at every float in [0, 1].
 // always_inline for the reason given at lanesPowUniformExponent.
-template <int N, bool kFma = (N == 16)>
+template <int N, bool kFma = (N == kWideLanes)>
 [[gnu::always_inline]] inline typename LaneVectorTypes<N>::UInt lanesPackUnorm8(const BasicFloatLanes<N> (&rgba)[4]) {
   static_assert(N == 8 || N == 16);
   static_assert(kFma || N == 8, "16-lane packets exist only on AVX-512, which has the FMA");
