@@ -102,14 +102,16 @@ const bool kRegistered = [] {
   for (raster::Isa isa : raster::kAllIsas) {
     if (!raster::cpuSupports(isa)) continue;
     const std::string suffix = "/isa:" + std::string(raster::isaName(isa));
-    for (int pixels : {1, 16, 256, 65536}) {
+    for (int pixels : {1, 16, 64, 256, 65536}) {
       benchmark::RegisterBenchmark(("BM_Coverage/tri_px:" + std::to_string(pixels) + suffix).c_str(),
                                    [=](benchmark::State& s) { coverScreen(s, isa, pixels, false); })
           ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark(("BM_Depth/tri_px:256" + suffix).c_str(),
-                                 [=](benchmark::State& s) { coverScreen(s, isa, 256, true); })
-        ->Unit(benchmark::kMillisecond);
+    for (int pixels : {64, 256}) {
+      benchmark::RegisterBenchmark(("BM_Depth/tri_px:" + std::to_string(pixels) + suffix).c_str(),
+                                   [=](benchmark::State& s) { coverScreen(s, isa, pixels, true); })
+          ->Unit(benchmark::kMillisecond);
+    }
     const std::pair<const char*, shading::ShadingPath> paths[] = {{"flat_constant", shading::ShadingPath::FlatConstant},
                                                                   {"flat", shading::ShadingPath::Flat},
                                                                   {"gouraud", shading::ShadingPath::Gouraud},

@@ -2,8 +2,8 @@
 // coverage and depth of every triangle binned to a tile, in submission
 // order, recording for each pixel the last triangle that wrote it (its
 // owner slot). Compiled once per instruction set (tile_kernels.cpp). A
-// triangle whose box inside the tile is at most 8 pixels wide skips the
-// block walk and covers one run of 8 lanes per row of its box
+// triangle whose box inside the tile is at most 32 pixels wide skips the
+// block walk and covers one to four runs of 8 lanes per row of its box
 // (coverSmallTriangleOwners, with its own bound).
 #pragma once
 
@@ -27,18 +27,96 @@ inline void markOwners(std::uint32_t* row, const BoolLanes& on, const MaskVector
   std::memcpy(row, &owners, sizeof owners);
 }
 
-// Deferred pass 1 of a narrow triangle: one whose box inside the tile is at
-// most 8 pixels wide, of any height (most triangles of a dense mesh: of the
-// bunny's ~17-pixel ones at 1080p, 95% of the triangle-tile pairs are at
-// most 8 wide, but only 56% also at most 8 tall; 9 and 10 rows are the most
-// common heights, and those took the block walk over two block rows). Each
-// row of the box is one run of 8 lanes starting at x0 (moved left to end at
-// the tile's right edge where needed), with no block walk and no branch per
-// row: a row whose lanes are all outside or behind stores back the depth and
-// owner values it loaded. Edge values are exact int32 (the bound below), and
-// float(E) is their one correct rounding, so the weights, depth and owners
-// are those of coverTriangleBlocks bit for bit. Returns false, having done
-// nothing, for a triangle that does not qualify.
+// Deferred pass 1 of a narrow triangle: one whose box inside the tile is
+// at most kRuns * 8 pixels wide, of any height. Most triangles of a dense
+// mesh are: of the bunny's ~17-pixel ones at 1080p, 95% of the
+// triangle-tile pairs are at most 8 wide, but only 56% also at most 8 tall
+// (9 and 10 rows are the most common heights, and those took the block walk
+// over two block rows). Each row of the box is kRuns runs of 8 lanes, the
+// first starting at x0 (moved left to end at the tile's right edge where
+// needed), with no block walk and no branch per row: a row whose lanes are
+// all outside or behind stores back the depth and owner values it loaded.
+// Edge values are exact int32 (the bound below), and float(E) is their one
+// correct rounding, so the weights, depth and owners are those of
+// coverTriangleBlocks bit for bit. Returns false, having done nothing, for a
+// triangle that does not qualify.
+template <int kRuns>
+bool coverTriangleRunsPerRow(const SetupTriangle& t, const TileRect& rect, const DepthState& depth, Framebuffer& fb,
+                             std::uint32_t* owner, int strideShift, const MaskVector& slotLanes, int x0, int x1,
+                             int y0, int y1) {
+  constexpr int kWidth = kRuns * kLanes;
+  // The runs must fit in the tile's columns (a tile at the framebuffer's
+  // right edge can be narrower): they then never touch another tile's
+  // pixels, and they stay inside the framebuffer row and the owner row.
+  if (rect.x1 - rect.x0 < kWidth) return false;
+  const int xs = x0 < rect.x1 - kWidth ? x0 : rect.x1 - kWidth;
+  MaskVector value[3][kRuns];
+  std::int32_t stepY[3], threshold[3];
+  for (int k = 0; k < 3; ++k) {
+    const EdgeFunction& e = t.edge[k];
+    const std::int64_t origin = edgeValueAt(e, xs, y0);
+    const std::int64_t stepX = std::int64_t(e.a) * kSubpixelOne, stepDown = std::int64_t(e.b) * kSubpixelOne;
+    // Every lane of every row, and the value after the last row (one more
+    // stepY): |E| <= |origin| + (kWidth - 1) |stepX| + (y1 - y0 + 1) |stepY|.
+    // Below 2^31 every one of them is exact in int32, and float(E), one
+    // correctly rounded conversion of the exact integer, is the float the
+    // block walk gets through double (exact there) for every E. Larger
+    // values (the tips of large triangles, far from the opposite edge) take
+    // the block walk.
+    const std::int64_t bound = (origin < 0 ? -origin : origin) + (kWidth - 1) * (stepX < 0 ? -stepX : stepX) +
+                               std::int64_t(y1 - y0 + 1) * (stepDown < 0 ? -stepDown : stepDown);
+    if (bound >= (std::int64_t(1) << 31)) return false;
+    for (int r = 0; r < kRuns; ++r) {
+      value[k][r] = (kLaneOffsets + r * kLanes) * std::int32_t(stepX) + std::int32_t(origin);
+    }
+    stepY[k] = std::int32_t(stepDown);
+    threshold[k] = std::int32_t(e.threshold());
+  }
+  MaskVector columns[kRuns];
+  for (int r = 0; r < kRuns; ++r) {
+    const MaskVector column = kLaneOffsets + r * kLanes;
+    columns[r] = (column >= x0 - xs) & (column <= x1 - xs);
+  }
+  const bool writeDepth = depth.test && depth.write;
+  const DepthOrderings orderings(depth.func);
+  const FloatLanes invDoubleArea(t.invDoubleArea);
+  const FloatLanes zWindow[3] = {FloatLanes(t.zWindow[0]), FloatLanes(t.zWindow[1]), FloatLanes(t.zWindow[2])};
+  for (int y = y0; y <= y1; ++y) {
+    for (int r = 0; r < kRuns; ++r) {
+      BoolLanes on{columns[r] & (value[0][r] > threshold[0]) & (value[1][r] > threshold[1]) &
+                   (value[2][r] > threshold[2])};
+      if (depth.test) {
+        FloatLanes weights[3];
+        for (int k = 0; k < 3; ++k) {
+          const FloatLanes w = FloatLanes(__builtin_convertvector(value[k][r], FloatVector)) * invDoubleArea;
+          weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
+        }
+        float* depthRow = fb.depthRow(xs + r * kLanes, y);
+        FloatLanes stored;
+        std::memcpy(&stored.v, depthRow, sizeof stored.v);
+        const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
+        on = on && orderings.passes(z, stored);
+        if (writeDepth) {
+          const FloatLanes updated = lanesSelect(on, z, stored);
+          std::memcpy(depthRow, &updated.v, sizeof updated.v);
+        }
+      }
+      markOwners(owner + (std::size_t(y - rect.y0) << strideShift) + std::size_t(xs + r * kLanes - rect.x0), on,
+                 slotLanes);
+      for (int k = 0; k < 3; ++k) value[k][r] += stepY[k];
+    }
+  }
+  return true;
+}
+
+// Pass 1 by runs per row (coverTriangleRunsPerRow) for a triangle whose box
+// inside the tile is at most 32 pixels wide: one run of 8 per 8 columns.
+// Wider boxes take the block walk, which rejects and accepts whole blocks
+// (returns false). Measured on BM_Coverage and BM_Depth (1 thread,
+// avx512): triangles of 64 pixels (boxes 11 wide) 4.8-5.2 -> 2.8-3.2 ms,
+// and with depth 7.6-7.8 -> 4.6-5.9 ms; of 256 pixels (boxes 23 wide) with
+// depth 5.5-5.9 -> 3.5-3.6 ms with up to 4 runs, against 5.1-6.1 ms with up
+// to 2.
 inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rect, const DepthState& depth,
                                      Framebuffer& fb, std::uint32_t* owner, int strideShift,
                                      const MaskVector& slotLanes) {
@@ -47,58 +125,19 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
   const int y0 = t.minY > rect.y0 ? t.minY : rect.y0;
   const int y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
   if (x0 > x1 || y0 > y1) return true;  // nothing of it in the tile
-  // A run of 8 must fit in the tile's columns (a tile at the framebuffer's
-  // right edge can be narrower than 8): it then never touches another
-  // tile's pixels, and it stays inside the framebuffer row and the owner row.
-  if (x1 - x0 >= kLanes || rect.x1 - rect.x0 < kLanes) return false;
-  const int xs = x0 < rect.x1 - kLanes ? x0 : rect.x1 - kLanes;
-  MaskVector value[3];
-  std::int32_t stepY[3], threshold[3];
-  for (int k = 0; k < 3; ++k) {
-    const EdgeFunction& e = t.edge[k];
-    const std::int64_t origin = edgeValueAt(e, xs, y0);
-    const std::int64_t stepX = std::int64_t(e.a) * kSubpixelOne, stepDown = std::int64_t(e.b) * kSubpixelOne;
-    // Every lane of every row, and the value after the last row (one more
-    // stepY): |E| <= |origin| + 7 |stepX| + (y1 - y0 + 1) |stepY|. Below 2^31
-    // every one of them is exact in int32, and float(E), one correctly
-    // rounded conversion of the exact integer, is the float the block walk
-    // gets through double (exact there) for every E. Larger values (the
-    // tips of large triangles, far from the opposite edge) take the block
-    // walk.
-    const std::int64_t bound = (origin < 0 ? -origin : origin) + 7 * (stepX < 0 ? -stepX : stepX) +
-                               std::int64_t(y1 - y0 + 1) * (stepDown < 0 ? -stepDown : stepDown);
-    if (bound >= (std::int64_t(1) << 31)) return false;
-    value[k] = kLaneOffsets * std::int32_t(stepX) + std::int32_t(origin);
-    stepY[k] = std::int32_t(stepDown);
-    threshold[k] = std::int32_t(e.threshold());
+  if (x1 - x0 < kLanes) {
+    return coverTriangleRunsPerRow<1>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
   }
-  const MaskVector columns = (kLaneOffsets >= x0 - xs) & (kLaneOffsets <= x1 - xs);
-  const bool writeDepth = depth.test && depth.write;
-  const DepthOrderings orderings(depth.func);
-  const FloatLanes invDoubleArea(t.invDoubleArea);
-  const FloatLanes zWindow[3] = {FloatLanes(t.zWindow[0]), FloatLanes(t.zWindow[1]), FloatLanes(t.zWindow[2])};
-  for (int y = y0; y <= y1; ++y) {
-    BoolLanes on{columns & (value[0] > threshold[0]) & (value[1] > threshold[1]) & (value[2] > threshold[2])};
-    if (depth.test) {
-      FloatLanes weights[3];
-      for (int k = 0; k < 3; ++k) {
-        const FloatLanes w = FloatLanes(__builtin_convertvector(value[k], FloatVector)) * invDoubleArea;
-        weights[k] = lanesSelect(on, w, FloatLanes(1.0f / 3.0f));
-      }
-      float* depthRow = fb.depthRow(xs, y);
-      FloatLanes stored;
-      std::memcpy(&stored.v, depthRow, sizeof stored.v);
-      const FloatLanes z = weights[0] * zWindow[0] + weights[1] * zWindow[1] + weights[2] * zWindow[2];
-      on = on && orderings.passes(z, stored);
-      if (writeDepth) {
-        const FloatLanes updated = lanesSelect(on, z, stored);
-        std::memcpy(depthRow, &updated.v, sizeof updated.v);
-      }
-    }
-    markOwners(owner + (std::size_t(y - rect.y0) << strideShift) + std::size_t(xs - rect.x0), on, slotLanes);
-    for (int k = 0; k < 3; ++k) value[k] += stepY[k];
+  if (x1 - x0 < 2 * kLanes) {
+    return coverTriangleRunsPerRow<2>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
   }
-  return true;
+  if (x1 - x0 < 3 * kLanes) {
+    return coverTriangleRunsPerRow<3>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+  }
+  if (x1 - x0 < 4 * kLanes) {
+    return coverTriangleRunsPerRow<4>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+  }
+  return false;
 }
 
 // How many bin entries ahead pass 1 asks for a triangle's records. A tile's

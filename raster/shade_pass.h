@@ -48,14 +48,16 @@ inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rec
   }
 }
 
-// Where pass 2 scans a triangle's box [x0, x1] of a tile: a box at most 8
-// pixels wide is one run of 8 per row from x0 (moved left to end at the
-// tile's right edge), as in pass 1's small path, so a triangle that straddles
-// two blocks (most of a dense mesh's) is not visited, weighted and
-// interpolated as two partial block rows per row; otherwise block rows from
-// x0 rounded down to a block. Tiles narrower than 8 take block rows.
+// Where pass 2 scans a triangle's box [x0, x1] of a tile: a box at most 32
+// pixels wide is the fewest runs of 8 per row that hold it, the first from
+// x0 (moved left to end at the tile's right edge), as in pass 1's runs per
+// row, so a triangle that straddles block boundaries (most of a dense
+// mesh's) is not visited, weighted and interpolated as one more partial
+// block row per row; otherwise block rows from x0 rounded down to a block.
+// Tiles too narrow for the runs take block rows.
 inline int firstRunColumn(const TileRect& rect, int x0, int x1) {
-  if (x1 - x0 < kLanes && rect.x1 - rect.x0 >= kLanes) return x0 < rect.x1 - kLanes ? x0 : rect.x1 - kLanes;
+  const int width = ((x1 - x0) / kLanes + 1) * kLanes;
+  if (width <= 4 * kLanes && rect.x1 - rect.x0 >= width) return x0 < rect.x1 - width ? x0 : rect.x1 - width;
   return x0 - x0 % kBlockSize;
 }
 
@@ -102,7 +104,6 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
     const int x0 = t.minX > rect.x0 ? t.minX : rect.x0, x1 = t.maxX < rect.x1 - 1 ? t.maxX : rect.x1 - 1;
     const int y0 = t.minY > rect.y0 ? t.minY : rect.y0, y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
     if (x0 > x1 || y0 > y1) continue;
-    const int bx0 = x0 - x0 % kBlockSize;
     const MaskVector slotLanes = MaskVector{} + std::int32_t(s);
     if constexpr (PacketsMayMixTriangles<FS>) {
       if ((x1 - x0 + 1) * (y1 - y0 + 1) <= kMixedPacketBoxPixels) {
@@ -198,7 +199,7 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
       flushPending();
     };
 
-    forEachOwnedBlockRow(scratch, rect, shift, bx0, x1, y0, y1, slotLanes,
+    forEachOwnedBlockRow(scratch, rect, shift, firstRunColumn(rect, x0, x1), x1, y0, y1, slotLanes,
                          [&](int xs, int y, const BoolLanes& mine, LaneMask bits) {
       if (bits == kAllLanes) {
         setRunCoordinates(runs, runCount * kLanes, xs, y);

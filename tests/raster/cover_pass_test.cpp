@@ -20,21 +20,22 @@ namespace {
 using raster::Framebuffer;
 
 // Pass 1's run-per-row path for triangles whose box in the tile is at most
-// 8 pixels wide (cover_pass.h coverSmallTriangleOwners) against the block walk
-// for every triangle: the same owner array and depth after pass 1, and the
-// same colour, depth and ID bytes after pass 2, for every depth function,
-// with and without depth writes and with the test off. The framebuffer's
-// last column of tiles is 5 pixels wide (too narrow for a run of 8: the
-// block walk there) and the triangles are 1 to ~30 pixels across, so both
-// kinds share tiles.
-TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
-  constexpr int kW = 197, kH = 121, kTile = 32;
+// 32 pixels wide (cover_pass.h coverSmallTriangleOwners: one to four runs of
+// 8 per row) against the block walk for every triangle: the same owner
+// array and depth after pass 1, and the same colour, depth and ID bytes
+// after pass 2, for every depth function, with and without depth writes and
+// with the test off. The triangles are 1 to ~60 pixels across, so every
+// number of runs occurs and all kinds share tiles. The framebuffer's last
+// column of tiles is 5 pixels wide (too narrow for one run: the block walk
+// there) or 21 (wide enough for one or two runs, not for three or four).
+void expectRunsPerRowGiveTheBytesOfTheBlockWalk(int kW) {
+  constexpr int kH = 121, kTile = 32;
   const raster::Viewport viewport{kW, kH};
   const raster::TileGrid grid(kW, kH, kTile);
   raster::SetupChunk chunk;
   chunk.reset(2);
   std::mt19937 rng(23);
-  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f), size(0.005f, 0.15f), w(0.5f, 2.0f);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f), size(0.005f, 0.3f), w(0.5f, 2.0f);
   std::uint32_t id = 0;
   for (int i = 0; i < 5000; ++i) {
     const float cx = unit(rng), cy = unit(rng), s = size(rng);
@@ -48,34 +49,37 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     }
     raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, id++, chunk);
   }
-  // Large triangles whose tip lies 4 pixels into a tile column (pointing
-  // right) or 4 pixels before its end (pointing left): the tile holding the
-  // tip gets a box 4 pixels wide and 32 tall whose edge values go far beyond
-  // int32 (~2 * area * 2^16 far from the opposite edge, and ~2^28 per row
-  // along the two long edges, which are ~4000 pixels wide and flat), which
-  // the run-per-row path must leave to the block walk.
+  // Large triangles whose tip lies 4 or 20 pixels into a tile column
+  // (pointing right) or before its end (pointing left): the tile holding the
+  // tip gets a box 4 or 20 pixels wide (one run or three) and 32 tall whose
+  // edge values go far beyond int32 (~2 * area * 2^16 far from the opposite
+  // edge, and ~2^28 per row along the two long edges, which are ~4000 pixels
+  // wide and flat), which the run-per-row path must leave to the block walk.
   for (int k = 1; k < kW / kTile; ++k) {
-    const float z = depth01(rng), tipY = 0.5f * unit(rng);
-    const float right = (float(k * kTile + 4) + 0.25f) * 2.0f / kW - 1.0f;
-    const float left = (float(k * kTile - 5) + 0.75f) * 2.0f / kW - 1.0f;
-    const float far = k % 2 == 0 ? -40.0f : 40.0f, tip = k % 2 == 0 ? right : left;
-    const float a[6] = {far, -2.0f, z, 1.0f, depth01(rng), depth01(rng)};
-    const float b[6] = {far, 2.0f, z, 1.0f, depth01(rng), depth01(rng)};
-    const float c[6] = {tip, tipY, z, 1.0f, depth01(rng), depth01(rng)};
-    raster::setupTriangle(a, b, c, 2, viewport, raster::CullMode::None, id++, chunk);
+    for (int into : {4, 20}) {
+      const float z = depth01(rng), tipY = 0.5f * unit(rng);
+      const float right = (float(k * kTile + into) + 0.25f) * 2.0f / kW - 1.0f;
+      const float left = (float(k * kTile - into - 1) + 0.75f) * 2.0f / kW - 1.0f;
+      const float far = k % 2 == 0 ? -40.0f : 40.0f, tip = k % 2 == 0 ? right : left;
+      const float a[6] = {far, -2.0f, z, 1.0f, depth01(rng), depth01(rng)};
+      const float b[6] = {far, 2.0f, z, 1.0f, depth01(rng), depth01(rng)};
+      const float c[6] = {tip, tipY, z, 1.0f, depth01(rng), depth01(rng)};
+      raster::setupTriangle(a, b, c, 2, viewport, raster::CullMode::None, id++, chunk);
+    }
   }
   raster::binChunk(grid, chunk);
-  // Triangles whose whole box is at most 8 wide (the path also takes parts
-  // of wider ones that a tile cuts down to 8 columns), among them many taller
-  // than one block, and many wider ones: many of each kind.
-  int narrow = 0, narrowTall = 0;
+  // Triangles whose whole box takes each number of runs (the path also
+  // takes parts of wider ones that a tile cuts down), among the one-run ones
+  // many taller than one block: many of each kind.
+  int runs[4] = {0, 0, 0, 0}, narrowTall = 0;
   for (const raster::SetupTriangle& t : chunk.triangles) {
-    narrow += t.maxX - t.minX < 8;
-    narrowTall += t.maxX - t.minX < 8 && t.maxY - t.minY >= 8;
+    const int width = t.maxX - t.minX + 1;
+    if (width <= 32) ++runs[(width - 1) / 8];
+    narrowTall += width <= 8 && t.maxY - t.minY >= 8;
   }
-  ASSERT_GT(narrow, 1000);
+  ASSERT_GT(runs[0], 800) << runs[0] << " " << runs[1] << " " << runs[2] << " " << runs[3];
+  for (int r = 1; r < 4; ++r) ASSERT_GT(runs[r], 300) << r + 1 << " runs";
   ASSERT_GT(narrowTall, 200);
-  ASSERT_LT(narrow, int(chunk.triangles.size()) - 500);
 
   struct Case {
     bool test, write;
@@ -104,6 +108,8 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
       raster::coverDeferredBody(job, fbWalk, walk,
                                 raster::TilePaths{.fuseSingleTriangle = false, .smallTriangles = false});
       ASSERT_EQ(small.owner, walk.owner) << label << ", tile " << tile;
+      ASSERT_EQ(std::memcmp(fbSmall.depthRow(0, 0), fbWalk.depthRow(0, 0), sizeof(float) * kW * kH), 0)
+          << label << ", tile " << tile;
       fragments[0] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, small, fs, fbSmall);
       fragments[1] += raster::shadeDeferredBody<AttrFacingFS<false>, raster::kLanes>(job, walk, fs, fbWalk);
     }
@@ -111,6 +117,11 @@ TEST(DeferredShading, SmallTrianglePathGivesTheBytesOfTheBlockWalk) {
     EXPECT_GT(fragments[0], 100u) << label;
     expectSameBytes(fbSmall, fbWalk, label);
   }
+}
+
+TEST(DeferredShading, RunsPerRowGiveTheBytesOfTheBlockWalk) { expectRunsPerRowGiveTheBytesOfTheBlockWalk(197); }
+TEST(DeferredShading, RunsPerRowGiveTheBytesOfTheBlockWalkBesideANarrowTileColumn) {
+  expectRunsPerRowGiveTheBytesOfTheBlockWalk(213);
 }
 
 }  // namespace
