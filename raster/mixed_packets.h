@@ -84,8 +84,14 @@ std::uint64_t shadeQueuedPacket(MixedPacketQueue<N, kVaryings>& q, int lanes, bo
 }
 
 // Triangles whose pixel box inside the tile has at most this many pixels go
-// through the queues (at most 5 x 5 block rows' worth of candidates); larger
-// ones fill packets of their own, with whole block rows as contiguous runs.
-inline constexpr int kMixedPacketBoxPixels = 128;
+// through the queues; larger ones fill packets of their own, with whole
+// owned runs of 8 as contiguous stores. Measured at 1 thread on the AVX-512
+// kernels, alternating the binaries: 128 -> 512 took the bunny at 2160p
+// (~67-pixel triangles) from 29.5-30.4 to 26.8-28.6 ms a frame, and left the
+// bunny at 1080p, the 960- and 261k-triangle spheres and the full-screen
+// layer within noise; 2048 was within noise of 512 everywhere. A triangle's
+// own packets lose to the queue wherever its last packet of a tile is
+// mostly empty.
+inline constexpr int kMixedPacketBoxPixels = 512;
 
 }  // namespace tessera::raster
