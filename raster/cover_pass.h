@@ -179,6 +179,7 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
   const int shift = scratchStrideShift(rect), stride = 1 << shift;
   scratch.slots.clear();
   scratch.singleTriangle = false;
+  scratch.boxWritten = kEmptyBox;
   // A tile no triangle touches needs neither the owner array nor its depth
   // rows (pass 2 visits only slots): most tiles of a frame with little
   // geometry.
@@ -192,7 +193,10 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
   // tiles of large triangles, e.g. a full-screen layer, are such tiles.
   if (triangles == 1 && paths.fuseSingleTriangle) {
     for (const SetupChunk& chunk : job.chunks) {
-      for (std::uint32_t triangle : chunk.bin(job.tile)) scratch.slots.push_back({&chunk, triangle});
+      for (std::uint32_t triangle : chunk.bin(job.tile)) {
+        scratch.slots.push_back({&chunk, triangle});
+        scratch.boxWritten = triangleBoxInTile(chunk.triangles[triangle], rect);
+      }
     }
     scratch.singleTriangle = true;
     return;
@@ -216,6 +220,7 @@ inline void coverDeferredBody(const TileJob& job, Framebuffer& fb, TileScratch& 
       if (i + kPrefetchAhead < bin.size()) prefetchTriangle(chunk, bin[i + kPrefetchAhead]);
       const std::uint32_t slot = std::uint32_t(scratch.slots.size());
       scratch.slots.push_back({&chunk, triangle});
+      scratch.boxWritten = unite(scratch.boxWritten, triangleBoxInTile(chunk.triangles[triangle], rect));
       const MaskVector slotLanes = MaskVector{} + std::int32_t(slot);
       if (paths.smallTriangles &&
           coverSmallTriangleOwners(chunk.triangles[triangle], rect, job.depth, fb, scratch.owner.data(), shift,

@@ -24,6 +24,7 @@
 #include "raster/bin.h"
 #include "raster/framebuffer.h"
 #include "raster/lanes.h"
+#include "raster/pixel_box.h"
 #include "raster/raster_state.h"
 #include "raster/setup.h"
 
@@ -92,8 +93,18 @@ struct alignas(64) TileScratch {
   // Pass 1 left the tile's only triangle to pass 2 (slots holds it; owner
   // and depth untouched): see coverDeferredBody.
   bool singleTriangle = false;
+  // Pass 1's union of its triangles' boxes inside the tile
+  // (triangleBoxInTile): a box holding every pixel the two passes may
+  // write, for the tile's dirty box (tile_pass.h).
+  PixelBox boxWritten = kEmptyBox;
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 };
+
+// The part of a triangle's pixel bounding box (SetupTriangle::minX..maxY,
+// which holds every covered pixel centre) inside `rect`.
+inline PixelBox triangleBoxInTile(const SetupTriangle& t, const TileRect& rect) {
+  return intersect(PixelBox{t.minX, t.minY, t.maxX + 1, t.maxY + 1}, rect);
+}
 
 // Row stride of the per-tile arrays, as a shift: the tile width rounded up
 // to a power of two (at least one block row), so a block row at the

@@ -28,20 +28,19 @@
 namespace tessera::raster {
 
 // A box holding every pixel of the tile that the job's triangles may write:
-// the union of their pixel bounding boxes (SetupTriangle::minX..maxY, which
-// hold every covered pixel centre) inside the tile. Past 64 triangles the
-// whole tile, so that a tile of a dense mesh costs a bounded walk (such a
-// tile is mostly covered anyway).
+// the union of their boxes inside the tile (triangleBoxInTile). Past 64
+// triangles the whole tile, so that a tile of a dense mesh costs a bounded
+// walk (such a tile is mostly covered anyway). The immediate order's; the
+// deferred order's pass 1 unites the boxes as it reads the triangles
+// (TileScratch::boxWritten), where their records are in cache anyway.
 inline PixelBox boxWrittenInTile(const TileJob& job) {
-  const PixelBox& tile = job.rect;
   constexpr int kMaxTriangles = 64;
   PixelBox box = kEmptyBox;
   int visited = 0;
   for (const SetupChunk& chunk : job.chunks) {
     for (const std::uint32_t triangle : chunk.bin(job.tile)) {
-      if (++visited > kMaxTriangles) return tile;
-      const SetupTriangle& t = chunk.triangles[triangle];
-      box = unite(box, intersect(PixelBox{t.minX, t.minY, t.maxX + 1, t.maxY + 1}, tile));
+      if (++visited > kMaxTriangles) return job.rect;
+      box = unite(box, triangleBoxInTile(chunk.triangles[triangle], job.rect));
     }
   }
   return box;
@@ -150,11 +149,12 @@ void Renderer::rasterizeChunks(Framebuffer& fb, const RasterState& state, const 
         depthBounds[tile] = std::numeric_limits<float>::quiet_NaN();  // written: unknown, unless the kernel knows
         job.depthBoundOut = &depthBounds[tile];
       }
-      if (!dirty.empty()) dirty[tile] = unite(dirty[tile], boxWrittenInTile(job));
       if constexpr (ShadesEveryFragment<FS>) {
+        if (!dirty.empty()) dirty[tile] = unite(dirty[tile], boxWrittenInTile(job));
         fragmentsPerTile[tile] = rasterizeImmediateBody<FS>(job, fs, fb);
       } else {
         cover(job, fb, scratch, kEveryTilePath);
+        if (!dirty.empty()) dirty[tile] = unite(dirty[tile], scratch.boxWritten);
         fragmentsPerTile[tile] = shade(job, scratch, &fs, fb);
       }
     }
