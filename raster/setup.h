@@ -124,6 +124,10 @@ struct alignas(64) SetupChunk {
   std::vector<std::size_t> binStart;
   std::vector<std::uint32_t> binTriangles;
   std::vector<std::size_t> binCursor;  // binChunk's working copy of binStart, kept for its capacity
+  // binChunk's per-triangle note between its two passes: the one tile a
+  // triangle's box lies in, or kSeveralTiles (kept for its capacity).
+  std::vector<std::uint32_t> binSingleTile;
+  static constexpr std::uint32_t kSeveralTiles = 0xFFFFFFFFu;
   // The smallest window depth of any vertex of `triangles`, or -infinity
   // if one is negative or NaN (the depth bounds of depth_bounds.h,
   // depthBoundsInRect, hold for depths >= 0 only); +infinity when empty.
