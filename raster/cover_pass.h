@@ -110,7 +110,8 @@ bool coverTriangleRunsPerRow(const SetupTriangle& t, const TileRect& rect, const
 }
 
 // Pass 1 by runs per row (coverTriangleRunsPerRow) for a triangle whose box
-// inside the tile is at most 32 pixels wide: one run of 8 per 8 columns.
+// inside the tile is at most kMaxRunsPerRow * 8 = 32 pixels wide: one run of
+// 8 per 8 columns.
 // Wider boxes take the block walk, which rejects and accepts whole blocks
 // (returns false). Measured on BM_Coverage and BM_Depth (1 thread,
 // avx512): triangles of 64 pixels (boxes 11 wide) 4.8-5.2 -> 2.8-3.2 ms,
@@ -125,19 +126,14 @@ inline bool coverSmallTriangleOwners(const SetupTriangle& t, const TileRect& rec
   const int y0 = t.minY > rect.y0 ? t.minY : rect.y0;
   const int y1 = t.maxY < rect.y1 - 1 ? t.maxY : rect.y1 - 1;
   if (x0 > x1 || y0 > y1) return true;  // nothing of it in the tile
-  if (x1 - x0 < kLanes) {
-    return coverTriangleRunsPerRow<1>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+  static_assert(kMaxRunsPerRow == 4, "one case per run count");
+  switch ((x1 - x0) / kLanes + 1) {  // runs of 8 that hold [x0, x1]
+    case 1: return coverTriangleRunsPerRow<1>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+    case 2: return coverTriangleRunsPerRow<2>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+    case 3: return coverTriangleRunsPerRow<3>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+    case 4: return coverTriangleRunsPerRow<4>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
+    default: return false;
   }
-  if (x1 - x0 < 2 * kLanes) {
-    return coverTriangleRunsPerRow<2>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
-  }
-  if (x1 - x0 < 3 * kLanes) {
-    return coverTriangleRunsPerRow<3>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
-  }
-  if (x1 - x0 < 4 * kLanes) {
-    return coverTriangleRunsPerRow<4>(t, rect, depth, fb, owner, strideShift, slotLanes, x0, x1, y0, y1);
-  }
-  return false;
 }
 
 // How many bin entries ahead pass 1 asks for a triangle's records. A tile's

@@ -57,7 +57,7 @@ inline void forEachOwnedBlockRow(const TileScratch& scratch, const TileRect& rec
 // Tiles too narrow for the runs take block rows.
 inline int firstRunColumn(const TileRect& rect, int x0, int x1) {
   const int width = ((x1 - x0) / kLanes + 1) * kLanes;
-  if (width <= 4 * kLanes && rect.x1 - rect.x0 >= width) return x0 < rect.x1 - width ? x0 : rect.x1 - width;
+  if (width <= kMaxRunsPerRow * kLanes && rect.x1 - rect.x0 >= width) return x0 < rect.x1 - width ? x0 : rect.x1 - width;
   return x0 - x0 % kBlockSize;
 }
 

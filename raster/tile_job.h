@@ -100,6 +100,12 @@ struct alignas(64) TileScratch {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 };
 
+// The widest box (in runs of kLanes pixels) that pass 1 covers and pass 2
+// scans in runs per row from the box's first column instead of block by
+// block (cover_pass.h coverSmallTriangleOwners, shade_pass.h
+// firstRunColumn): 32 pixels.
+inline constexpr int kMaxRunsPerRow = 4;
+
 // The part of a triangle's pixel bounding box (SetupTriangle::minX..maxY,
 // which holds every covered pixel centre) inside `rect`.
 inline PixelBox triangleBoxInTile(const SetupTriangle& t, const TileRect& rect) {
