@@ -35,6 +35,8 @@ struct TriangleVaryings {
   L invW[3];                                 // unused without varyings
   L vary[3][kVaryings > 0 ? kVaryings : 1];  // per vertex, as in edge[]
 
+  // Uninitialized: lanes filled one by one (row_order_pass.h).
+  TriangleVaryings() = default;
   TriangleVaryings(const SetupChunk& chunk, std::size_t triangle) {
     const SetupTriangle& t = chunk.triangles[triangle];
     primitiveId = t.primitiveId;

@@ -19,6 +19,7 @@
 #include "raster/interpolation.h"
 #include "raster/lane_masks.h"
 #include "raster/mixed_packets.h"
+#include "raster/row_order_pass.h"
 #include "raster/shader_api.h"
 #include "raster/tile_fast_paths.h"
 #include "raster/tile_job.h"
@@ -92,6 +93,9 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
   using L = BasicFloatLanes<N>;
   if (scratch.singleTriangle) return shadeSingleTriangle<FS, N, kFma>(job, scratch.slots.front(), fs, fb, paths);
   const TileRect& rect = job.rect;
+  if constexpr (PacketsMayMixTriangles<FS>) {
+    if (paths.rowOrder && prefersRowOrder(scratch, rect, N)) return shadeOwnersInRowOrder<FS, N, kFma>(job, scratch, fs, fb);
+  }
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
   using MixedQueue = MixedPacketQueue<N, kVaryings>;

@@ -53,6 +53,10 @@ struct TilePaths {
   // A tile with one triangle that covers all of it is shaded in rows of
   // packets (shadeCoveredTile); false sends it through the block walk.
   bool coveredTile = true;
+  // Pass 2 of a tile of few, large triangles runs in row order for shaders
+  // whose packets may mix triangles (row_order_pass.h); false shades it
+  // triangle by triangle.
+  bool rowOrder = true;
 };
 inline constexpr TilePaths kEveryTilePath{};
 
