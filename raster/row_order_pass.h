@@ -32,17 +32,18 @@
 
 namespace tessera::raster {
 
-// Whether pass 2 takes the row order for a tile of `slots` triangles whose
-// pass 1 wrote inside `box`: at least kRowOrderBoxPixelsPerTriangle pixels
-// of the box per triangle (otherwise a run mixes many triangles, and each
+// Whether pass 2 takes the row order for N-lane runs in a tile after pass 1
+// (scratch.slots its triangles, scratch.boxWritten the box they wrote in):
+// the scratch row holds whole runs, and the box has at least
+// kRowOrderBoxPixelsPerTriangle pixels per triangle (otherwise a run mixes many triangles, and each
 // costs its weights and constants once more; the per-triangle order with
 // mixed packets of small triangles is cheaper there).
 inline constexpr int kRowOrderBoxPixelsPerTriangle = 256;
 inline bool prefersRowOrder(const TileScratch& scratch, const TileRect& rect, int n) {
   const PixelBox& box = scratch.boxWritten;
   if (box.empty() || (1 << scratchStrideShift(rect)) % n != 0) return false;
-  const long long area = (long long)(box.x1 - box.x0) * (box.y1 - box.y0);
-  return area >= (long long)(scratch.slots.size()) * kRowOrderBoxPixelsPerTriangle;
+  const std::int64_t area = std::int64_t(box.x1 - box.x0) * (box.y1 - box.y0);
+  return area >= std::int64_t(scratch.slots.size()) * kRowOrderBoxPixelsPerTriangle;
 }
 
 // Screen weights of triangle t at the N pixels (xs .. xs + N - 1, y), as

@@ -106,23 +106,15 @@ TEST(DeferredShading, MixedPacketsGiveTheBytesOfPacketsPerTriangle) {
   raster::SetupChunk chunk;
   chunk.reset(2);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), depth01(0.0f, 1.0f), size(0.01f, 0.06f), w(0.5f, 2.0f);
-  std::uint32_t id = 0;
-  for (int i = 0; i < 6000; ++i) {
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), size(0.01f, 0.06f);
+  for (std::uint32_t i = 0; i < 6000; ++i) {
     const float cx = unit(rng), cy = unit(rng), s = i % 1000 == 0 ? 1.2f : size(rng);
-    float v[3][6];
-    for (int k = 0; k < 3; ++k) {
-      const float wk = w(rng), x = cx + s * unit(rng), y = cy + s * unit(rng);
-      const float values[6] = {x * wk, y * wk, depth01(rng) * wk, wk, depth01(rng), depth01(rng)};
-      std::memcpy(v[k], values, sizeof values);
-    }
-    raster::setupTriangle(v[0], v[1], v[2], 2, viewport, raster::CullMode::None, id++, chunk);
+    addScatteredTriangle(rng, cx, cy, s, viewport, i, chunk);
   }
   raster::binChunk(grid, chunk);
-  int front = 0, back = 0;
-  for (const raster::SetupTriangle& t : chunk.triangles) (t.frontFacing ? front : back) += 1;
-  ASSERT_GT(front, 100);
-  ASSERT_GT(back, 100);
+  const FacingCounts facings = countFacings(chunk);
+  ASSERT_GT(facings.front, 100);
+  ASSERT_GT(facings.back, 100);
 
   raster::DepthState depth;
   depth.test = true;
