@@ -33,6 +33,16 @@
                  TESSERA_KERNEL_FLATTEN))
 #define TESSERA_TARGET_SCALAR __attribute__((TESSERA_KERNEL_FLATTEN))
 
+// The AVX2 and AVX-512 entries of pass 2's paths (raster/shade_pass.h,
+// TESSERA_PASS2_PATH_ENTRIES): flattened like the kernel entries, and never
+// inlined into them, so that each path is a function of its own.
+#define TESSERA_PATH_TARGET_AVX2 \
+  __attribute__((target("avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN, noinline))
+#define TESSERA_PATH_TARGET_AVX512                                                                    \
+  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
+                        "prefer-vector-width=512"),                                                   \
+                 TESSERA_KERNEL_FLATTEN, noinline))
+
 // The built-in fragment shaders' pass-2 entries for the scalar and SSE4
 // targets (shading/fragment_kernels_{scalar,sse4}.cpp, and the fast tier's)
 // leave out `flatten`. With it, GCC took 220-310 s per file in Release

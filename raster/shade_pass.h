@@ -74,8 +74,9 @@ inline void appendSetPixels(LaneMask bits, int xs, int y, int* x, int* rows, int
   count += std::popcount(bits);
 }
 
-// Deferred order, pass 2: shades each visible pixel once, in packets of N
-// pixels of one triangle (N = 8, or 16 where the target has 16-lane
+// Deferred order, pass 2 of a tile with several triangles, in triangle
+// order: shades each visible pixel once, in packets of N pixels of one
+// triangle (N = 8, or 16 where the target has 16-lane
 // registers and the shader takes WideFloatLanes): per triangle, its box's
 // block rows are scanned for the pixels it owns; block rows owned whole
 // become runs of contiguous lanes (N / 8 runs per packet), the rest are
@@ -83,19 +84,14 @@ inline void appendSetPixels(LaneMask bits, int xs, int y, int* x, int* rows, int
 // lane or N). Weights are recomputed exactly (weightsOfRow /
 // weightsOfPixels). Returns the number of fragments shaded.
 // kFma: the RGBA8 pack's form (lanesPackUnorm8), true only where the
-// target has the FMA (the AVX2 and AVX-512 kernels).
-template <class FS, int N = kLanes, bool kFma = (N == kWideLanes)>
-std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb,
-                                const TilePaths& paths = kEveryTilePath) {
-  static_assert(N == kLanes || N == 2 * kLanes);
+// target has the FMA (the AVX2 and AVX-512 kernels). Paths (Pass2Paths):
+// how it calls shadeQueuedPacket for the queues' last packets.
+template <class FS, int N, bool kFma, class Paths>
+std::uint64_t shadeTrianglesInOrder(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb) {
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
   constexpr int kRuns = N / kLanes;
   using L = BasicFloatLanes<N>;
-  if (scratch.singleTriangle) return shadeSingleTriangle<FS, N, kFma>(job, scratch.slots.front(), fs, fb, paths);
   const TileRect& rect = job.rect;
-  if constexpr (PacketsMayMixTriangles<FS>) {
-    if (paths.rowOrder && prefersRowOrder(scratch, rect, N)) return shadeOwnersInRowOrder<FS, N, kFma>(job, scratch, fs, fb);
-  }
   const int shift = scratchStrideShift(rect);
   std::uint64_t shaded = 0;
   using MixedQueue = MixedPacketQueue<N, kVaryings>;
@@ -138,6 +134,8 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
           q.appendPixels(pixels - first < kLanes ? pixels - first : kLanes, vary, pixelX + first, pixelY + first,
                          t.primitiveId);
           if (q.count >= N) {
+            // Inlined here: a call per packet cost the bunny 4-5 % (the
+            // final packets below are one or two a tile).
             shaded += shadeQueuedPacket<FS, N, kVaryings, kFma>(q, N, t.frontFacing, fs, fb, job.writePrimitiveIds);
             q.dropPacket();
           }
@@ -229,12 +227,73 @@ std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, 
   if constexpr (PacketsMayMixTriangles<FS>) {
     for (int facing = 0; facing < 2; ++facing) {
       if (queues[facing].count > 0) {
-        shaded += shadeQueuedPacket<FS, N, kVaryings, kFma>(queues[facing], queues[facing].count, facing == 1, fs, fb,
-                                                            job.writePrimitiveIds);
+        shaded += Paths::template queuedPacket<FS, N, kVaryings, kFma>(queues[facing], queues[facing].count,
+                                                                       facing == 1, fs, fb, job.writePrimitiveIds);
       }
     }
   }
   return shaded;
+}
+
+// How pass 2 calls its paths: the entries of TESSERA_PASS2_PATH_ENTRIES,
+// each forwarding to its path with Self as the Paths of the paths it calls
+// in turn. Pass2Paths declares them plain: GCC inlines them or not as it
+// likes. A per-target kernel file declares them in its own struct with an
+// attribute that makes each a flattened, never inlined function for its
+// target (raster/kernel_targets.h, TESSERA_PATH_TARGET_*): the shader is
+// then inlined into each of pass 2's eight shading sites inside functions
+// of one path each, not all eight in one function per shader, which GCC
+// compiled in 33-50 % less time (its register allocation and data-flow
+// passes grow faster than the function). A call per tile and path.
+#define TESSERA_PASS2_PATH_ENTRIES(Self, ATTR)                                                                    \
+  template <class FS, int N, bool kFma>                                                                           \
+  ATTR static std::uint64_t singleTriangle(const ::tessera::raster::TileJob& job,                                  \
+                                           const ::tessera::raster::TileScratch::Slot& slot, const FS& fs,         \
+                                           ::tessera::raster::Framebuffer& fb,                                     \
+                                           const ::tessera::raster::TilePaths& paths) {                            \
+    return ::tessera::raster::shadeSingleTriangle<FS, N, kFma, Self>(job, slot, fs, fb, paths);                    \
+  }                                                                                                               \
+  template <class FS, int N, bool kDepthPassesEverywhere, bool kFma>                                              \
+  ATTR static std::uint64_t coveredTile(const ::tessera::raster::TileJob& job,                                     \
+                                        const ::tessera::raster::SetupChunk& chunk, std::uint32_t triangle,        \
+                                        const FS& fs, ::tessera::raster::Framebuffer& fb) {                        \
+    return ::tessera::raster::shadeCoveredTile<FS, N, kDepthPassesEverywhere, kFma>(job, chunk, triangle, fs, fb); \
+  }                                                                                                               \
+  template <class FS, int N, bool kFma>                                                                           \
+  ATTR static std::uint64_t rowOrder(const ::tessera::raster::TileJob& job,                                        \
+                                     const ::tessera::raster::TileScratch& scratch, const FS& fs,                  \
+                                     ::tessera::raster::Framebuffer& fb) {                                         \
+    return ::tessera::raster::shadeOwnersInRowOrder<FS, N, kFma>(job, scratch, fs, fb);                            \
+  }                                                                                                               \
+  template <class FS, int N, bool kFma>                                                                           \
+  ATTR static std::uint64_t trianglesInOrder(const ::tessera::raster::TileJob& job,                                \
+                                             const ::tessera::raster::TileScratch& scratch, const FS& fs,          \
+                                             ::tessera::raster::Framebuffer& fb) {                                 \
+    return ::tessera::raster::shadeTrianglesInOrder<FS, N, kFma, Self>(job, scratch, fs, fb);                      \
+  }                                                                                                               \
+  template <class FS, int N, int kVaryings, bool kFma>                                                            \
+  ATTR static std::uint64_t queuedPacket(::tessera::raster::MixedPacketQueue<N, kVaryings>& q, int lanes,          \
+                                         bool frontFacing, const FS& fs, ::tessera::raster::Framebuffer& fb,       \
+                                         bool writePrimitiveIds) {                                                 \
+    return ::tessera::raster::shadeQueuedPacket<FS, N, kVaryings, kFma>(q, lanes, frontFacing, fs, fb,             \
+                                                                        writePrimitiveIds);                        \
+  }
+
+struct Pass2Paths {
+  TESSERA_PASS2_PATH_ENTRIES(Pass2Paths, )
+};
+
+// Pass 2 of one tile: the tile's path (one triangle, row order, triangle
+// order), called through Paths.
+template <class FS, int N = kLanes, bool kFma = (N == kWideLanes), class Paths = Pass2Paths>
+std::uint64_t shadeDeferredBody(const TileJob& job, const TileScratch& scratch, const FS& fs, Framebuffer& fb,
+                                const TilePaths& paths = kEveryTilePath) {
+  static_assert(N == kLanes || N == 2 * kLanes);
+  if (scratch.singleTriangle) return Paths::template singleTriangle<FS, N, kFma>(job, scratch.slots.front(), fs, fb, paths);
+  if constexpr (PacketsMayMixTriangles<FS>) {
+    if (paths.rowOrder && prefersRowOrder(scratch, job.rect, N)) return Paths::template rowOrder<FS, N, kFma>(job, scratch, fs, fb);
+  }
+  return Paths::template trianglesInOrder<FS, N, kFma>(job, scratch, fs, fb);
 }
 
 // Pass 2 of FS compiled with the including translation unit's flags.

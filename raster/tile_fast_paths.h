@@ -134,7 +134,9 @@ std::uint64_t shadeCoveredTile(const TileJob& job, const SetupChunk& chunk, std:
 // Deferred order, pass 2 of a tile with one triangle (coverDeferredBody):
 // coverage, depth test and write as pass 1 does them, and each depth-passing
 // block row shaded at once, kRuns rows (with their own masks) per packet.
-template <class FS, int N, bool kFma = (N == kWideLanes)>
+// Paths: how pass 2 calls its paths (shade_pass.h, Pass2Paths), here
+// shadeCoveredTile.
+template <class FS, int N, bool kFma, class Paths>
 std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& slot, const FS& fs, Framebuffer& fb,
                                   const TilePaths& paths) {
   constexpr int kVaryings = kVaryingFloats<typename FS::template Varyings<float>>;
@@ -142,9 +144,9 @@ std::uint64_t shadeSingleTriangle(const TileJob& job, const TileScratch::Slot& s
   using L = BasicFloatLanes<N>;
   const SetupChunk& chunk = *slot.chunk;
   const SetupTriangle& t = chunk.triangles[slot.triangle];
-  if (job.depthPassesEverywhere) return shadeCoveredTile<FS, N, true, kFma>(job, chunk, slot.triangle, fs, fb);
+  if (job.depthPassesEverywhere) return Paths::template coveredTile<FS, N, true, kFma>(job, chunk, slot.triangle, fs, fb);
   if (paths.coveredTile && (job.rect.x1 - job.rect.x0) % N == 0 && triangleCoversRect(t, job.rect)) {
-    return shadeCoveredTile<FS, N, false, kFma>(job, chunk, slot.triangle, fs, fb);
+    return Paths::template coveredTile<FS, N, false, kFma>(job, chunk, slot.triangle, fs, fb);
   }
   const TriangleVaryings<N, kVaryings> interpolation(chunk, slot.triangle);
   BasicFragmentContext<N> packet;  // lanes written before each shade

@@ -90,11 +90,13 @@ using FastShadeKernelTable = std::array<raster::ShadeDeferredFn, kFastFragmentSh
 // (fragment_kernels_<target>.cpp), which carries the target attribute and
 // `flatten`, so this body and everything it calls is compiled for it.
 // kFma: the target has the FMA, for the RGBA8 pack (raster/lanes.h).
-template <class FS, int kWideWidth, bool kFma>
+// Paths: how pass 2 calls its paths (raster/shade_pass.h, Pass2Paths); the
+// AVX2 and AVX-512 targets pass their own, with an entry per path.
+template <class FS, int kWideWidth, bool kFma, class Paths = raster::Pass2Paths>
 std::uint64_t shadeBuiltin(const raster::TileJob& job, const raster::TileScratch& scratch, const void* fs,
                            raster::Framebuffer& fb) {
   constexpr int kWidth = raster::WideFragmentShader<FS> ? kWideWidth : raster::kLanes;
-  return raster::shadeDeferredBody<FS, kWidth, kFma>(job, scratch, *static_cast<const FS*>(fs), fb);
+  return raster::shadeDeferredBody<FS, kWidth, kFma, Paths>(job, scratch, *static_cast<const FS*>(fs), fb);
 }
 
 // The table of one target's entries, in BuiltinFragmentShaders' order:

@@ -9,10 +9,11 @@
 namespace tessera::shading::avx2 {
 namespace {
 struct Avx2Fast {
+  TESSERA_PASS2_PATH_ENTRIES(Avx2Fast, TESSERA_PATH_TARGET_AVX2)
   template <class FS>
   TESSERA_TARGET_AVX2 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kLanes, true>(job, scratch, fs, fb);
+    return shadeBuiltin<FS, raster::kLanes, true, Avx2Fast>(job, scratch, fs, fb);
   }
 };
 }  // namespace

@@ -9,10 +9,11 @@
 namespace tessera::shading::avx512 {
 namespace {
 struct Avx512Fast {
+  TESSERA_PASS2_PATH_ENTRIES(Avx512Fast, TESSERA_PATH_TARGET_AVX512)
   template <class FS>
   TESSERA_TARGET_AVX512 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kWideLanes, true>(job, scratch, fs, fb);
+    return shadeBuiltin<FS, raster::kWideLanes, true, Avx512Fast>(job, scratch, fs, fb);
   }
 };
 }  // namespace
