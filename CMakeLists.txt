@@ -86,3 +86,20 @@ if(TESSERA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Under the sanitizers, the layers whose tests wait on files and child
+# processes rather than on arithmetic (the CLI and its commands, the suite
+# runner, the GLSL emitter) and the test binaries of those and of the scene
+# files compile at -O0, after the presets' -O1 (docs/robustness.md,
+# "Sanitizers in CI", has the times). The renderer, the scene builders and
+# mesh loaders, the reference, the image compare and the codec, which the
+# tests run on real meshes and images, stay at -O1.
+if(NOT TESSERA_SANITIZE STREQUAL "")
+  foreach(target IN ITEMS tessera_cli tessera_glsl tessera_suite tessera_app tessera
+                          tessera_cli_tests tessera_scenes_tests tessera_glsl_tests tessera_suite_tests
+                          tessera_app_tests)
+    if(TARGET ${target})
+      target_compile_options(${target} PRIVATE -O0)
+    endif()
+  endforeach()
+endif()
