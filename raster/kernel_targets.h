@@ -25,23 +25,23 @@
 #else
 #define TESSERA_KERNEL_FLATTEN flatten
 #endif
+
+// The features of each target, written once for its kernel and path
+// entries (a path compiled for other features than its kernel would not be
+// the same code).
+#define TESSERA_FEATURES_AVX2 "avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c"
+#define TESSERA_FEATURES_AVX512 \
+  "avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,prefer-vector-width=512"
 #define TESSERA_TARGET_SSE4 __attribute__((target("sse4.2,popcnt"), TESSERA_KERNEL_FLATTEN))
-#define TESSERA_TARGET_AVX2 __attribute__((target("avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN))
-#define TESSERA_TARGET_AVX512                                                                         \
-  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
-                        "prefer-vector-width=512"),                                                   \
-                 TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX2 __attribute__((target(TESSERA_FEATURES_AVX2), TESSERA_KERNEL_FLATTEN))
+#define TESSERA_TARGET_AVX512 __attribute__((target(TESSERA_FEATURES_AVX512), TESSERA_KERNEL_FLATTEN))
 #define TESSERA_TARGET_SCALAR __attribute__((TESSERA_KERNEL_FLATTEN))
 
 // The AVX2 and AVX-512 entries of pass 2's paths (raster/shade_pass.h,
 // TESSERA_PASS2_PATH_ENTRIES): flattened like the kernel entries, and never
 // inlined into them, so that each path is a function of its own.
-#define TESSERA_PATH_TARGET_AVX2 \
-  __attribute__((target("avx2,fma,bmi,bmi2,lzcnt,popcnt,f16c"), TESSERA_KERNEL_FLATTEN, noinline))
-#define TESSERA_PATH_TARGET_AVX512                                                                    \
-  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,bmi,bmi2,lzcnt,popcnt,f16c,"         \
-                        "prefer-vector-width=512"),                                                   \
-                 TESSERA_KERNEL_FLATTEN, noinline))
+#define TESSERA_PATH_TARGET_AVX2 __attribute__((target(TESSERA_FEATURES_AVX2), TESSERA_KERNEL_FLATTEN, noinline))
+#define TESSERA_PATH_TARGET_AVX512 __attribute__((target(TESSERA_FEATURES_AVX512), TESSERA_KERNEL_FLATTEN, noinline))
 
 // The built-in fragment shaders' pass-2 entries for the scalar and SSE4
 // targets (shading/fragment_kernels_{scalar,sse4}.cpp, and the fast tier's)
