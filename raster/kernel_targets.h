@@ -12,18 +12,26 @@
 // auto-vectorization.
 #pragma once
 
-// Target attributes of the kernel entries. AVX2 and AVX-512 have "fma"
-// (AVX-512F includes it) for the one FMA Tessera calls, the RGBA8 pack's,
-// which is exact (raster/lanes.h, lanesPackUnorm8); -ffp-contract=off keeps
-// the compiler from forming any other, which SSE4's lack of one would turn
-// into a difference between the targets' bits.
+// Target attributes of the kernel entries. The FMA is used for the two
+// fused multiply-adds Tessera calls: the RGBA8 pack's, which is exact
+// (raster/lanes.h, lanesPackUnorm8), and the fast tier's Fused contraction
+// (raster/lane_fast_math.h, kernelFusedMulAdd). AVX2's attribute names
+// "fma"; the AVX-512 kernels use AVX-512F's own 512-bit FMA (an 8-lane
+// fused multiply-add there would need "fma" too: GCC's avx512f does not
+// imply it). -ffp-contract=off keeps the compiler from forming any other,
+// which SSE4's lack of one would turn into a difference between the
+// targets' bits.
 // Sanitizer builds leave out `flatten`: inlining every shader into each
 // entry under ASan takes GCC more than ten minutes per file, and without it
 // the entries call the same (baseline-compiled) code, so results are the same.
+// TESSERA_KERNELS_FLATTENED says which (raster/lane_fast_math.h,
+// kernelFusedMulAdd, needs it).
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define TESSERA_KERNEL_FLATTEN
+#define TESSERA_KERNELS_FLATTENED 0
 #else
 #define TESSERA_KERNEL_FLATTEN flatten
+#define TESSERA_KERNELS_FLATTENED 1
 #endif
 
 // The features of each target, written once for its kernel and path

@@ -12,11 +12,25 @@
 // square roots and reciprocals from a bit-pattern estimate and Newton steps
 // (7.3e-7 and 1.5e-6 relative) made the Phong lighting 40 % slower than
 // IEEE sqrt and division on the development machine's Zen 4.
+// Also here: the fused multiply-add of the tier's Fused contraction
+// (shading/math_tier.h), which the AVX2 and AVX-512 fast kernels use.
 // Does not: compute a general pow (fractional exponents and exponents above
 // kMaxFastWholeExponent take the exact tier's kernel), or anything in double.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
+
+#include "raster/kernel_targets.h"
+// immintrin.h declares the target builtins kernelFusedMulAdd names (GCC
+// declares them only once a target that has them has been seen).
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define TESSERA_KERNEL_FMA_BUILTINS TESSERA_KERNELS_FLATTENED
+#else
+#define TESSERA_KERNEL_FMA_BUILTINS 0
+#endif
 
 #include "raster/lane_exp_log.h"
 #include "raster/lanes.h"
@@ -67,6 +81,55 @@ template <int N>
 [[gnu::always_inline]] inline BasicFloatLanes<N> lanesFastPowUniformExponent(const BasicFloatLanes<N>& a, float e) {
   if (isFastWholeExponent(e)) return powFastWhole(a, std::uint32_t(e));
   return lanesPowUniformExponent(a, e);
+}
+
+// a * b + c rounded once (IEEE 754 fusedMultiplyAdd), for one float and
+// per lane: the float nearest a * b + c, so never further from it than the
+// rounded form round(round(a * b) + c), which also carries the product's
+// rounding error (at most half an ULP of a * b: large where the sum
+// cancels). Two forms of the same bits:
+// - lanesFusedMulAdd: portable, for any target; a libm call per lane unless
+//   the compiler vectorizes the loop (it does on the FMA targets in small
+//   functions, and scalarized much of it inside the pass-2 kernels: 528
+//   scalar vfmadd in the AVX-512 fast kernels' object).
+// - kernelFusedMulAdd: one vfmadd per packet, for code that is inlined into
+//   a kernel entry compiled for AVX2 (8 lanes) or AVX-512 (16 lanes)
+//   (kernel_targets.h): the builtins expand in the function they end up in,
+//   and only a target with the FMA can expand them. Sanitizer builds do not
+//   flatten the entries (the lighting is then a baseline-compiled function),
+//   so there it is the portable form.
+// The scalar overload (libm, correctly rounded) is the lanes' reference in
+// the tests. always_inline for the reason given at lanesPowUniformExponent
+// (lanes.h).
+inline float lanesFusedMulAdd(float a, float b, float c) { return std::fma(a, b, c); }
+template <int N>
+[[gnu::always_inline]] inline BasicFloatLanes<N> lanesFusedMulAdd(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b,
+                                                                   const BasicFloatLanes<N>& c) {
+  float x[N], y[N], z[N], out[N];
+  std::memcpy(x, &a.v, sizeof x);
+  std::memcpy(y, &b.v, sizeof y);
+  std::memcpy(z, &c.v, sizeof z);
+  for (int i = 0; i < N; ++i) out[i] = lanesFusedMulAdd(x[i], y[i], z[i]);
+  BasicFloatLanes<N> r;
+  std::memcpy(&r.v, out, sizeof out);
+  return r;
+}
+
+inline float kernelFusedMulAdd(float a, float b, float c) { return lanesFusedMulAdd(a, b, c); }
+template <int N>
+[[gnu::always_inline]] inline BasicFloatLanes<N> kernelFusedMulAdd(const BasicFloatLanes<N>& a, const BasicFloatLanes<N>& b,
+                                                                    const BasicFloatLanes<N>& c) {
+#if TESSERA_KERNEL_FMA_BUILTINS
+  static_assert(N == 8 || N == 16);
+  if constexpr (N == 16) {
+    // _MM_FROUND_CUR_DIRECTION (4): the current rounding mode, to nearest.
+    return BasicFloatLanes<N>(__builtin_ia32_vfmaddps512_mask(a.v, b.v, c.v, static_cast<__mmask16>(-1), 4));
+  } else {
+    return BasicFloatLanes<N>(__builtin_ia32_vfmaddps256(a.v, b.v, c.v));
+  }
+#else
+  return lanesFusedMulAdd(a, b, c);
+#endif
 }
 
 }  // namespace tessera::raster

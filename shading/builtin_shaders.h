@@ -82,7 +82,23 @@ constexpr std::size_t typeListIndex(TypeList<T...>) {
 }
 
 using ShadeKernelTable = std::array<raster::ShadeDeferredFn, kBuiltinFragmentShaderCount>;
-using FastShadeKernelTable = std::array<raster::ShadeDeferredFn, kFastFragmentShaderCount>;
+// A target's fast-tier entries, and the contraction they were compiled with
+// (shading/math_tier.h): Fused on AVX2 and AVX-512, Rounded elsewhere, and
+// where a sanitizer build shares the scalar table
+// (fragment_kernels_sanitizer_aliases.cpp).
+struct FastShadeKernelTable {
+  std::array<raster::ShadeDeferredFn, kFastFragmentShaderCount> entries;
+  Contraction contraction;
+};
+
+// The Fused twin of a fast Phong shader (the same lighting pointer): what
+// the AVX2 and AVX-512 fast entries run in place of the FastFragmentShaders
+// type their table lists.
+template <LightingFeatures kF, bool kTwoSided>
+PhongFragmentShader<kF, kTwoSided, MathTier::Fast, Contraction::Fused> fusedTwin(
+    const PhongFragmentShader<kF, kTwoSided, MathTier::Fast>& fs) {
+  return {fs.lighting};
+}
 
 // Pass 2 of the built-in shader FS for one target: shadeDeferredBody at
 // the target's packet width (kWideWidth for shaders that take 16 lanes,

@@ -14,15 +14,25 @@ namespace {
 template <std::size_t kIndex>
 raster::ShadeDeferredFn fastShadeKernel(raster::Isa isa) {
   switch (isa) {
-    case raster::Isa::Scalar: return scalar::fastShadeKernels()[kIndex];
-    case raster::Isa::Sse4: return sse4::fastShadeKernels()[kIndex];
-    case raster::Isa::Avx2: return avx2::fastShadeKernels()[kIndex];
-    case raster::Isa::Avx512: return avx512::fastShadeKernels()[kIndex];
+    case raster::Isa::Scalar: return scalar::fastShadeKernels().entries[kIndex];
+    case raster::Isa::Sse4: return sse4::fastShadeKernels().entries[kIndex];
+    case raster::Isa::Avx2: return avx2::fastShadeKernels().entries[kIndex];
+    case raster::Isa::Avx512: return avx512::fastShadeKernels().entries[kIndex];
   }
-  return scalar::fastShadeKernels()[kIndex];
+  return scalar::fastShadeKernels().entries[kIndex];
 }
 
 }  // namespace
+
+Contraction fastTierContraction(raster::Isa isa) {
+  switch (isa) {
+    case raster::Isa::Scalar: return scalar::fastShadeKernels().contraction;
+    case raster::Isa::Sse4: return sse4::fastShadeKernels().contraction;
+    case raster::Isa::Avx2: return avx2::fastShadeKernels().contraction;
+    case raster::Isa::Avx512: return avx512::fastShadeKernels().contraction;
+  }
+  return scalar::fastShadeKernels().contraction;
+}
 
 template <class FS>
 raster::ShadeDeferredFn builtinShadeKernel(raster::Isa isa) {

@@ -1,6 +1,7 @@
 // The fast-math Phong shaders' deferred pass 2 (shading/math_tier.h) for the
 // avx2 target: the same entries as fragment_kernels_avx2.cpp, over
-// FastFragmentShaders.
+// FastFragmentShaders, each run as its Fused twin (fusedTwin: this target
+// has the FMA, shading/math_tier.h).
 #include <cstdint>
 
 #include "raster/kernel_targets.h"
@@ -13,13 +14,15 @@ struct Avx2Fast {
   template <class FS>
   TESSERA_TARGET_AVX2 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kLanes, true, Avx2Fast>(job, scratch, fs, fb);
+    using Fused = decltype(fusedTwin(*static_cast<const FS*>(fs)));
+    const Fused fused = fusedTwin(*static_cast<const FS*>(fs));
+    return shadeBuiltin<Fused, raster::kLanes, true, Avx2Fast>(job, scratch, &fused, fb);
   }
 };
 }  // namespace
 
 const FastShadeKernelTable& fastShadeKernels() {
-  static constexpr FastShadeKernelTable kTable = shadeKernelTable<Avx2Fast>(FastFragmentShaders{});
+  static constexpr FastShadeKernelTable kTable{shadeKernelTable<Avx2Fast>(FastFragmentShaders{}), Contraction::Fused};
   return kTable;
 }
 

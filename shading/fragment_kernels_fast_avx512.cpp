@@ -1,6 +1,7 @@
 // The fast-math Phong shaders' deferred pass 2 (shading/math_tier.h) for the
 // avx512 target: the same entries as fragment_kernels_avx512.cpp, over
-// FastFragmentShaders.
+// FastFragmentShaders, each run as its Fused twin (fusedTwin: this target
+// has the FMA, shading/math_tier.h).
 #include <cstdint>
 
 #include "raster/kernel_targets.h"
@@ -13,13 +14,15 @@ struct Avx512Fast {
   template <class FS>
   TESSERA_TARGET_AVX512 static std::uint64_t shade(const raster::TileJob& job, const raster::TileScratch& scratch,
                                     const void* fs, raster::Framebuffer& fb) {
-    return shadeBuiltin<FS, raster::kWideLanes, true, Avx512Fast>(job, scratch, fs, fb);
+    using Fused = decltype(fusedTwin(*static_cast<const FS*>(fs)));
+    const Fused fused = fusedTwin(*static_cast<const FS*>(fs));
+    return shadeBuiltin<Fused, raster::kWideLanes, true, Avx512Fast>(job, scratch, &fused, fb);
   }
 };
 }  // namespace
 
 const FastShadeKernelTable& fastShadeKernels() {
-  static constexpr FastShadeKernelTable kTable = shadeKernelTable<Avx512Fast>(FastFragmentShaders{});
+  static constexpr FastShadeKernelTable kTable{shadeKernelTable<Avx512Fast>(FastFragmentShaders{}), Contraction::Fused};
   return kTable;
 }
 

@@ -19,7 +19,7 @@ struct ScalarFast {
 }  // namespace
 
 const FastShadeKernelTable& fastShadeKernels() {
-  static constexpr FastShadeKernelTable kTable = shadeKernelTable<ScalarFast>(FastFragmentShaders{});
+  static constexpr FastShadeKernelTable kTable{shadeKernelTable<ScalarFast>(FastFragmentShaders{}), Contraction::Rounded};
   return kTable;
 }
 

@@ -18,7 +18,7 @@ struct Sse4Fast {
 }  // namespace
 
 const FastShadeKernelTable& fastShadeKernels() {
-  static constexpr FastShadeKernelTable kTable = shadeKernelTable<Sse4Fast>(FastFragmentShaders{});
+  static constexpr FastShadeKernelTable kTable{shadeKernelTable<Sse4Fast>(FastFragmentShaders{}), Contraction::Rounded};
   return kTable;
 }
 

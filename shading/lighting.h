@@ -126,9 +126,14 @@ inline constexpr float kMinAttenuationDenominator = 1e-30f;
 // bits, just slower). kMath = MathTier::Fast (float tables only) takes the
 // fast tier's pow (powUniformExponentFor, shading/lane_math.h; its bound in
 // docs/fast-math.md); everything else is the same code in both tiers.
-template <LightingFeatures kF, class F, MathTier kMath = MathTier::Exact, class T>
+// kC = Contraction::Fused (fast tier only) fuses the products and sums
+// marked "kC" below: the same operations in the same order, each product
+// added without its own rounding (shading/math_tier.h).
+template <LightingFeatures kF, class F, MathTier kMath = MathTier::Exact, Contraction kC = Contraction::Rounded,
+          class T>
 LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const BasicMaterialTerms<T>& m,
                              const LaneVec3<F>& posEye, const LaneVec3<F>& normalEye) {
+  static_assert(kC == Contraction::Rounded || kMath == MathTier::Fast, "the exact tier rounds every operation");
   using raster::lanesMax;
   using raster::lanesSelect;
   using raster::lanesSqrt;
@@ -141,7 +146,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
   // untransformed model-space vertex; we use the eye-space point, as its own
   // text ("after applying the model view matrix, the eye point become the
   // origin") requires.
-  const LaneVec3<F> v = safeNormalize(-posEye);
+  const LaneVec3<F> v = safeNormalize<kC>(-posEye);
 
   // emission + global ambient*k_a + sum_i k_a*L_ia (lecture, "Ambient
   // Reflection": I_a = k_a L_a summed over the sources, plus "the global
@@ -160,15 +165,16 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     F attenuation(1.0f);
     if (light.positional) {
       const LaneVec3<F> toLight = broadcast<F>(light.position) - posEye;
-      const F dSquared = dot(toLight, toLight);
+      const F dSquared = dotFor<kC>(toLight, toLight);
       const F d = lanesSqrt(dSquared);
       // 1/d with d = 0 (light on the surface) replaced by 0, so l = 0 there.
       l = toLight * lanesSelect(d > F(0.0f), F(1.0f) / d, F(0.0f));
       if constexpr (kF.hasAttenuation) {
         // f(d) = 1/(a + b d + c d^2) (lecture, "Point Sources": "for a softer
         // effect"); only positional lights are attenuated.
+        // kC: (a + b d) + c d^2, or fma(c, d^2, fma(b, d, a)).
         const F denominator =
-            F(light.attenuation.x) + F(light.attenuation.y) * d + F(light.attenuation.z) * dSquared;
+            mulAdd<kC>(F(light.attenuation.z), dSquared, mulAdd<kC>(F(light.attenuation.y), d, F(light.attenuation.x)));
         attenuation = F(1.0f) / lanesMax(denominator, F(kMinAttenuationDenominator));
       }
     } else {
@@ -180,7 +186,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     // light to the point (-l).
     if constexpr (kF.hasSpot) {
       if (light.hasSpot) {
-        const F cosTheta = -dot(l, broadcast<F>(light.spotAxis));
+        const F cosTheta = -dotFor<kC>(l, broadcast<F>(light.spotAxis));
         // Base in [0, 1] (never NaN: lanesMax(NaN, 0) = 0), exponent >= 0
         // finite (prepareLighting checks it) and the same for every lane:
         // lanesPowUniformExponent's domain.
@@ -190,7 +196,7 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
     }
 
     // Diffuse (lecture, "Diffuse Reflection"): k_d L_d max(l.n, 0).
-    const F lDotN = dot(l, n);
+    const F lDotN = dotFor<kC>(l, n);
     const F diffuse = lanesMax(lDotN, F(0.0f));
     const glm::vec<3, T>& kdLd = m.diffuseProducts[i];
     F r = F(kdLd.r) * diffuse, g = F(kdLd.g) * diffuse, b = F(kdLd.b) * diffuse;
@@ -201,27 +207,30 @@ LaneVec4<F> evaluateLighting(const BasicPreparedLighting<T>& lighting, const Bas
       // Phong/Blinn max(n.h, 0)^alpha' with h = (l + v)/|l + v|.
       F cosine;
       if (lighting.specularModel == SpecularModel::Phong) {
-        const LaneVec3<F> reflected = (F(2.0f) * lDotN) * n - l;
-        cosine = dot(reflected, v);
+        // kC: (2 l.n) n_i - l_i, or fma(2 l.n, n_i, -l_i).
+        const F twoLDotN = F(2.0f) * lDotN;
+        const LaneVec3<F> reflected{mulAdd<kC>(twoLDotN, n.x, -l.x), mulAdd<kC>(twoLDotN, n.y, -l.y),
+                                    mulAdd<kC>(twoLDotN, n.z, -l.z)};
+        cosine = dotFor<kC>(reflected, v);
       } else {
-        const LaneVec3<F> half = safeNormalize(l + v);
-        cosine = dot(n, half);
+        const LaneVec3<F> half = safeNormalize<kC>(l + v);
+        cosine = dotFor<kC>(n, half);
       }
       // A light behind the face (l.n <= 0) gives no highlight either: r.v or
       // n.h can be positive there, but the light does not reach the surface.
       const F specular =
           lanesSelect(lDotN > F(0.0f), powUniformExponentFor<kMath>(lanesMax(cosine, F(0.0f)), m.shininess), F(0.0f));
       const glm::vec<3, T>& ksLs = m.specularProducts[i];
-      r = r + F(ksLs.r) * specular;
-      g = g + F(ksLs.g) * specular;
-      b = b + F(ksLs.b) * specular;
+      r = mulAdd<kC>(F(ksLs.r), specular, r);
+      g = mulAdd<kC>(F(ksLs.g), specular, g);
+      b = mulAdd<kC>(F(ksLs.b), specular, b);
     }
 
     // f(d) spot (diffuse + specular), the lecture's
     // color = ambient + attenuation * (diffuse + specular).
-    red = red + attenuation * r;
-    green = green + attenuation * g;
-    blue = blue + attenuation * b;
+    red = mulAdd<kC>(attenuation, r, red);
+    green = mulAdd<kC>(attenuation, g, green);
+    blue = mulAdd<kC>(attenuation, b, blue);
   };
   // One light, the common case, without a loop: around a loop whose trip
   // count it cannot see, GCC spilled every packet value live across it (the

@@ -53,8 +53,12 @@ struct PhongVertexShader {
 
 // kMath: the math tier of the per-fragment lighting (shading/math_tier.h);
 // the fast instantiations have their own per-target kernel tables
-// (shading/builtin_shaders.h, fragment_kernels_fast_*.cpp).
-template <LightingFeatures kF, bool kTwoSided, MathTier kMath = MathTier::Exact>
+// (shading/builtin_shaders.h, fragment_kernels_fast_*.cpp). kC: the fast
+// tier's contraction; the Fused shaders exist only inside the AVX2 and
+// AVX-512 fast kernels (fusedTwin, builtin_shaders.h), which a Rounded
+// shader's shadeKernel reaches.
+template <LightingFeatures kF, bool kTwoSided, MathTier kMath = MathTier::Exact,
+          Contraction kC = Contraction::Rounded>
 struct PhongFragmentShader {
   template <class F>
   using Varyings = PhongVaryings<F>;
@@ -65,6 +69,7 @@ struct PhongFragmentShader {
   // a pow the fast tier runs the exact kernel, the same code (and one fewer
   // instantiation to compile per target).
   static raster::ShadeDeferredFn shadeKernel(raster::Isa isa) {
+    static_assert(kC == Contraction::Rounded, "a Fused shader is reached through its Rounded twin's kernel");
     if constexpr (kMath == MathTier::Fast && !lightingHasPow(kF)) {
       return builtinShadeKernel<PhongFragmentShader<kF, kTwoSided, MathTier::Exact>>(isa);
     } else {
@@ -75,25 +80,23 @@ struct PhongFragmentShader {
   // triangles may share packets (raster/shader_api.h).
   static constexpr bool kPacketsMayMixTriangles = true;
 
-
-
   // Any packet width N (raster/shader_api.h: WideFragmentShader).
   template <int N>
   LaneVec4<raster::BasicFloatLanes<N>> shadeFragments(const Varyings<raster::BasicFloatLanes<N>>& in,
                                                       const raster::BasicFragmentContext<N>& ctx) const {
     using FloatLanes = raster::BasicFloatLanes<N>;
     // The lecture's NN = normalize(N): interpolation shortens unit normals.
-    const LaneVec3<FloatLanes> n = safeNormalize(in.normalEye);
+    const LaneVec3<FloatLanes> n = safeNormalize<kC>(in.normalEye);
     if constexpr (kTwoSided) {
       // Two-sided: back faces are lit with the flipped normal and the back
       // material (the facing is the same for all lanes of a packet).
-      if (!ctx.frontFacing) return evaluateLighting<kF, FloatLanes, kMath>(*lighting, *lighting->back, in.posEye, -n);
+      if (!ctx.frontFacing) return evaluateLighting<kF, FloatLanes, kMath, kC>(*lighting, *lighting->back, in.posEye, -n);
     } else {
       (void)ctx;
     }
     // One-sided (OpenGL's default): every face, front or back, is lit with
     // the front material and the unflipped normal.
-    return evaluateLighting<kF, FloatLanes, kMath>(*lighting, lighting->front, in.posEye, n);
+    return evaluateLighting<kF, FloatLanes, kMath, kC>(*lighting, lighting->front, in.posEye, n);
   }
 };
 

@@ -23,6 +23,6 @@ endif()
 # in the sources but that one.
 find_program(TESSERA_OBJDUMP objdump)
 if(TESSERA_OBJDUMP)
-  add_test(NAME NoFusedMultiplyAddOutsideTheRgba8Pack
+  add_test(NAME FusedMultiplyAddOnlyInThePackAndTheFastTier
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.sh ${TESSERA_OBJDUMP} $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR})
 endif()

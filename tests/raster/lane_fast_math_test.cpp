@@ -4,7 +4,8 @@
 // and the powers of two around 256, 512, 1024), its exact cases, which
 // exponents take which kernel, and packets of 8 and 16 lanes, compiled for
 // SSE4.2, AVX2 and AVX-512 where this CPU has them, bit-identical to the
-// scalar call.
+// scalar call; and lanesFusedMulAdd per lane on every target: a b + c
+// rounded once (against the sum computed exactly in double).
 #include "raster/lane_fast_math.h"
 
 #include <bit>
@@ -140,6 +141,91 @@ TEST(FastMathPow, LanesBitIdenticalToScalarOnEveryInstructionSet) {
             << v.name << ": pow(" << x[i] << ", " << e << ")";
       }
     }
+  }
+}
+
+// lanesFusedMulAdd per lane, compiled for every target (AVX2 with the
+// FMA, as the fast kernels are: raster/kernel_targets.h); kernelFusedMulAdd
+// (kKernel) for the two it exists for.
+template <int N, bool kKernel = false>
+[[gnu::always_inline]] inline void fusedLoop(const float* a, const float* b, const float* c, float* out) {
+  BasicFloatLanes<N> x, y, z;
+  std::memcpy(&x.v, a, sizeof x.v);
+  std::memcpy(&y.v, b, sizeof y.v);
+  std::memcpy(&z.v, c, sizeof z.v);
+  const BasicFloatLanes<N> r = kKernel ? kernelFusedMulAdd(x, y, z) : lanesFusedMulAdd(x, y, z);
+  std::memcpy(out, &r.v, sizeof r.v);
+}
+using FusedFn = void (*)(const float*, const float*, const float*, float*);
+void fusedDefault(const float* a, const float* b, const float* c, float* out) {
+  fusedLoop<kLanes>(a, b, c, out);
+  fusedLoop<kLanes>(a + kLanes, b + kLanes, c + kLanes, out + kLanes);
+}
+[[gnu::target("sse4.2")]] void fusedSse42(const float* a, const float* b, const float* c, float* out) {
+  fusedLoop<kWideLanes>(a, b, c, out);
+}
+[[gnu::target("avx2,fma")]] void fusedAvx2(const float* a, const float* b, const float* c, float* out) {
+  fusedLoop<kWideLanes>(a, b, c, out);
+}
+[[gnu::target("avx512f,avx512vl,avx512dq")]] void fusedAvx512(const float* a, const float* b, const float* c,
+                                                              float* out) {
+  fusedLoop<kWideLanes>(a, b, c, out);
+}
+[[gnu::target("avx2,fma")]] void kernelAvx2(const float* a, const float* b, const float* c, float* out) {
+  fusedLoop<kLanes, true>(a, b, c, out);
+  fusedLoop<kLanes, true>(a + kLanes, b + kLanes, c + kLanes, out + kLanes);
+}
+[[gnu::target("avx512f,avx512vl,avx512dq")]] void kernelAvx512(const float* a, const float* b, const float* c,
+                                                               float* out) {
+  fusedLoop<kWideLanes, true>(a, b, c, out);
+}
+
+// The independent value: a and b of magnitude in [1/2, 1) and c either in
+// [2^-8, 1] or cancelling a b to about 2^-20 of it, so that a b + c, its
+// bits spanning at most 50 places (a b has 48 significant bits), is exact in
+// double, and one rounding of that double to float is the fused result.
+// The rounded a * b + c differs from it in many of these lanes (counted, so
+// the kernel cannot be the unfused form).
+TEST(FastMathFused, RoundedOnceOnEveryInstructionSet) {
+  auto variants = std::vector<tessera::testing::TargetVariant<FusedFn>>();
+  for (const auto& v : targetVariants<FusedFn>(fusedDefault, fusedSse42, fusedAvx2, fusedAvx512)) variants.push_back(v);
+  // kernelFusedMulAdd, the kernels' form: 8 lanes on AVX2, 16 on AVX-512.
+  const auto kernels = targetVariants<FusedFn>(nullptr, nullptr, kernelAvx2, kernelAvx512);
+  variants.push_back({"kernelFusedMulAdd, avx2", kernels[2].fn, kernels[2].supported});
+  variants.push_back({"kernelFusedMulAdd, avx512", kernels[3].fn, kernels[3].supported});
+  std::mt19937 rng(59);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  auto signedMagnitude = [&](float low) { return (unit(rng) < 0.5f ? -1.0f : 1.0f) * (low + (1.0f - low) * unit(rng)); };
+  for (const auto& v : variants) {
+    if (!v.supported) {
+      std::printf("  %s: not supported by this CPU, skipped\n", v.name);
+      continue;
+    }
+    int differsFromRounded = 0;
+    for (int packet = 0; packet < 4000; ++packet) {
+      alignas(64) float a[kWideLanes], b[kWideLanes], c[kWideLanes], out[kWideLanes];
+      for (int i = 0; i < kWideLanes; ++i) {
+        a[i] = signedMagnitude(0.5f);
+        b[i] = signedMagnitude(0.5f);
+        // c near -a b: the cancelling sums of dot products, where fusing
+        // matters most; or of any size down to 2^-8.
+        c[i] = packet % 2 ? -a[i] * b[i] * (1.0f + 0x1p-20f * (2.0f * unit(rng) - 1.0f)) : signedMagnitude(0x1p-8f);
+      }
+      // 1 + 2^-12 squared is 1 + 2^-11 + 2^-24, a tie that rounds to
+      // 1 + 2^-11: rounded, the sum with -1 is 2^-11, fused 2^-11 + 2^-24.
+      a[0] = b[0] = 1.0f + 0x1p-12f;
+      c[0] = -1.0f;
+      v.fn(a, b, c, out);
+      for (int i = 0; i < kWideLanes; ++i) {
+        const float once = float(double(a[i]) * double(b[i]) + double(c[i]));
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(out[i]), std::bit_cast<std::uint32_t>(once))
+            << v.name << ": fma(" << a[i] << ", " << b[i] << ", " << c[i] << ")";
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(out[i]), std::bit_cast<std::uint32_t>(lanesFusedMulAdd(a[i], b[i], c[i])));
+        if (out[i] != a[i] * b[i] + c[i]) ++differsFromRounded;
+      }
+      ASSERT_EQ(out[0], 0x1p-11f + 0x1p-24f) << v.name;
+    }
+    EXPECT_GT(differsFromRounded, 4000) << v.name;
   }
 }
 

@@ -1,24 +1,32 @@
 #!/bin/sh
 # The back end's bit identity across targets (raster/isa.h) rests on every
-# target rounding each multiply and each add separately. The one fused
-# multiply-add allowed is the AVX-512 RGBA8 pack's (raster/lanes.h,
-# lanesPackUnorm8), an exact computation of an integer, not an arithmetic
-# result. Fails when
-#   - the C++ sources under SOURCE_DIR call fma anywhere but that one line, or
+# target rounding each multiply and each add separately. Two fused
+# multiply-adds are allowed, both written as calls and both inlined only
+# into the AVX2 and AVX-512 kernels:
+#   - the RGBA8 pack's (raster/lanes.h, lanesPackUnorm8), an exact
+#     computation of an integer, not an arithmetic result;
+#   - the fast tier's Fused contraction (raster/lane_fast_math.h,
+#     lanesFusedMulAdd; shading/math_tier.h), which only the AVX2 and
+#     AVX-512 fast kernels take, and whose identity is per contraction
+#     (FastMathRender.* in tests/shading/fast_math_test.cpp).
+# Fails when
+#   - the C++ sources under SOURCE_DIR call fma anywhere but those two lines, or
 #   - the disassembly of BINARY has an FMA instruction in a function that is
-#     not an AVX2 or AVX-512 kernel (its symbol names avx2 or avx512): the
-#     pack is inlined only there, so an FMA elsewhere is a contraction or a
-#     new fma call. Contraction inside those kernels is what
-#     FloatContraction.* (lanes_test.cpp) checks.
+#     not an AVX2 or AVX-512 kernel (its symbol names avx2 or avx512), so
+#     an FMA elsewhere is a contraction or a new fma call. Contraction
+#     inside those kernels is what FloatContraction.* (lanes_test.cpp) checks.
 # Usage: no_fma.sh OBJDUMP BINARY SOURCE_DIR
 set -eu
 objdump=$1 binary=$2 source_dir=$3
 calls=$(cd "$source_dir" && grep -rn --include='*.h' --include='*.cpp' -E '(^|[^A-Za-z_])fmaf?[[:space:]]*\(' \
           raster shading image compare scenes reference glsl suite app cli runners bench 2>/dev/null |
         grep -v '^[^:]*:[0-9]*:[[:space:]]*//' || true)
-allowed='raster/lanes.h:.*std::fma(x, 255.0f, 0x1.8p23f)'
-if [ "$(printf '%s\n' "$calls" | grep -c .)" -ne 1 ] || ! printf '%s\n' "$calls" | grep -q "$allowed"; then
-  echo "fma called outside lanesPackUnorm8 (raster/lanes.h), or that call changed:" >&2
+pack='std::fma(x, 255.0f, 0x1.8p23f)'
+fused='lanesFusedMulAdd(float a, float b, float c) { return std::fma(a, b, c); }'
+if [ "$(printf '%s\n' "$calls" | grep -c .)" -ne 2 ] ||
+   ! printf '%s\n' "$calls" | grep '^raster/lanes.h:' | grep -qF "$pack" ||
+   ! printf '%s\n' "$calls" | grep '^raster/lane_fast_math.h:' | grep -qF "$fused"; then
+  echo "fma called outside lanesPackUnorm8 (raster/lanes.h) and lanesFusedMulAdd (raster/lane_fast_math.h), or those calls changed:" >&2
   printf '%s\n' "$calls" >&2
   exit 1
 fi
@@ -35,4 +43,4 @@ if [ "$outside" -ne 0 ]; then
   echo "$binary: $outside FMA instruction(s) outside the AVX2 and AVX-512 kernels, e.g. ${report#* * }" >&2
   exit 1
 fi
-echo "$binary: $total FMA instructions, all in AVX2 and AVX-512 kernels (the RGBA8 pack); fma called only in lanesPackUnorm8"
+echo "$binary: $total FMA instructions, all in AVX2 and AVX-512 kernels (the RGBA8 pack, the fast tier's fused lighting); fma called only in lanesPackUnorm8 and lanesFusedMulAdd"

@@ -5,9 +5,13 @@
 // (only the whole-exponent pow differs: raster/lane_fast_math.h), a
 // rendered image is the same bytes for every thread count, tile size and
 // target, within one 8-bit level of exact and not identical to it (so the
-// tier is really taken), and Fast with Double precision is refused.
+// tier is really taken), and Fast with Double precision is refused. Both
+// contractions of the fast tier (shading/math_tier.h): the Rounded one of
+// the scalar and SSE4 targets and the Fused one of AVX2 and AVX-512, each
+// bit-identical across its targets and different from the other.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -19,6 +23,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/isa.h"
+#include "shading/fragment_kernels.h"
 #include "shading/lighting.h"
 #include "tests/shading/render_fixture.h"
 #include "tests/shading/stiff_scene_parts.h"
@@ -33,21 +38,67 @@ using testing_parts::env1;
 using testing_parts::point;
 using testing_parts::shiny;
 
-// The equation as the Phong fragment shader runs it in tier kMath, after
-// safeNormalize of the interpolated normal. Scalar float, and every lane of
-// a FloatLanes packet (asserted identical).
-template <MathTier kMath>
+// The Fused lighting of the kernels, as packets compiled for AVX2 (8
+// lanes) and AVX-512 (16), the two targets whose fast kernels fuse
+// (kernelFusedMulAdd expands only there): every lane of the colour into
+// out[channel][lane].
+template <int N>
+[[gnu::always_inline]] inline void fusedLanes(const PreparedLighting& prepared, glm::vec3 p, glm::vec3 n,
+                                              float (&out)[3][raster::kWideLanes]) {
+  using L = raster::BasicFloatLanes<N>;
+  const LaneVec4<L> c = evaluateLighting<kAllLightingFeatures, L, MathTier::Fast, Contraction::Fused>(
+      prepared, prepared.front, LaneVec3<L>{L(p.x), L(p.y), L(p.z)},
+      safeNormalize<Contraction::Fused>(LaneVec3<L>{L(n.x), L(n.y), L(n.z)}));
+  std::memcpy(out[0], &c.x.v, sizeof c.x.v);
+  std::memcpy(out[1], &c.y.v, sizeof c.y.v);
+  std::memcpy(out[2], &c.z.v, sizeof c.z.v);
+}
+[[gnu::target("avx2,fma"), gnu::flatten]] void fusedLanesAvx2(const PreparedLighting& prepared, glm::vec3 p,
+                                                               glm::vec3 n, float (&out)[3][raster::kWideLanes]) {
+  fusedLanes<raster::kLanes>(prepared, p, n, out);
+}
+[[gnu::target("avx512f,avx512vl,avx512dq,avx512bw"), gnu::flatten]] void fusedLanesAvx512(
+    const PreparedLighting& prepared, glm::vec3 p, glm::vec3 n, float (&out)[3][raster::kWideLanes]) {
+  fusedLanes<raster::kWideLanes>(prepared, p, n, out);
+}
+
+// The equation as the Phong fragment shader runs it in tier kMath and
+// contraction kC, after safeNormalize of the interpolated normal, in scalar
+// float; and every lane of a packet, asserted identical to it: a
+// FloatLanes packet for Rounded, the kernels' Fused packets (fusedLanes*)
+// on the targets this CPU has for Fused (the scalar Fused form is a libm
+// fma, correctly rounded like vfmadd).
+template <MathTier kMath, Contraction kC = Contraction::Rounded>
 LaneVec4<float> eval(const LightingEnvironment& env, const Material& m, glm::vec3 p, glm::vec3 n) {
   const PreparedLighting prepared = prepareLighting<float>(env, glm::mat4(1.0f), m, std::nullopt);
-  const LaneVec4<float> scalar = evaluateLighting<kAllLightingFeatures, float, kMath>(
-      prepared, prepared.front, LaneVec3<float>{p.x, p.y, p.z}, safeNormalize(LaneVec3<float>{n.x, n.y, n.z}));
-  const LaneVec4<FloatLanes> lanes = evaluateLighting<kAllLightingFeatures, FloatLanes, kMath>(
-      prepared, prepared.front, LaneVec3<FloatLanes>{FloatLanes(p.x), FloatLanes(p.y), FloatLanes(p.z)},
-      safeNormalize(LaneVec3<FloatLanes>{FloatLanes(n.x), FloatLanes(n.y), FloatLanes(n.z)}));
-  for (int i = 0; i < kLanes; ++i) {
-    EXPECT_EQ(std::memcmp(&scalar.x, &lanes.x.v[i], sizeof(float)), 0) << "lane " << i;
-    EXPECT_EQ(std::memcmp(&scalar.y, &lanes.y.v[i], sizeof(float)), 0) << "lane " << i;
-    EXPECT_EQ(std::memcmp(&scalar.z, &lanes.z.v[i], sizeof(float)), 0) << "lane " << i;
+  const LaneVec4<float> scalar = evaluateLighting<kAllLightingFeatures, float, kMath, kC>(
+      prepared, prepared.front, LaneVec3<float>{p.x, p.y, p.z}, safeNormalize<kC>(LaneVec3<float>{n.x, n.y, n.z}));
+  auto expectLanes = [&](const float (&lanes)[3][raster::kWideLanes], int width, const char* what) {
+    for (int i = 0; i < width; ++i) {
+      EXPECT_EQ(std::memcmp(&scalar.x, &lanes[0][i], sizeof(float)), 0) << what << ", lane " << i;
+      EXPECT_EQ(std::memcmp(&scalar.y, &lanes[1][i], sizeof(float)), 0) << what << ", lane " << i;
+      EXPECT_EQ(std::memcmp(&scalar.z, &lanes[2][i], sizeof(float)), 0) << what << ", lane " << i;
+    }
+  };
+  float lanes[3][raster::kWideLanes];
+  if constexpr (kC == Contraction::Rounded) {
+    const LaneVec4<FloatLanes> c = evaluateLighting<kAllLightingFeatures, FloatLanes, kMath>(
+        prepared, prepared.front, LaneVec3<FloatLanes>{FloatLanes(p.x), FloatLanes(p.y), FloatLanes(p.z)},
+        safeNormalize(LaneVec3<FloatLanes>{FloatLanes(n.x), FloatLanes(n.y), FloatLanes(n.z)}));
+    std::memcpy(lanes[0], &c.x.v, sizeof c.x.v);
+    std::memcpy(lanes[1], &c.y.v, sizeof c.y.v);
+    std::memcpy(lanes[2], &c.z.v, sizeof c.z.v);
+    expectLanes(lanes, kLanes, "FloatLanes");
+  } else {
+    static_assert(kMath == MathTier::Fast);
+    if (raster::cpuSupports(raster::Isa::Avx2)) {
+      fusedLanesAvx2(prepared, p, n, lanes);
+      expectLanes(lanes, raster::kLanes, "avx2");
+    }
+    if (raster::cpuSupports(raster::Isa::Avx512)) {
+      fusedLanesAvx512(prepared, p, n, lanes);
+      expectLanes(lanes, raster::kWideLanes, "avx512");
+    }
   }
   return scalar;
 }
@@ -59,7 +110,11 @@ bool finite3(const LaneVec4<float>& c) { return std::isfinite(c.x) && std::isfin
 // whole e <= 1024 (the exact kernel's own 0.5 ULP on top), and the rest of
 // the equation is the same code, which passes the difference on scaled by
 // factors of at most a few units of colour here, plus a few roundings of the
-// sums. 8 2^-24 (1 + e) per unit of colour allows that; a pow off by 1e-4
+// sums. The Fused contraction also moves each cosine by a few 2^-24 (its
+// dot products and normalizations round fewer times: gamma_2 against
+// gamma_3 per dot of unit vectors), which the pow scales by at most e
+// (d(x^e)/dx <= e on [0, 1]). 8 2^-24 (1 + e) per unit of colour allows
+// both; a pow off by 1e-4
 // relative (the mutation issue 25 names) exceeds it at e = 64 wherever the
 // highlight is above 0.3.
 float fastTolerance(float exponent, float exact) {
@@ -75,7 +130,8 @@ void expectNearExact(const LaneVec4<float>& fast, const LaneVec4<float>& exact, 
 
 // The stiff cases of docs/numerics.md (tests/shading/stiff_cases_test.cpp
 // pins their exact values) in the fast tier: finite, and the guards' results.
-TEST(FastMathStiff, GuardsKeepTheirResults) {
+template <Contraction kC>
+void expectGuardsKeepTheirResults() {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (SpecularModel model : {SpecularModel::Phong, SpecularModel::Blinn}) {
     // G1: a point 1.7e-30 from the eye has no view direction (its square underflows).
@@ -85,7 +141,7 @@ TEST(FastMathStiff, GuardsKeepTheirResults) {
       Material m = shiny(10.0f);
       m.ambient = glm::vec4(1.0f);
       const glm::vec3 p(-1e-30f), n(1.0f);
-      const LaneVec4<float> fast = eval<MathTier::Fast>(env1(l, model), m, p, n);
+      const LaneVec4<float> fast = eval<MathTier::Fast, kC>(env1(l, model), m, p, n);
       expectNearExact(fast, eval<MathTier::Exact>(env1(l, model), m, p, n), 10.0f, "G1");
       EXPECT_NEAR(fast.x, model == SpecularModel::Phong ? 0.75f : 1.75f, 2e-4f);
     }
@@ -97,23 +153,23 @@ TEST(FastMathStiff, GuardsKeepTheirResults) {
       l.ambient = glm::vec4(0.25f, 0.25f, 0.25f, 1.0f);
       Material m = shiny(20.0f);
       m.ambient = glm::vec4(1.0f);
-      EXPECT_EQ(eval<MathTier::Fast>(env1(l, model), m, p, glm::vec3(1.0f)).x, 0.25f) << "G3";
-      EXPECT_EQ(eval<MathTier::Fast>(env1(l, model), m, p, glm::vec3(0.0f, 0.0f, 1.0f)).x, 0.25f) << "G3, d = 0";
+      EXPECT_EQ((eval<MathTier::Fast, kC>(env1(l, model), m, p, glm::vec3(1.0f)).x), 0.25f) << "G3";
+      EXPECT_EQ((eval<MathTier::Fast, kC>(env1(l, model), m, p, glm::vec3(0.0f, 0.0f, 1.0f)).x), 0.25f) << "G3, d = 0";
     }
     // G4: a = 1e-40 (1/a = inf in float) with the light behind the face.
     {
       const glm::vec3 p(0.0f, 0.0f, -3.0f);
       const Light l = point(p + glm::vec3(0.0f, 0.0f, -1.0f), {1e-40f, 0.0f, 0.0f});
-      const LaneVec4<float> fast = eval<MathTier::Fast>(env1(l, model), shiny(10.0f), p, {0.0f, 0.0f, 1.0f});
+      const LaneVec4<float> fast = eval<MathTier::Fast, kC>(env1(l, model), shiny(10.0f), p, {0.0f, 0.0f, 1.0f});
       ASSERT_TRUE(finite3(fast)) << "G4";
       EXPECT_EQ(fast.x, 0.0f) << "G4";
     }
     // G5 / shininess 0: the highlight is 1 where lit and 0 behind the face.
     {
       const glm::vec3 p(0.0f, 0.0f, -3.0f);
-      const LaneVec4<float> lit = eval<MathTier::Fast>(env1(point({0.0f, 5.0f, 0.0f}), model), shiny(0.0f), p, {0, 0, 1});
+      const LaneVec4<float> lit = eval<MathTier::Fast, kC>(env1(point({0.0f, 5.0f, 0.0f}), model), shiny(0.0f), p, {0, 0, 1});
       const LaneVec4<float> behind =
-          eval<MathTier::Fast>(env1(point({0.0f, 0.0f, -10.0f}), model), shiny(0.0f), p, {0, 0, 1});
+          eval<MathTier::Fast, kC>(env1(point({0.0f, 0.0f, -10.0f}), model), shiny(0.0f), p, {0, 0, 1});
       EXPECT_GT(lit.x, 1.0f) << "G5";
       EXPECT_EQ(behind.x, 0.0f) << "G5";
     }
@@ -123,13 +179,13 @@ TEST(FastMathStiff, GuardsKeepTheirResults) {
       l.ambient = glm::vec4(0.125f, 0.125f, 0.125f, 1.0f);
       Material m = shiny(20.0f);
       m.ambient = glm::vec4(1.0f);
-      EXPECT_EQ(eval<MathTier::Fast>(env1(l, model), m, {0.0f, 0.0f, -3.0f}, n).x, 0.125f) << "normal " << n.x;
+      EXPECT_EQ((eval<MathTier::Fast, kC>(env1(l, model), m, {0.0f, 0.0f, -3.0f}, n).x), 0.125f) << "normal " << n.x;
     }
     // l + v = 0 (Blinn's h is the zero vector): finite, as exact.
     {
       const glm::vec3 p(0.0f, 0.0f, -3.0f);
       const Light l = point({0.0f, 0.0f, -6.0f});
-      const LaneVec4<float> fast = eval<MathTier::Fast>(env1(l, model), shiny(10.0f), p, {0.0f, 0.0f, 1.0f});
+      const LaneVec4<float> fast = eval<MathTier::Fast, kC>(env1(l, model), shiny(10.0f), p, {0.0f, 0.0f, 1.0f});
       expectNearExact(fast, eval<MathTier::Exact>(env1(l, model), shiny(10.0f), p, {0.0f, 0.0f, 1.0f}), 10.0f,
                       "l + v = 0");
     }
@@ -137,7 +193,7 @@ TEST(FastMathStiff, GuardsKeepTheirResults) {
     {
       const glm::vec3 p(0.0f, 0.0f, -3.0f);
       const Light l = point({0.0f, 1e20f, 1e20f}, {1.0f, 1.0f, 1.0f});
-      const LaneVec4<float> fast = eval<MathTier::Fast>(env1(l, model), shiny(64.0f), p, {0.0f, 0.0f, 1.0f});
+      const LaneVec4<float> fast = eval<MathTier::Fast, kC>(env1(l, model), shiny(64.0f), p, {0.0f, 0.0f, 1.0f});
       expectNearExact(fast, eval<MathTier::Exact>(env1(l, model), shiny(64.0f), p, {0.0f, 0.0f, 1.0f}), 64.0f,
                       "d^2 = inf");
     }
@@ -145,15 +201,20 @@ TEST(FastMathStiff, GuardsKeepTheirResults) {
     for (float e : {1e5f, 1024.0f, 1000.5f}) {
       const glm::vec3 p(0.01f, 0.0f, -3.0f);
       const Light l = point({0.0f, 0.0f, 0.0f});
-      const LaneVec4<float> fast = eval<MathTier::Fast>(env1(l, model), shiny(e), p, {0.0f, 0.0f, 1.0f});
+      const LaneVec4<float> fast = eval<MathTier::Fast, kC>(env1(l, model), shiny(e), p, {0.0f, 0.0f, 1.0f});
       expectNearExact(fast, eval<MathTier::Exact>(env1(l, model), shiny(e), p, {0.0f, 0.0f, 1.0f}), e, "shininess");
     }
   }
 }
 
+TEST(FastMathStiff, GuardsKeepTheirResults) {
+  expectGuardsKeepTheirResults<Contraction::Rounded>();
+  expectGuardsKeepTheirResults<Contraction::Fused>();
+}
+
 // Random lights and materials, whole exponents (1..128 and the usual 32,
-// 64, 128) and fractional ones, points and normals: fast within
-// fastTolerance of exact.
+// 64, 128) and fractional ones, points and normals: fast, in both
+// contractions, within fastTolerance of exact.
 TEST(FastMathLighting, RandomConfigurationsWithinBoundOfExact) {
   std::mt19937 rng(53);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
@@ -194,8 +255,10 @@ TEST(FastMathLighting, RandomConfigurationsWithinBoundOfExact) {
       const glm::vec3 p(2.0f * unit(rng) - 1.0f, 2.0f * unit(rng) - 1.0f, -3.0f + unit(rng));
       // An interpolated normal: not unit length.
       const glm::vec3 n = glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, 1.0f) * (0.7f + 0.3f * unit(rng));
-      expectNearExact(eval<MathTier::Fast>(env, m, p, n), eval<MathTier::Exact>(env, m, p, n), largestExponent,
-                      "random configuration");
+      const LaneVec4<float> exact = eval<MathTier::Exact>(env, m, p, n);
+      expectNearExact(eval<MathTier::Fast>(env, m, p, n), exact, largestExponent, "random configuration");
+      expectNearExact(eval<MathTier::Fast, Contraction::Fused>(env, m, p, n), exact, largestExponent,
+                      "random configuration, fused");
     }
   }
 }
@@ -240,29 +303,47 @@ bool sameBytes(const raster::Framebuffer& a, const raster::Framebuffer& b) {
 
 int level(float c) { return int(std::floor(255.0f * c + 0.5f)); }  // the PNG writer's quantization of [0, 1]
 
+// Per contraction (fastTierContraction: Rounded on scalar and SSE4, Fused
+// on AVX2 and AVX-512, Rounded on AVX2 too in the sanitizer builds), the
+// same bytes on each of its targets for every thread count and tile size;
+// each within one 8-bit level of exact everywhere and not the exact image
+// (so the tier is taken); and the two contractions' images differ (so the
+// Fused kernels are taken where the CPU has them).
 TEST(FastMathRender, SameBytesForEveryThreadCountTileSizeAndTarget) {
   for (const TestScene& scene : {TestScene(64.0f, SpecularModel::Blinn), TestScene(51.2f, SpecularModel::Phong)}) {
-    const raster::Framebuffer reference = render(scene, MathTier::Fast, 1, 8, raster::Isa::Scalar);
     const raster::Framebuffer exact = render(scene, MathTier::Exact, 1, 8, raster::Isa::Scalar);
+    std::optional<raster::Framebuffer> references[2];  // by Contraction
     for (raster::Isa isa : raster::kAllIsas) {
       if (!raster::cpuSupports(isa)) continue;
+      std::optional<raster::Framebuffer>& reference = references[int(fastTierContraction(isa))];
+      if (!reference) reference = render(scene, MathTier::Fast, 1, 8, isa);
       for (auto [threads, tile] : {std::pair{1, 8}, std::pair{2, 16}, std::pair{3, 64}, std::pair{4, 40}}) {
-        EXPECT_TRUE(sameBytes(render(scene, MathTier::Fast, threads, tile, isa), reference))
+        EXPECT_TRUE(sameBytes(render(scene, MathTier::Fast, threads, tile, isa), *reference))
             << raster::isaName(isa) << ", " << threads << " threads, tile " << tile;
       }
     }
-    // Within one 8-bit level of exact everywhere, and not the exact image.
-    int differing = 0, covered = 0;
-    for (int y = 0; y < testing::kHeight; ++y) {
-      for (int x = 0; x < testing::kWidth; ++x) {
-        const glm::vec4 f = reference.color(x, y), e = exact.color(x, y);
-        for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(level(f[c]) - level(e[c])), 1) << x << "," << y;
-        if (f != e) ++differing;
-        if (testing::covered(reference, x, y)) ++covered;
+    ASSERT_TRUE(references[int(Contraction::Rounded)]) << "the scalar target runs everywhere";
+    for (const std::optional<raster::Framebuffer>& reference : references) {
+      if (!reference) continue;
+      // Within one 8-bit level of exact everywhere, and not the exact image.
+      int differing = 0, covered = 0;
+      for (int y = 0; y < testing::kHeight; ++y) {
+        for (int x = 0; x < testing::kWidth; ++x) {
+          const glm::vec4 f = reference->color(x, y), e = exact.color(x, y);
+          for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(level(f[c]) - level(e[c])), 1) << x << "," << y;
+          if (f != e) ++differing;
+          if (testing::covered(*reference, x, y)) ++covered;
+        }
       }
+      EXPECT_GT(covered, testing::kWidth * testing::kHeight / 2);
+      EXPECT_GT(differing, 0) << "the fast tier gave the exact image: is it taken?";
     }
-    EXPECT_GT(covered, testing::kWidth * testing::kHeight / 2);
-    EXPECT_GT(differing, 0) << "the fast tier gave the exact image: is it taken?";
+    if (references[int(Contraction::Fused)]) {
+      EXPECT_FALSE(sameBytes(*references[int(Contraction::Fused)], *references[int(Contraction::Rounded)]))
+          << "the Fused targets gave the Rounded image: are their fused kernels taken?";
+    } else {
+      std::printf("  no target with the Fused contraction runs here: its image is not checked\n");
+    }
   }
 }
 
