@@ -21,6 +21,9 @@ for s in close-point-light spot-edge directional; do
   "$TESSERA" accuracy $D/scenes/$s.json --csv $D/$s.csv $COMMON \
     --tessellations 8x16,16x32,32x64,64x128,128x256,256x512,512x1024 \
     --heat-map "$HEAT=$D/$s-heat.f32"
+  # The fast math tier changes the Phong path only (docs/fast-math.md).
+  "$TESSERA" accuracy $D/scenes/$s.json --csv $D/$s.csv $COMMON --paths phong --precisions fast \
+    --tessellations 8x16,16x32,32x64,64x128,128x256,256x512,512x1024,1024x2048
   # Mesa llvmpipe with the emitted GLSL, the same cases (before the markdown,
   # so that the table has its rows too).
   if [ -x "$LLVMPIPE" ]; then
