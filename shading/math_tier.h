@@ -21,7 +21,7 @@ enum class MathTier { Exact, Fast };
 // (dot products, the attenuation's polynomial, the sums of the terms):
 // Rounded, each multiply and add rounded once (every target's plain
 // arithmetic, the only form of the exact tier); Fused, a fused multiply-add
-// rounded once (raster::lanesFusedMulAdd). Not a user's choice: the fast
+// rounded once (raster::kernelFusedMulAdd). Not a user's choice: the fast
 // tier is Fused on the targets that have the FMA instruction (AVX2,
 // AVX-512) and Rounded on the others (scalar, SSE4), where a fused
 // multiply-add is a libm call per lane (docs/fast-math.md, "FMA").

@@ -5,9 +5,11 @@
 # into the AVX2 and AVX-512 kernels:
 #   - the RGBA8 pack's (raster/lanes.h, lanesPackUnorm8), an exact
 #     computation of an integer, not an arithmetic result;
-#   - the fast tier's Fused contraction (raster/lane_fast_math.h,
-#     lanesFusedMulAdd; shading/math_tier.h), which only the AVX2 and
-#     AVX-512 fast kernels take, and whose identity is per contraction
+#   - the fast tier's Fused contraction (raster/lane_fast_math.h:
+#     lanesFusedMulAdd's libm call, and kernelFusedMulAdd's target builtins,
+#     which compile only in code for those targets, so the source check
+#     below need not list them; shading/math_tier.h), which only the AVX2
+#     and AVX-512 fast kernels take, and whose identity is per contraction
 #     (FastMathRender.* in tests/shading/fast_math_test.cpp).
 # Fails when
 #   - the C++ sources under SOURCE_DIR call fma anywhere but those two lines, or
