@@ -9,30 +9,27 @@ namespace tessera::shading {
 
 namespace {
 
+// The target's fast table (fragment_kernels_fast_<target>.cpp).
+const FastShadeKernelTable& fastShadeKernelTable(raster::Isa isa) {
+  switch (isa) {
+    case raster::Isa::Scalar: return scalar::fastShadeKernels();
+    case raster::Isa::Sse4: return sse4::fastShadeKernels();
+    case raster::Isa::Avx2: return avx2::fastShadeKernels();
+    case raster::Isa::Avx512: return avx512::fastShadeKernels();
+  }
+  return scalar::fastShadeKernels();
+}
+
 // A fast-math shader's entry: its index in FastFragmentShaders, in the
-// target's fast table (fragment_kernels_fast_<target>.cpp).
+// target's fast table.
 template <std::size_t kIndex>
 raster::ShadeDeferredFn fastShadeKernel(raster::Isa isa) {
-  switch (isa) {
-    case raster::Isa::Scalar: return scalar::fastShadeKernels().entries[kIndex];
-    case raster::Isa::Sse4: return sse4::fastShadeKernels().entries[kIndex];
-    case raster::Isa::Avx2: return avx2::fastShadeKernels().entries[kIndex];
-    case raster::Isa::Avx512: return avx512::fastShadeKernels().entries[kIndex];
-  }
-  return scalar::fastShadeKernels().entries[kIndex];
+  return fastShadeKernelTable(isa).entries[kIndex];
 }
 
 }  // namespace
 
-Contraction fastTierContraction(raster::Isa isa) {
-  switch (isa) {
-    case raster::Isa::Scalar: return scalar::fastShadeKernels().contraction;
-    case raster::Isa::Sse4: return sse4::fastShadeKernels().contraction;
-    case raster::Isa::Avx2: return avx2::fastShadeKernels().contraction;
-    case raster::Isa::Avx512: return avx512::fastShadeKernels().contraction;
-  }
-  return scalar::fastShadeKernels().contraction;
-}
+Contraction fastTierContraction(raster::Isa isa) { return fastShadeKernelTable(isa).contraction; }
 
 template <class FS>
 raster::ShadeDeferredFn builtinShadeKernel(raster::Isa isa) {
