@@ -85,6 +85,29 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
   std::uint64_t shaded = 0;
   BasicFragmentContext<N> ctx;
   std::uint32_t laneIds[N];
+  // With at most N slots (every row-order tile of the default 64-pixel
+  // tiles on AVX-512: prefersRowOrder allows 4096 / 256 = 16), a run's
+  // varying constants are one lane permutation per constant of a table whose
+  // lane s holds slot s's value, however many triangles the run has; each
+  // triangle beyond a run's first cost its 21 constants again (broadcast and
+  // select) on the 960-triangle sphere's Phong. The same values in the same
+  // lanes as the selects, so the same bits. Lanes past the slots repeat slot
+  // 0's constants.
+  const bool permuteConstants = kVaryings > 0 && scratch.slots.size() <= std::size_t(N);
+  TriangleVaryings<N, kVaryings> slotTable;
+  if constexpr (kVaryings > 0) {
+    if (permuteConstants) {
+      for (int s = 0; s < N; ++s) {
+        const TileScratch::Slot& slot = scratch.slots[std::size_t(s) < scratch.slots.size() ? std::size_t(s) : 0];
+        const SetupTriangle& t = slot.chunk->triangles[slot.triangle];
+        for (int k = 0; k < 3; ++k) {
+          const float* v = slot.chunk->vertexVaryings(slot.triangle, k);
+          slotTable.invW[k][s] = t.invW[k];
+          for (int j = 0; j < kVaryings; ++j) slotTable.vary[k][j][s] = v[j];
+        }
+      }
+    }
+  }
   for (int y = box.y0; y < box.y1; ++y) {
     const std::uint32_t* row = scratch.owner.data() + (std::size_t(y - rect.y0) << shift);
     for (int xs = firstColumn; xs < box.x1; xs += N) {
@@ -119,7 +142,7 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
           ids = (mine.v & id) | (~mine.v & ids);
         }
         if constexpr (kVaryings > 0) {
-          for (int k = 0; k < 3; ++k) {
+          for (int k = 0; k < 3 && !permuteConstants; ++k) {
             const float* v = chunk.vertexVaryings(triangle, k);
             if (first) {
               constants.invW[k] = L(t.invW[k]);
@@ -128,6 +151,16 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
               constants.invW[k] = lanesSelect(mine, L(t.invW[k]), constants.invW[k]);
               for (int j = 0; j < kVaryings; ++j) constants.vary[k][j] = lanesSelect(mine, L(v[j]), constants.vary[k][j]);
             }
+          }
+        }
+      }
+      if constexpr (kVaryings > 0) {
+        if (permuteConstants) {
+          // Lane l takes slot owners[l]'s constants (an owner of kNone
+          // takes slot kNone mod N's: finite, never stored).
+          for (int k = 0; k < 3; ++k) {
+            constants.invW[k] = L(__builtin_shuffle(slotTable.invW[k].v, owners));
+            for (int j = 0; j < kVaryings; ++j) constants.vary[k][j] = L(__builtin_shuffle(slotTable.vary[k][j].v, owners));
           }
         }
       }
