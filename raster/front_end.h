@@ -34,8 +34,11 @@ namespace tessera::raster {
 // every triangle (perf: half of setupSnappedTriangle's samples on it, and the
 // setup section 2.8 ms at 1 thread against 3.1 at 2). One setup is a few
 // hundred instructions, so the out-of-order window never reaches the next
-// triangle's loads by itself; 8 ahead covers a miss to another core's cache
-// or to memory. A hint only: the values read do not change.
+// triangle's loads by itself, so the misses are asked for 8 triangles ahead.
+// A hint only: the values read do not change. Measured (bunny in Gouraud, 2
+// threads, alternated): within noise in the VM's phase in which every scene
+// scales by 1.9x-2.1x (4.9 ms a frame either way); the slow phase above did
+// not recur in this session to measure it in.
 inline constexpr std::size_t kSetupPrefetchTriangles = 8;
 
 // Prefetches what setupChunkTriangles reads of a triangle's three corners:

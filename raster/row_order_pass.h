@@ -86,14 +86,17 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
   BasicFragmentContext<N> ctx;
   std::uint32_t laneIds[N];
   // With at most N slots (every row-order tile of the default 64-pixel
-  // tiles on AVX-512: prefersRowOrder allows 4096 / 256 = 16), a run's
+  // tiles with 16 lanes: prefersRowOrder allows 4096 / 256 = 16), a run's
   // varying constants are one lane permutation per constant of a table whose
   // lane s holds slot s's value, however many triangles the run has; each
   // triangle beyond a run's first cost its 21 constants again (broadcast and
   // select) on the 960-triangle sphere's Phong. The same values in the same
   // lanes as the selects, so the same bits. Lanes past the slots repeat slot
   // 0's constants.
-  const bool permuteConstants = kVaryings > 0 && scratch.slots.size() <= std::size_t(N);
+  // 16-lane packets only: in the AVX2 kernels' 8-lane runs the same change
+  // made the sphere's raster stage 14 % slower (GCC's code for the loop around
+  // it; 4.69 -> 5.37 ms at 1 thread), so they keep the selects.
+  const bool permuteConstants = kVaryings > 0 && N == kWideLanes && scratch.slots.size() <= std::size_t(N);
   TriangleVaryings<N, kVaryings> slotTable;
   if constexpr (kVaryings > 0) {
     if (permuteConstants) {

@@ -28,7 +28,9 @@ using raster::Framebuffer;
 // The test also asserts that the row order ran where it is meant to be
 // tested: in many tiles, with runs of two or more triangles and runs of both
 // facings, since a run of one triangle cannot tell a wrong lane selection
-// from a right one.
+// from a right one, and that both ways of filling a run's varying constants
+// ran: the slot tables' permutation (16-lane runs in tiles of at most 16
+// slots) and the per-triangle selects (8-lane runs, and more slots).
 TEST(DeferredShading, RowOrderGivesTheBytesOfTheTriangleOrder) {
   constexpr int kW = 421, kH = 261;
   const raster::Viewport viewport{kW, kH};
@@ -48,6 +50,7 @@ TEST(DeferredShading, RowOrderGivesTheBytesOfTheTriangleOrder) {
   depth.test = true;
   depth.func = raster::DepthFunc::Less;
   depth.write = true;
+  int permutedTiles = 0, selectedTiles = 0;  // row-order tiles that take the permutation, the selects
   for (int tileSize : {32, 40, 64}) {
     const raster::TileGrid grid(kW, kH, tileSize);
     raster::binChunk(grid, chunk);
@@ -71,6 +74,7 @@ TEST(DeferredShading, RowOrderGivesTheBytesOfTheTriangleOrder) {
             raster::coverDeferredBody(job, fb, scratch, paths);
             if (rows == 1 && !scratch.singleTriangle && raster::prefersRowOrder(scratch, job.rect, lanes)) {
               ++rowOrderTiles;
+              (lanes == raster::kWideLanes && scratch.slots.size() <= std::size_t(lanes) ? permutedTiles : selectedTiles) += 1;
               // Runs of `lanes` pixels from the tile's left edge, as the pass reads them.
               const int stride = 1 << raster::scratchStrideShift(job.rect);
               for (int y = 0; y < job.rect.y1 - job.rect.y0; ++y) {
@@ -102,6 +106,8 @@ TEST(DeferredShading, RowOrderGivesTheBytesOfTheTriangleOrder) {
       }
     }
   }
+  EXPECT_GT(permutedTiles, 100);
+  EXPECT_GT(selectedTiles, 100);
 }
 
 }  // namespace
