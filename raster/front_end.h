@@ -26,41 +26,6 @@
 
 namespace tessera::raster {
 
-// How many triangles ahead setup asks for the vertex-stage outputs its
-// triangles will read. An index order without locality (the bunny's chunks
-// each span nearly all its vertices) makes the vertex stage run over all
-// vertices on all threads, so at 2 threads half of a triangle's corners were
-// written by the other core: the load of the first one stalled the setup of
-// every triangle (perf: half of setupSnappedTriangle's samples on it, and the
-// setup section 2.8 ms at 1 thread against 3.1 at 2). One setup is a few
-// hundred instructions, so the out-of-order window never reaches the next
-// triangle's loads by itself, so the misses are asked for 8 triangles ahead.
-// A hint only: the values read do not change. Measured (bunny in Gouraud, 2
-// threads, alternated): within noise in the VM's phase in which every scene
-// scales by 1.9x-2.1x (4.9 ms a frame either way); the slow phase above did
-// not recur in this session to measure it in.
-inline constexpr std::size_t kSetupPrefetchTriangles = 8;
-
-// Prefetches what setupChunkTriangles reads of a triangle's three corners:
-// the trivial-accept flag, the snapped vertex and the vertex outputs (first
-// and last byte of each, as a record may straddle two cache lines).
-// Always inlined: GCC counts a prefetch as free of side effects, so once it
-// had found this function pure it removed the calls to it (no prefetch was
-// left in the setup loop).
-template <std::size_t kStride, class Vertices>
-[[gnu::always_inline]] inline void prefetchCorners(const Vertices& v, const std::uint32_t* triangleIndices) {
-  for (int k = 0; k < 3; ++k) {
-    const std::size_t i = triangleIndices[k] - v.base;
-    __builtin_prefetch(v.inside + i);
-    const char* snapped = reinterpret_cast<const char*>(v.snapped + i);
-    __builtin_prefetch(snapped);
-    __builtin_prefetch(snapped + sizeof(SnappedVertex) - 1);
-    const char* outputs = reinterpret_cast<const char*>(v.outputs + i * kStride);
-    __builtin_prefetch(outputs);
-    __builtin_prefetch(outputs + kStride * sizeof(float) - 1);
-  }
-}
-
 template <VertexShader VS, FragmentShader FS>
   requires ShaderPair<VS, FS>
 void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
@@ -216,7 +181,6 @@ void Renderer::setupChunkTriangles(const ChunkVertices& v, std::span<const std::
                                    SetupChunk& chunk) {
   constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
   for (std::size_t t = t0; t < t1; ++t) {
-    if (t + kSetupPrefetchTriangles < t1) prefetchCorners<kStride>(v, indices.data() + 3 * (t + kSetupPrefetchTriangles));
     const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
     const float* const corners[3] = {v.outputs + i0 * kStride, v.outputs + i1 * kStride, v.outputs + i2 * kStride};
     const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
