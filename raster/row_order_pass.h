@@ -85,20 +85,21 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
   std::uint64_t shaded = 0;
   BasicFragmentContext<N> ctx;
   std::uint32_t laneIds[N];
-  // With at most N slots (every row-order tile of the default 64-pixel
-  // tiles with 16 lanes: prefersRowOrder allows 4096 / 256 = 16), a run's
-  // varying constants are one lane permutation per constant of a table whose
-  // lane s holds slot s's value, however many triangles the run has; each
-  // triangle beyond a run's first cost its 21 constants again (broadcast and
-  // select) on the 960-triangle sphere's Phong. The same values in the same
-  // lanes as the selects, so the same bits. Lanes past the slots repeat slot
-  // 0's constants.
-  // 16-lane packets only: in the AVX2 kernels' 8-lane runs the same change
-  // made the sphere's raster stage 14 % slower (GCC's code for the loop around
-  // it; 4.69 -> 5.37 ms at 1 thread), so they keep the selects.
-  const bool permuteConstants = kVaryings > 0 && N == kWideLanes && scratch.slots.size() <= std::size_t(N);
+  // Varying constants by permutation: with at most N slots (every row-order
+  // tile of the default 64-pixel tiles: prefersRowOrder allows 4096 / 256 =
+  // 16), lane s of a per-tile table holds slot s's value of each constant, and
+  // a run takes each constant in one lane permutation by its owners, however
+  // many triangles it mixes. The selects below instead broadcast and select
+  // all 21 constants of Phong once more per triangle of the run (the
+  // 960-triangle sphere: 1.8 triangles a run; its raster stage 6 % faster
+  // with the tables). The same values in the same lanes, so the same bits;
+  // lanes past the slots repeat slot 0's constants. 16-lane runs only: in the
+  // AVX2 kernels' 8-lane runs the tables made the sphere 14 % slower (4.66 ->
+  // 5.37 ms at 1 thread: GCC's code for the loop around them).
+  constexpr bool kMayPermute = kVaryings > 0 && N == kWideLanes;
+  const bool permuteConstants = kMayPermute && scratch.slots.size() <= std::size_t(N);
   TriangleVaryings<N, kVaryings> slotTable;
-  if constexpr (kVaryings > 0) {
+  if constexpr (kMayPermute) {
     if (permuteConstants) {
       for (int s = 0; s < N; ++s) {
         const TileScratch::Slot& slot = scratch.slots[std::size_t(s) < scratch.slots.size() ? std::size_t(s) : 0];
@@ -157,7 +158,7 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
           }
         }
       }
-      if constexpr (kVaryings > 0) {
+      if constexpr (kMayPermute) {
         if (permuteConstants) {
           // Lane l takes slot owners[l]'s constants (an owner of kNone
           // takes slot kNone mod N's: finite, never stored).
