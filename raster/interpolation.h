@@ -35,7 +35,7 @@ struct TriangleVaryings {
   L invW[3];                                 // unused without varyings
   L vary[3][kVaryings > 0 ? kVaryings : 1];  // per vertex, as in edge[]
 
-  // Uninitialized: lanes filled one by one (row_order_pass.h).
+  // Uninitialized: lanes filled one by one (row_order_pass.h, setLane).
   TriangleVaryings() = default;
   TriangleVaryings(const SetupChunk& chunk, std::size_t triangle) {
     const SetupTriangle& t = chunk.triangles[triangle];
@@ -45,6 +45,17 @@ struct TriangleVaryings {
         invW[k] = L(t.invW[k]);
         const float* v = chunk.vertexVaryings(triangle, k);
         for (int j = 0; j < kVaryings; ++j) vary[k][j] = L(v[j]);
+      }
+    }
+  }
+  // Lane `lane` only, with the constants of `triangle` (the others keep theirs).
+  void setLane(int lane, const SetupChunk& chunk, std::size_t triangle) {
+    if constexpr (kVaryings > 0) {
+      const SetupTriangle& t = chunk.triangles[triangle];
+      for (int k = 0; k < 3; ++k) {
+        invW[k][lane] = t.invW[k];
+        const float* v = chunk.vertexVaryings(triangle, k);
+        for (int j = 0; j < kVaryings; ++j) vary[k][j][lane] = v[j];
       }
     }
   }

@@ -103,12 +103,7 @@ std::uint64_t shadeOwnersInRowOrder(const TileJob& job, const TileScratch& scrat
     if (permuteConstants) {
       for (int s = 0; s < N; ++s) {
         const TileScratch::Slot& slot = scratch.slots[std::size_t(s) < scratch.slots.size() ? std::size_t(s) : 0];
-        const SetupTriangle& t = slot.chunk->triangles[slot.triangle];
-        for (int k = 0; k < 3; ++k) {
-          const float* v = slot.chunk->vertexVaryings(slot.triangle, k);
-          slotTable.invW[k][s] = t.invW[k];
-          for (int j = 0; j < kVaryings; ++j) slotTable.vary[k][j][s] = v[j];
-        }
+        slotTable.setLane(s, *slot.chunk, slot.triangle);
       }
     }
   }
