@@ -51,14 +51,20 @@ Renderer::VertexPlan Renderer::planVertexStage(std::span<const IndexRange> chunk
 }
 
 void Renderer::addSetupSectionMs(double sectionMs) {
-  double vertexSum = 0, setupSum = 0;
+  double vertexSum = 0, fillSum = 0, setupSum = 0;
   for (std::size_t w = 0; w < vertexTaskMs_.size(); ++w) {
     vertexSum += vertexTaskMs_[w];
+    fillSum += fillTaskMs_[w];
     setupSum += setupTaskMs_[w];
   }
-  const double vertexShare = vertexSum + setupSum > 0 ? vertexSum / (vertexSum + setupSum) : 0.0;
-  stats_.msVertex += sectionMs * vertexShare;
-  stats_.msSetup += sectionMs * (1.0 - vertexShare);
+  const double total = vertexSum + fillSum + setupSum;
+  if (!(total > 0)) {
+    stats_.msSetup += sectionMs;
+    return;
+  }
+  stats_.msVertex += sectionMs * (vertexSum / total);
+  stats_.msApplication += sectionMs * (fillSum / total);
+  stats_.msSetup += sectionMs * (setupSum / total);
 }
 
 }  // namespace tessera::raster

@@ -45,6 +45,16 @@ void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const t
 }
 
 template <VertexShader VS, FragmentShader FS>
+  requires ShaderPair<VS, FS>
+void Renderer::draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                    const ValidatedIndices& indices, const TriangleFill& fill, const VS& vs, const FS& fs,
+                    std::uint32_t firstPrimitiveId) {
+  indices.checkVertexCount(vertices.size());
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId, nullptr,
+                &fill);
+}
+
+template <VertexShader VS, FragmentShader FS>
   requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
 void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
                                       std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
@@ -62,9 +72,27 @@ void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
 }
 
 template <VertexShader VS, FragmentShader FS>
+  requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
+void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
+                                      std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
+                                      std::span<const float> cornerVaryings, const TriangleFill& fill,
+                                      const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId) {
+  constexpr std::size_t kVaryings = std::size_t(kVaryingFloats<typename FS::template Varyings<float>>);
+  indices.checkVertexCount(vertices.size());
+  if (cornerVaryings.size() != indices.indices().size() * kVaryings) {
+    throw std::invalid_argument(std::to_string(cornerVaryings.size()) + " corner varyings for " +
+                                std::to_string(indices.indices().size()) + " corners of " + std::to_string(kVaryings) +
+                                " floats each");
+  }
+  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId,
+                cornerVaryings.data(), &fill);
+}
+
+template <VertexShader VS, FragmentShader FS>
 void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                              std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges,
-                             const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings) {
+                             const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings,
+                             const TriangleFill* fill) {
   // The vertex stage writes the vertex shader's varyings (none for a draw
   // with corner varyings); setup and shading use the fragment shader's.
   constexpr int kVertexVaryings = kVaryingFloats<typename VS::template Varyings<float>>;
@@ -131,10 +159,12 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     // wall time is split between msVertex and msSetup in the ratio of the
     // two parts' summed task times.
     vertexTaskMs_.assign(workers, 0.0);
+    fillTaskMs_.assign(workers, 0.0);
     setupTaskMs_.assign(workers, 0.0);
+    if (fill && fillTriangles_.size() != workers) fillTriangles_.resize(workers);
     arena_.parallelForWorkers(batchChunkCount, 1, [&](std::size_t worker, std::size_t begin, std::size_t end) {
       ClipScratch& scratch = clipScratch_[worker];
-      double rangeVertexMs = 0, rangeSetupMs = 0;  // added to the per-worker sums once, at the end
+      double rangeVertexMs = 0, rangeFillMs = 0, rangeSetupMs = 0;  // added to the per-worker sums once, at the end
       for (std::size_t c = begin; c < end; ++c) {
         SetupChunk& chunk = chunks_[c];
         chunk.reset(kVaryings);
@@ -156,13 +186,22 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         }
         const std::size_t t0 = (firstChunk + c) * kTrianglesPerChunk;
         const std::size_t t1 = std::min(triangleCount, t0 + kTrianglesPerChunk);
-        setupChunkTriangles<kStride, kVaryings>(ChunkVertices{outputs, snapped, inside, base}, indices, t0, t1,
+        const ChunkVertices chunkVertices{outputs, snapped, inside, base};
+        const std::vector<std::uint32_t>* reaching = nullptr;
+        if (fill) {
+          reaching = &fillTriangles_[worker];
+          trianglesReachingSetup<kStride>(chunkVertices, indices, t0, t1, viewport, state.cull, fillTriangles_[worker]);
+          (*fill)(*reaching);
+          rangeFillMs += taskTimer.lapMs();
+        }
+        setupChunkTriangles<kStride, kVaryings>(chunkVertices, indices, t0, t1, reaching,
                                                  cornerVaryings, viewport, state.cull, firstPrimitiveId, scratch,
                                                  chunk);
         binChunk(grid, chunk);
         rangeSetupMs += taskTimer.lapMs();
       }
       vertexTaskMs_[worker] += rangeVertexMs;
+      fillTaskMs_[worker] += rangeFillMs;
       setupTaskMs_[worker] += rangeSetupMs;
     });
     for (std::size_t c = 0; c < batchChunkCount; ++c) stats_.trianglesRasterized += chunks_[c].triangles.size();
@@ -174,13 +213,32 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
   }
 }
 
+template <std::size_t kStride>
+void Renderer::trianglesReachingSetup(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
+                                      std::size_t t1, const Viewport& viewport, CullMode cull,
+                                      std::vector<std::uint32_t>& out) {
+  out.clear();
+  for (std::size_t t = t0; t < t1; ++t) {
+    const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
+    // setupChunkTriangles: trivially accepted triangles that fail these
+    // tests are skipped before their corners are read; all others are
+    // clipped, which reads the corners.
+    if ((v.inside[i0] & v.inside[i1] & v.inside[i2]) &&
+        !snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) {
+      continue;
+    }
+    out.push_back(std::uint32_t(t));
+  }
+}
+
 template <std::size_t kStride, int kVaryings>
 void Renderer::setupChunkTriangles(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
-                                   std::size_t t1, const float* cornerVaryings, const Viewport& viewport,
-                                   CullMode cull, std::uint32_t firstPrimitiveId, ClipScratch& scratch,
-                                   SetupChunk& chunk) {
+                                   std::size_t t1, const std::vector<std::uint32_t>* reaching,
+                                   const float* cornerVaryings, const Viewport& viewport, CullMode cull,
+                                   std::uint32_t firstPrimitiveId, ClipScratch& scratch, SetupChunk& chunk) {
   constexpr std::size_t kClipStride = 4 + std::size_t(kVaryings);  // a clipper corner: position, then FS's varyings
-  for (std::size_t t = t0; t < t1; ++t) {
+  // Triangle t, whose snapped-corner tests have already passed if `tested`.
+  auto setupOne = [&](std::size_t t, bool tested) [[gnu::always_inline]] {
     const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
     const float* const corners[3] = {v.outputs + i0 * kStride, v.outputs + i1 * kStride, v.outputs + i2 * kStride};
     const std::uint32_t primitiveId = firstPrimitiveId + std::uint32_t(t);
@@ -190,13 +248,13 @@ void Renderer::setupChunkTriangles(const ChunkVertices& v, std::span<const std::
       // unchanged. Setup's own rejection first, on the snapped corners
       // in place: most triangles of a dense mesh are back faces or fall
       // between pixel centres, and need no corner records.
-      if (!snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) continue;
+      if (!tested && !snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) return;
       const SnappedVertex corner[3] = {v.snapped[i0], v.snapped[i1], v.snapped[i2]};
       const float* const varyings[3] = {
           cornerOwn ? cornerOwn : corners[0] + 4, cornerOwn ? cornerOwn + kVaryings : corners[1] + 4,
           cornerOwn ? cornerOwn + 2 * kVaryings : corners[2] + 4};
       setupSnappedTriangle(corner, varyings, kVaryings, viewport, cull, primitiveId, chunk);
-      continue;
+      return;
     }
     auto setup = [&](const float* a, const float* b, const float* d) {
       setupTriangle(a, b, d, kVaryings, viewport, cull, primitiveId, chunk);
@@ -215,6 +273,11 @@ void Renderer::setupChunkTriangles(const ChunkVertices& v, std::span<const std::
     } else {
       clipTriangle(corners, viewport, scratch, setup);
     }
+  };
+  if (reaching) {
+    for (const std::uint32_t t : *reaching) setupOne(t, true);
+  } else {
+    for (std::size_t t = t0; t < t1; ++t) setupOne(t, false);
   }
 }
 

@@ -22,6 +22,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <utility>
@@ -97,7 +98,7 @@ struct FrameStats {
   double msRaster = 0;                    // rasterization + depth + shading
   double msClear = 0;                     // Renderer::clear and applyPendingClear (a deferred
                                           // clear that a draw applies is in msRaster)
-  double msApplication = 0;               // application-side work timed by the caller through addApplicationMs
+  double msApplication = 0;               // application-side work: timed by the caller through addApplicationMs, and the on-demand corner fill
                                           // (the flat paths' per-face lighting, vertex-array preparation)
 };
 
@@ -138,6 +139,29 @@ class Renderer {
   void draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
             const ValidatedIndices& indices, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId = 0);
 
+  // Per-triangle inputs computed on demand (the flat paths' lighting in the
+  // application): for each chunk of triangles, after its vertex stage and
+  // before its setup, the draw calls fill(triangles) with the ascending
+  // draw-relative indices of the chunk's triangles that setup reads (those
+  // the snapped-corner tests of snappedTriangleKept keep, and those that
+  // need clipping); every triangle that can write a fragment is among them.
+  // The others (back faces, and triangles whose box holds no pixel centre:
+  // three quarters of a closed dense mesh's) are never read, so what they
+  // would need is never computed. fill runs on the renderer's threads,
+  // concurrently for disjoint sets, and a triangle's inputs must not depend
+  // on which set holds it; its time is reported as msApplication.
+  using TriangleFill = std::function<void(std::span<const std::uint32_t> triangles)>;
+
+  // draw() with per-triangle inputs on demand: fill writes the data of the
+  // listed triangles that the fragment shader reads by primitive ID (the
+  // flat-constant path's face colours), before they are set up and so
+  // before any of their fragments is shaded.
+  template <VertexShader VS, FragmentShader FS>
+    requires ShaderPair<VS, FS>
+  void draw(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+            const ValidatedIndices& indices, const TriangleFill& fill, const VS& vs, const FS& fs,
+            std::uint32_t firstPrimitiveId = 0);
+
   // Draws triangles whose varyings are given per corner instead of per
   // vertex: corner k (0..2, in index order) of triangle t has FS's n =
   // kVaryingFloats varyings at cornerVaryings[(3t + k) n, (3t + k + 1) n).
@@ -152,6 +176,15 @@ class Renderer {
   void drawWithCornerVaryings(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                               const ValidatedIndices& indices, std::span<const float> cornerVaryings, const VS& vs,
                               const FS& fs, std::uint32_t firstPrimitiveId = 0);
+
+  // The corner varyings on demand: fill writes the listed triangles' corners
+  // into cornerVaryings. The bytes are those of the eager draw above.
+  template <VertexShader VS, FragmentShader FS>
+    requires(kVaryingFloats<typename VS::template Varyings<float>> == 0)
+  void drawWithCornerVaryings(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                              const ValidatedIndices& indices, std::span<const float> cornerVaryings,
+                              const TriangleFill& fill, const VS& vs, const FS& fs,
+                              std::uint32_t firstPrimitiveId = 0);
 
   // Colour, depth and primitive IDs to their clear values, on the
   // renderer's threads (timed as msClear): where the framebuffer's dirty
@@ -192,11 +225,12 @@ class Renderer {
   // chunkRanges: the vertices each chunk of kTrianglesPerChunk triangles
   // indexes (validateTriangleIndices). cornerVaryings: null for per-vertex
   // varyings (VS's, the same as FS's), else drawWithCornerVaryings' array
-  // (VS has none).
+  // (VS has none). fill: null, or the per-triangle inputs on demand.
   template <VertexShader VS, FragmentShader FS>
   void drawValidated(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
                      std::span<const std::uint32_t> indices, std::span<const IndexRange> chunkRanges, const VS& vs,
-                     const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr);
+                     const FS& fs, std::uint32_t firstPrimitiveId, const float* cornerVaryings = nullptr,
+                     const TriangleFill* fill = nullptr);
   // Where the vertex stage runs (front_end.cpp, planVertexStage): per
   // chunk, per batch, or every vertex once before the first batch.
   enum class VertexGrain { Chunk, Batch, All };
@@ -208,8 +242,9 @@ class Renderer {
   // The grain of a draw whose chunks index `chunkRanges` of `vertexCount`
   // vertices; fills batchRanges_ (one range per batch of chunksPerBatch_).
   VertexPlan planVertexStage(std::span<const IndexRange> chunkRanges, std::size_t vertexCount);
-  // A setup section's wall time, split between msVertex and msSetup in the
-  // ratio of the per-worker task times (vertexTaskMs_, setupTaskMs_).
+  // A setup section's wall time, split between msVertex, msApplication (the
+  // on-demand corner fill) and msSetup in the ratio of the per-worker task
+  // times (vertexTaskMs_, fillTaskMs_, setupTaskMs_).
   void addSetupSectionMs(double sectionMs);
   // The vertex stage's outputs a chunk's triangles read: vertex i at index
   // i - base of each array.
@@ -219,12 +254,19 @@ class Renderer {
     const std::uint8_t* inside;
     std::size_t base;
   };
-  // Assembly, clipping and setup of triangles [t0, t1) into `chunk`.
+  // The triangles of [t0, t1) that setupChunkTriangles reads the corner
+  // varyings of, into `out` (cleared first): its tests, in its order.
+  template <std::size_t kStride>
+  static void trianglesReachingSetup(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
+                                     std::size_t t1, const Viewport& viewport, CullMode cull,
+                                     std::vector<std::uint32_t>& out);
+  // Assembly, clipping and setup of triangles [t0, t1) into `chunk`; of
+  // those in `reaching` only, where it is set (trianglesReachingSetup's list).
   template <std::size_t kStride, int kVaryings>
   static void setupChunkTriangles(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
-                                  std::size_t t1, const float* cornerVaryings, const Viewport& viewport,
-                                  CullMode cull, std::uint32_t firstPrimitiveId, ClipScratch& scratch,
-                                  SetupChunk& chunk);
+                                  std::size_t t1, const std::vector<std::uint32_t>* reaching,
+                                  const float* cornerVaryings, const Viewport& viewport, CullMode cull,
+                                  std::uint32_t firstPrimitiveId, ClipScratch& scratch, SetupChunk& chunk);
   // The vertex stage's output for a range of vertices: vertex i at index
   // i - first of each array.
   struct alignas(64) VertexStageBuffers {  // one cache line per worker's (TileScratch, tile_job.h)
@@ -267,7 +309,8 @@ class Renderer {
   std::vector<IndexRange> batchRanges_;             // per batch: the vertices it indexes
   VertexStageBuffers sharedVertices_;              // a batch's or every vertex, when chunks do not shade their own
   std::vector<VertexStageBuffers> chunkVertices_;  // per worker: the chunk it is setting up
-  std::vector<double> vertexTaskMs_, setupTaskMs_;  // per worker, summed over a section's tasks
+  std::vector<double> vertexTaskMs_, fillTaskMs_, setupTaskMs_;  // per worker, summed over a section's tasks
+  std::vector<std::vector<std::uint32_t>> fillTriangles_;         // per worker: trianglesReachingSetup's list
   std::vector<SetupChunk> chunks_;  // one batch's
   std::vector<ClipScratch> clipScratch_;      // per worker
   std::vector<TileScratch> tileScratch_;      // per worker

@@ -7,6 +7,7 @@
 // Does not: vary within a face, even under a point light (use flat for that).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -34,33 +35,38 @@ namespace tessera::shading {
 template <class F>
 struct alignas(float) FlatConstantVaryings {};
 
-// Colour of faces [firstTriangle, endTriangle) lit with `material`
-// (lighting.front or *lighting.back), at the eye-space centroid, with the
-// face normal (faceNormals[t], model frame; flipped when `flipNormal`, for
-// the back side of two-sided lighting), into colors[t]. Disjoint ranges may
-// run in parallel. `light` is lightPointsKernel(lighting.features or a
-// superset, target). Indices must be valid.
+// Colour of the listed faces lit with `material` (lighting.front or
+// *lighting.back), at the eye-space centroid, with the face normal
+// (faceNormals[t], model frame; flipped when `flipNormal`, for the back side
+// of two-sided lighting), into colors[t]. A face's colour depends on its own
+// inputs only (the kernel is lane-wise), so disjoint lists may run in
+// parallel and any list gives it the same bits; the draw calls this through
+// its on-demand fill with the triangles that reach setup. `light` is
+// lightPointsKernel(lighting.features or a superset, target). Indices must
+// be valid.
 inline void buildFaceColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
                             std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
                             const PreparedLighting& lighting, LightPointsFn light, const MaterialTerms& material,
-                            bool flipNormal, std::size_t firstTriangle, std::size_t endTriangle, glm::vec4* colors) {
-  // Centroid and normal per face in scalar float, lit in packets by the kernel.
+                            bool flipNormal, std::span<const std::uint32_t> triangles, glm::vec4* colors) {
+  // Centroid and normal per face in scalar float, lit in packets by the
+  // kernel, then copied to the faces.
   constexpr std::size_t kBatch = 256;
   EyePointBatch<kBatch> batch;
-  for (std::size_t first = firstTriangle; first < endTriangle; first += kBatch) {
-    const std::size_t batchEnd = endTriangle - first < kBatch ? endTriangle : first + kBatch;
+  glm::vec4 lit[kBatch];
+  for (std::size_t first = 0; first < triangles.size(); first += kBatch) {
+    const std::span<const std::uint32_t> group = triangles.subspan(first, std::min(kBatch, triangles.size() - first));
     batch.count = 0;
-    for (std::size_t t = first; t < batchEnd; ++t) {
-      const glm::vec3& p0 = positions[indices[3 * t]];
-      const glm::vec3& p1 = positions[indices[3 * t + 1]];
-      const glm::vec3& p2 = positions[indices[3 * t + 2]];
+    for (const std::uint32_t t : group) {
+      const glm::vec3& p0 = positions[indices[3 * std::size_t(t)]];
+      const glm::vec3& p1 = positions[indices[3 * std::size_t(t) + 1]];
+      const glm::vec3& p2 = positions[indices[3 * std::size_t(t) + 2]];
       const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[t];
       const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
       const glm::vec3 centroid = (p0 + p1 + p2) / 3.0f;
       batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(centroid, 1.0f)), n);
     }
-    light(lighting, material, flipNormal, batch.points(), reinterpret_cast<std::byte*>(colors + first),
-          sizeof(glm::vec4));
+    light(lighting, material, flipNormal, batch.points(), reinterpret_cast<std::byte*>(lit), sizeof(glm::vec4));
+    for (std::size_t i = 0; i < group.size(); ++i) colors[group[i]] = lit[i];
   }
 }
 

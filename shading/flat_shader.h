@@ -11,6 +11,7 @@
 // Does not: use the mesh's vertex normals (face normals only).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -47,45 +48,49 @@ using FlatVertexFor = std::conditional_t<kTwoSided, FlatTwoSidedVertex, FlatVert
 inline LaneVec4<float> toLanes(const glm::vec4& c) { return {c.r, c.g, c.b, c.a}; }
 inline glm::vec4 toGlm(const LaneVec4<float>& c) { return {c.x, c.y, c.z, c.w}; }
 
-// The application side: lights each corner of triangles [firstTriangle,
-// endTriangle) with the triangle's face normal (the lecture's
-// vertices[i], vertices[i+1], vertices[i+2] with colors[i..i+2]) into
-// out[3 * firstTriangle ...]: corner k of triangle t at out[3t + k], the
-// per-corner varyings of Renderer::drawWithCornerVaryings, which draws the
-// mesh's shared positions with them (no vertex array of 3 copies per
-// triangle, and each position transformed once). faceNormals[t] =
+// The application side: lights each corner of the listed triangles with the
+// triangle's face normal (the lecture's vertices[i], vertices[i+1],
+// vertices[i+2] with colors[i..i+2]): corner k of triangle t into out[3t + k],
+// the per-corner varyings of Renderer::drawWithCornerVaryings, which draws
+// the mesh's shared positions with them (no vertex array of 3 copies per
+// triangle, and each position transformed once) and calls this through its
+// on-demand fill with the triangles that reach setup. faceNormals[t] =
 // faceNormal() of triangle t in the model frame (PreparedMesh). Each
-// triangle depends on its own inputs only, so disjoint ranges may run in
-// parallel with identical results. `light` is
-// lightPointsKernel(lighting.features or a superset, target). Indices must
-// be valid (PreparedMesh checks them).
+// triangle's colours depend on its own inputs only (the kernel is lane-wise),
+// so disjoint lists may run in parallel, and any list gives a triangle the
+// same bits. `light` is lightPointsKernel(lighting.features or a superset,
+// target). Indices must be valid (PreparedMesh checks them).
 template <bool kTwoSided>
 void buildFlatCornerColors(std::span<const glm::vec3> positions, std::span<const std::uint32_t> indices,
                            std::span<const glm::vec3> faceNormals, const DrawTransforms& transforms,
-                           const PreparedLighting& lighting, LightPointsFn light, std::size_t firstTriangle,
-                           std::size_t endTriangle, ColorVaryingsFor<kTwoSided, float>* out) {
+                           const PreparedLighting& lighting, LightPointsFn light,
+                           std::span<const std::uint32_t> triangles, ColorVaryingsFor<kTwoSided, float>* out) {
   // Per corner, in scalar float as the per-vertex shaders do: the eye-space
   // position and the face's unit normal, into a batch of structure-of-arrays
-  // that the kernel lights in packets of the target's width.
+  // that the kernel lights in packets of the target's width, then copied to
+  // the triangles' corners.
   constexpr std::size_t kBatchTriangles = 128;
   EyePointBatch<3 * kBatchTriangles> batch;
-  for (std::size_t first = firstTriangle; first < endTriangle; first += kBatchTriangles) {
-    const std::size_t batchEnd = endTriangle - first < kBatchTriangles ? endTriangle : first + kBatchTriangles;
+  ColorVaryingsFor<kTwoSided, float> lit[3 * kBatchTriangles];
+  for (std::size_t first = 0; first < triangles.size(); first += kBatchTriangles) {
+    const std::span<const std::uint32_t> group = triangles.subspan(first, std::min(kBatchTriangles, triangles.size() - first));
     batch.count = 0;
-    for (std::size_t tri = first; tri < batchEnd; ++tri) {
+    for (const std::uint32_t tri : group) {
       const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
       const LaneVec3<float> n = safeNormalize(LaneVec3<float>{faceEye.x, faceEye.y, faceEye.z});
       for (std::size_t k = 0; k < 3; ++k) {
-        const glm::vec3& position = positions[indices[3 * tri + k]];
+        const glm::vec3& position = positions[indices[3 * std::size_t(tri) + k]];
         batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f)), n);
       }
     }
-    ColorVaryingsFor<kTwoSided, float>* c = out + 3 * first;
     if constexpr (kTwoSided) {
-      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&c->front), sizeof *c);
-      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&c->back), sizeof *c);
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].front), sizeof lit[0]);
+      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&lit[0].back), sizeof lit[0]);
     } else {
-      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&c->color), sizeof *c);
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].color), sizeof lit[0]);
+    }
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      for (std::size_t k = 0; k < 3; ++k) out[3 * std::size_t(group[i]) + k] = lit[3 * i + k];
     }
   }
 }

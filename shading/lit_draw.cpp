@@ -48,10 +48,6 @@ void dispatchTwoSided(bool twoSided, Fn&& fn) {
   }
 }
 
-// Application-side work per triangle, over the renderer's threads. The
-// grain keeps a task's work well above TBB's overhead.
-constexpr std::size_t kTrianglesPerApplicationTask = 2048;
-
 }  // namespace
 
 PreparedMesh::PreparedMesh(const Mesh& mesh)
@@ -136,34 +132,38 @@ void drawLitMesh(raster::Renderer& renderer, raster::Framebuffer& fb, const rast
               return flat.cornerColors;
             }
           }();
+          // Lit on demand, from the draw's setup tasks: only the triangles
+          // that reach setup (Renderer::TriangleFill). The others' corners
+          // keep whatever they held and are never read.
           corners.resize(3 * triangles);
-          renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
-            buildFlatCornerColors<kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, light,
-                                             begin, end, corners.data());
-          });
           renderer.addApplicationMs(timer.lapMs());
+          const raster::Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> reaching) {
+            buildFlatCornerColors<kTwoSided>(positions, indices.indices(), faceNormals, transforms, prepared, light,
+                                             reaching, corners.data());
+          };
           using Corner = ColorVaryingsFor<kTwoSided, float>;
           static_assert(sizeof(Corner) == sizeof(float) * raster::kVaryingFloats<Corner>);
           renderer.drawWithCornerVaryings(
               fb, state, positions, indices,
               std::span<const float>(reinterpret_cast<const float*>(corners.data()),
                                      corners.size() * std::size_t(raster::kVaryingFloats<Corner>)),
-              FlatConstantVertexShader{&transforms}, ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
+              fill, FlatConstantVertexShader{&transforms}, ColorFragmentShader<kTwoSided>{}, firstPrimitiveId);
           break;
         }
         case ShadingPath::FlatConstant: {
+          // Lit on demand, as the flat path's corners.
           flat.frontColors.resize(triangles);
           if (kTwoSided) flat.backColors.resize(triangles);
-          renderer.parallelFor(triangles, kTrianglesPerApplicationTask, [&](std::size_t begin, std::size_t end) {
+          renderer.addApplicationMs(timer.lapMs());
+          const raster::Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> reaching) {
             buildFaceColors(positions, indices.indices(), faceNormals, transforms, prepared, light, prepared.front,
-                            false, begin, end, flat.frontColors.data());
+                            false, reaching, flat.frontColors.data());
             if constexpr (kTwoSided) {
               buildFaceColors(positions, indices.indices(), faceNormals, transforms, prepared, light, *prepared.back,
-                              true, begin, end, flat.backColors.data());
+                              true, reaching, flat.backColors.data());
             }
-          });
-          renderer.addApplicationMs(timer.lapMs());
-          renderer.draw(fb, state, positions, indices, FlatConstantVertexShader{&transforms},
+          };
+          renderer.draw(fb, state, positions, indices, fill, FlatConstantVertexShader{&transforms},
                         FlatConstantFragmentShader<kTwoSided>{flat.frontColors.data(),
                                                               kTwoSided ? flat.backColors.data() : nullptr,
                                                               firstPrimitiveId},

@@ -3,8 +3,10 @@
 // counters, and the renderer's options. The clears, the framebuffer, index
 // validation and the shader API have files of their own.
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <span>
 #include <stdexcept>
@@ -299,6 +301,117 @@ TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
   EXPECT_THROW(renderer.drawWithCornerVaryings(fb, state, std::span<const AttrVertex<0>>(shared), checked, corners,
                                                PassThroughVS<0>{}, IdColourFS<2>{}),
                std::invalid_argument);
+}
+
+// The on-demand form (drawWithCornerVaryings with a fill): the bytes of the
+// eager draw, with only the triangles that reach setup filled. The corners
+// start as NaN, so a triangle that setup reads without its fill having
+// written it changes the image; back faces (culled here) and triangles off
+// the screen are never asked for, and no triangle is asked for twice.
+TEST(CornerVaryings, FilledOnDemandGiveTheEagerBytesAndSkipTheCulledTriangles) {
+  const int w = 203, h = 149;
+  const std::vector<AttrVertex<2>> scene = randomScene(400, 23);  // some cross the near plane or the screen edge
+  std::vector<AttrVertex<0>> shared;
+  for (const AttrVertex<2>& v : scene) shared.push_back({v.posClip, {}});
+  std::vector<std::uint32_t> indices;
+  for (std::uint32_t t = 0; t < 400; ++t) indices.insert(indices.end(), {3 * t, 3 * t + 1, 3 * t + 2});
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> attr(0.0f, 1.0f);
+  std::vector<float> eager;
+  for (std::size_t i = 0; i < 2 * indices.size(); ++i) eager.push_back(attr(rng));
+  const std::size_t triangles = indices.size() / 3;
+  raster::RasterState state;
+  state.cull = raster::CullMode::Back;
+  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+  const raster::ValidatedIndices checked(indices, shared.size());
+  for (int threads : {1, 2}) {
+    Renderer renderer({.threads = threads, .tileSize = 32});
+    Framebuffer eagerFb(w, h), onDemandFb(w, h);
+    for (Framebuffer* fb : {&eagerFb, &onDemandFb}) renderer.clear(*fb, glm::vec4(0.0f));
+    renderer.drawWithCornerVaryings(eagerFb, state, std::span<const AttrVertex<0>>(shared), checked, eager,
+                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
+    std::vector<float> corners(eager.size(), std::numeric_limits<float>::quiet_NaN());
+    std::vector<std::uint8_t> timesAsked(triangles, 0);  // disjoint per call: no two calls share a triangle
+    std::atomic<bool> ascending = true;
+    const Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> listed) {
+      for (std::size_t i = 0; i < listed.size(); ++i) {
+        if (i > 0 && listed[i] <= listed[i - 1]) ascending = false;
+        ++timesAsked[listed[i]];
+        std::copy_n(eager.begin() + 6 * std::ptrdiff_t(listed[i]), 6, corners.begin() + 6 * std::ptrdiff_t(listed[i]));
+      }
+    };
+    renderer.resetStats();
+    renderer.drawWithCornerVaryings(onDemandFb, state, std::span<const AttrVertex<0>>(shared), checked, corners, fill,
+                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
+    EXPECT_EQ(std::memcmp(onDemandFb.colors().data(), eagerFb.colors().data(), sizeof(glm::vec4) * w * h), 0);
+    EXPECT_EQ(std::memcmp(onDemandFb.depths().data(), eagerFb.depths().data(), sizeof(float) * w * h), 0);
+    EXPECT_EQ(onDemandFb.primitiveIds(), eagerFb.primitiveIds());
+    EXPECT_TRUE(ascending);
+    std::size_t asked = 0;
+    for (std::uint8_t n : timesAsked) {
+      EXPECT_LE(n, 1);
+      asked += n;
+    }
+    // About half are back faces; some of the rest are clipped or off screen.
+    EXPECT_GT(asked, triangles / 4);
+    EXPECT_LT(asked, triangles * 3 / 4);
+    // Every triangle seen in the image was asked for.
+    for (std::uint32_t id : onDemandFb.primitiveIds()) {
+      if (id != raster::kNoPrimitive) {
+        EXPECT_EQ(timesAsked[id - 7], 1) << id;
+      }
+    }
+  }
+}
+
+// A fragment shader that colours a triangle from a per-triangle table read
+// by primitive ID (as the flat-constant path's face colours).
+struct TableColourFS {
+  template <class F>
+  using Varyings = typename AttrVaryingsOf<0>::template Type<F>;
+  const float* table = nullptr;
+  std::uint32_t firstPrimitiveId = 0;
+  raster::LaneVec4<raster::FloatLanes> shadeFragments(const Varyings<raster::FloatLanes>&,
+                                                      const raster::FragmentContext& ctx) const {
+    const float value = table[ctx.primitiveId - firstPrimitiveId];
+    return {raster::FloatLanes(value), raster::FloatLanes(0.5f), raster::FloatLanes(0.0f), raster::FloatLanes(1.0f)};
+  }
+};
+
+// draw() with a fill: the bytes of the draw whose table is filled up front,
+// from a table that holds NaN except where the fill wrote.
+TEST(TriangleFill, FillsWhatTheFragmentShaderReadsBeforeItIsRead) {
+  const int w = 203, h = 149;
+  const std::vector<AttrVertex<2>> scene = randomScene(400, 37);
+  std::vector<AttrVertex<0>> shared;
+  for (const AttrVertex<2>& v : scene) shared.push_back({v.posClip, {}});
+  std::vector<std::uint32_t> indices(scene.size());
+  for (std::uint32_t i = 0; i < indices.size(); ++i) indices[i] = i;
+  const std::size_t triangles = indices.size() / 3;
+  std::vector<float> eager(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) eager[t] = float(t + 1) / float(triangles);
+  raster::RasterState state;
+  state.cull = raster::CullMode::Back;
+  const raster::ValidatedIndices checked(indices, shared.size());
+  for (int threads : {1, 2}) {
+    Renderer renderer({.threads = threads, .tileSize = 32});
+    Framebuffer eagerFb(w, h), onDemandFb(w, h);
+    for (Framebuffer* fb : {&eagerFb, &onDemandFb}) renderer.clear(*fb, glm::vec4(0.0f));
+    renderer.draw(eagerFb, state, std::span<const AttrVertex<0>>(shared), checked, PassThroughVS<0>{},
+                  TableColourFS{eager.data(), 5}, 5);
+    std::vector<float> table(triangles, std::numeric_limits<float>::quiet_NaN());
+    std::atomic<std::size_t> asked = 0;
+    const Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> listed) {
+      for (std::uint32_t t : listed) table[t] = eager[t];
+      asked += listed.size();
+    };
+    renderer.draw(onDemandFb, state, std::span<const AttrVertex<0>>(shared), checked, fill, PassThroughVS<0>{},
+                  TableColourFS{table.data(), 5}, 5);
+    EXPECT_EQ(std::memcmp(onDemandFb.colors().data(), eagerFb.colors().data(), sizeof(glm::vec4) * w * h), 0);
+    EXPECT_EQ(onDemandFb.primitiveIds(), eagerFb.primitiveIds());
+    EXPECT_LT(asked.load(), triangles * 3 / 4);  // the back faces were not asked for
+    EXPECT_GT(asked.load(), triangles / 4);
+  }
 }
 
 // An indexed mesh of randomScene's triangles in which consecutive triangles
