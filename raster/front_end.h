@@ -60,15 +60,7 @@ void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
                                       std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
                                       std::span<const float> cornerVaryings, const VS& vs, const FS& fs,
                                       std::uint32_t firstPrimitiveId) {
-  constexpr std::size_t kVaryings = std::size_t(kVaryingFloats<typename FS::template Varyings<float>>);
-  indices.checkVertexCount(vertices.size());
-  if (cornerVaryings.size() != indices.indices().size() * kVaryings) {
-    throw std::invalid_argument(std::to_string(cornerVaryings.size()) + " corner varyings for " +
-                                std::to_string(indices.indices().size()) + " corners of " + std::to_string(kVaryings) +
-                                " floats each");
-  }
-  drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId,
-                cornerVaryings.data());
+  drawCornerVaryings(fb, state, vertices, indices, cornerVaryings, nullptr, vs, fs, firstPrimitiveId);
 }
 
 template <VertexShader VS, FragmentShader FS>
@@ -77,6 +69,14 @@ void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
                                       std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
                                       std::span<const float> cornerVaryings, const TriangleFill& fill,
                                       const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId) {
+  drawCornerVaryings(fb, state, vertices, indices, cornerVaryings, &fill, vs, fs, firstPrimitiveId);
+}
+
+template <VertexShader VS, FragmentShader FS>
+void Renderer::drawCornerVaryings(Framebuffer& fb, const RasterState& state,
+                                  std::span<const typename VS::Vertex> vertices, const ValidatedIndices& indices,
+                                  std::span<const float> cornerVaryings, const TriangleFill* fill, const VS& vs,
+                                  const FS& fs, std::uint32_t firstPrimitiveId) {
   constexpr std::size_t kVaryings = std::size_t(kVaryingFloats<typename FS::template Varyings<float>>);
   indices.checkVertexCount(vertices.size());
   if (cornerVaryings.size() != indices.indices().size() * kVaryings) {
@@ -85,7 +85,7 @@ void Renderer::drawWithCornerVaryings(Framebuffer& fb, const RasterState& state,
                                 " floats each");
   }
   drawValidated(fb, state, vertices, indices.indices(), indices.chunkRanges(), vs, fs, firstPrimitiveId,
-                cornerVaryings.data(), &fill);
+                cornerVaryings.data(), fill);
 }
 
 template <VertexShader VS, FragmentShader FS>

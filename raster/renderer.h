@@ -98,7 +98,9 @@ struct FrameStats {
   double msRaster = 0;                    // rasterization + depth + shading
   double msClear = 0;                     // Renderer::clear and applyPendingClear (a deferred
                                           // clear that a draw applies is in msRaster)
-  double msApplication = 0;               // application-side work: timed by the caller through addApplicationMs, and the on-demand corner fill
+  // Application-side work: timed by the caller (addApplicationMs), and the
+  // per-triangle inputs a draw computes on demand (TriangleFill).
+  double msApplication = 0;
                                           // (the flat paths' per-face lighting, vertex-array preparation)
 };
 
@@ -222,6 +224,11 @@ class Renderer {
   int subpixelBits_;
   Isa isa_;
   FrameStats stats_;
+  // Both drawWithCornerVaryings: the array's size checked, fill null for the eager one.
+  template <VertexShader VS, FragmentShader FS>
+  void drawCornerVaryings(Framebuffer& fb, const RasterState& state, std::span<const typename VS::Vertex> vertices,
+                          const ValidatedIndices& indices, std::span<const float> cornerVaryings,
+                          const TriangleFill* fill, const VS& vs, const FS& fs, std::uint32_t firstPrimitiveId);
   // chunkRanges: the vertices each chunk of kTrianglesPerChunk triangles
   // indexes (validateTriangleIndices). cornerVaryings: null for per-vertex
   // varyings (VS's, the same as FS's), else drawWithCornerVaryings' array

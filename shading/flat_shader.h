@@ -73,7 +73,8 @@ void buildFlatCornerColors(std::span<const glm::vec3> positions, std::span<const
   EyePointBatch<3 * kBatchTriangles> batch;
   ColorVaryingsFor<kTwoSided, float> lit[3 * kBatchTriangles];
   for (std::size_t first = 0; first < triangles.size(); first += kBatchTriangles) {
-    const std::span<const std::uint32_t> group = triangles.subspan(first, std::min(kBatchTriangles, triangles.size() - first));
+    const std::span<const std::uint32_t> group =
+        triangles.subspan(first, std::min(kBatchTriangles, triangles.size() - first));
     batch.count = 0;
     for (const std::uint32_t tri : group) {
       const glm::vec3 faceEye = transforms.normalMatrix * faceNormals[tri];
@@ -83,11 +84,12 @@ void buildFlatCornerColors(std::span<const glm::vec3> positions, std::span<const
         batch.add(glm::vec3(transforms.eyeFromModel * glm::vec4(position, 1.0f)), n);
       }
     }
+    constexpr std::size_t kStride = sizeof lit[0];
     if constexpr (kTwoSided) {
-      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].front), sizeof lit[0]);
-      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&lit[0].back), sizeof lit[0]);
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].front), kStride);
+      light(lighting, *lighting.back, true, batch.points(), reinterpret_cast<std::byte*>(&lit[0].back), kStride);
     } else {
-      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].color), sizeof lit[0]);
+      light(lighting, lighting.front, false, batch.points(), reinterpret_cast<std::byte*>(&lit[0].color), kStride);
     }
     for (std::size_t i = 0; i < group.size(); ++i) {
       for (std::size_t k = 0; k < 3; ++k) out[3 * std::size_t(group[i]) + k] = lit[3 * i + k];

@@ -255,7 +255,11 @@ TEST(TileDepthBounds, WritesOutsideTheRendererAndOtherGridsMakeThemUnknown) {
 // varyings per corner) gives the bytes of draw() over unshared vertices that
 // carry the same values, including triangles the clipper cuts (corners
 // assembled from the shared position and the corner's own varyings) and
-// vertices shared by triangles with different values at them.
+// vertices shared by triangles with different values at them. So does its
+// on-demand form (a TriangleFill) from corners that start as NaN, so that a
+// triangle setup reads without its fill having written it changes the
+// image; with back faces culled it is not asked for them, and no triangle is
+// asked for twice.
 TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
   const int w = 203, h = 149;
   const std::vector<AttrVertex<2>> scene = randomScene(400, 23);  // some cross the near plane or the screen edge
@@ -264,6 +268,7 @@ TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
   std::vector<std::uint32_t> indices;
   for (std::uint32_t t = 0; t < 400; ++t) indices.insert(indices.end(), {3 * t, 3 * t + 1, 3 * t + 2});
   for (std::uint32_t t = 0; t + 1 < 400; t += 2) indices.insert(indices.end(), {3 * t, 3 * t + 2, 3 * t + 3});
+  const std::size_t triangles = indices.size() / 3;
   std::mt19937 rng(29);
   std::uniform_real_distribution<float> attr(0.0f, 1.0f);
   std::vector<float> corners;
@@ -273,95 +278,66 @@ TEST(CornerVaryings, GiveTheBytesOfUnsharedVerticesWithTheSameValues) {
     corners.insert(corners.end(), {a, b});
     expanded.push_back({shared[index].posClip, {a, b}});
   }
-  raster::RasterState state;
-  state.cull = raster::CullMode::None;
-  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
   const raster::ValidatedIndices checked(indices, shared.size());
-  for (int threads : {1, 2}) {
-    Renderer renderer({.threads = threads, .tileSize = 32});
-    Framebuffer byCorner(w, h), byVertex(w, h);
-    for (Framebuffer* fb : {&byCorner, &byVertex}) renderer.clear(*fb, glm::vec4(0.0f));
-    renderer.resetStats();
-    renderer.drawWithCornerVaryings(byCorner, state, std::span<const AttrVertex<0>>(shared), checked, corners,
-                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
-    const raster::FrameStats cornerStats = renderer.stats();
-    renderer.resetStats();
-    drawList<2>(renderer, byVertex, state, expanded, IdColourFS<2>{}, 7);
-    EXPECT_EQ(std::memcmp(byCorner.colors().data(), byVertex.colors().data(), sizeof(glm::vec4) * w * h), 0);
-    EXPECT_EQ(std::memcmp(byCorner.depths().data(), byVertex.depths().data(), sizeof(float) * w * h), 0);
-    EXPECT_EQ(byCorner.primitiveIds(), byVertex.primitiveIds());
-    EXPECT_EQ(cornerStats.trianglesRasterized, renderer.stats().trianglesRasterized);
-    // The clipper ran: clipping made more triangles than went in, or dropped some.
-    EXPECT_NE(cornerStats.trianglesRasterized, cornerStats.trianglesIn);
-    EXPECT_GT(cornerStats.fragmentsShaded, std::uint64_t(w * h / 4));
+  for (raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back}) {
+    raster::RasterState state;
+    state.cull = cull;
+    state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(std::string(cull == raster::CullMode::None ? "no culling, " : "back faces culled, ") +
+                   std::to_string(threads) + " thread(s)");
+      Renderer renderer({.threads = threads, .tileSize = 32});
+      Framebuffer byCorner(w, h), byVertex(w, h), onDemand(w, h);
+      for (Framebuffer* fb : {&byCorner, &byVertex, &onDemand}) renderer.clear(*fb, glm::vec4(0.0f));
+      renderer.resetStats();
+      renderer.drawWithCornerVaryings(byCorner, state, std::span<const AttrVertex<0>>(shared), checked, corners,
+                                      PassThroughVS<0>{}, IdColourFS<2>{}, 7);
+      const raster::FrameStats cornerStats = renderer.stats();
+      renderer.resetStats();
+      drawList<2>(renderer, byVertex, state, expanded, IdColourFS<2>{}, 7);
+      EXPECT_EQ(std::memcmp(byCorner.colors().data(), byVertex.colors().data(), sizeof(glm::vec4) * w * h), 0);
+      EXPECT_EQ(std::memcmp(byCorner.depths().data(), byVertex.depths().data(), sizeof(float) * w * h), 0);
+      EXPECT_EQ(byCorner.primitiveIds(), byVertex.primitiveIds());
+      EXPECT_EQ(cornerStats.trianglesRasterized, renderer.stats().trianglesRasterized);
+      // The clipper ran: clipping made more triangles than went in, or dropped some.
+      EXPECT_NE(cornerStats.trianglesRasterized, cornerStats.trianglesIn);
+      EXPECT_GT(cornerStats.fragmentsShaded, std::uint64_t(w * h / (cull == raster::CullMode::None ? 4 : 8)));
+
+      std::vector<float> filled(corners.size(), std::numeric_limits<float>::quiet_NaN());
+      std::vector<std::uint8_t> timesAsked(triangles, 0);  // disjoint per call: no two calls share a triangle
+      std::atomic<bool> ascending = true;
+      const Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> listed) {
+        for (std::size_t i = 0; i < listed.size(); ++i) {
+          if (i > 0 && listed[i] <= listed[i - 1]) ascending = false;
+          ++timesAsked[listed[i]];
+          const std::ptrdiff_t first = 6 * std::ptrdiff_t(listed[i]);  // 3 corners of 2 floats
+          std::copy_n(corners.begin() + first, 6, filled.begin() + first);
+        }
+      };
+      renderer.drawWithCornerVaryings(onDemand, state, std::span<const AttrVertex<0>>(shared), checked, filled, fill,
+                                      PassThroughVS<0>{}, IdColourFS<2>{}, 7);
+      EXPECT_EQ(std::memcmp(onDemand.colors().data(), byCorner.colors().data(), sizeof(glm::vec4) * w * h), 0);
+      EXPECT_EQ(std::memcmp(onDemand.depths().data(), byCorner.depths().data(), sizeof(float) * w * h), 0);
+      EXPECT_EQ(onDemand.primitiveIds(), byCorner.primitiveIds());
+      EXPECT_TRUE(ascending);
+      std::size_t asked = 0;
+      for (std::uint8_t n : timesAsked) {
+        EXPECT_LE(n, 1);
+        asked += n;
+      }
+      if (cull == raster::CullMode::Back) {
+        // About half are back faces; some of the rest are clipped away or off screen.
+        EXPECT_GT(asked, triangles / 4);
+        EXPECT_LT(asked, triangles * 3 / 4);
+      }
+    }
   }
   Renderer renderer({.threads = 1});
   Framebuffer fb(8, 8);
   corners.pop_back();
-  EXPECT_THROW(renderer.drawWithCornerVaryings(fb, state, std::span<const AttrVertex<0>>(shared), checked, corners,
-                                               PassThroughVS<0>{}, IdColourFS<2>{}),
+  EXPECT_THROW(renderer.drawWithCornerVaryings(fb, raster::RasterState{}, std::span<const AttrVertex<0>>(shared),
+                                               checked, corners, PassThroughVS<0>{}, IdColourFS<2>{}),
                std::invalid_argument);
-}
-
-// The on-demand form (drawWithCornerVaryings with a fill): the bytes of the
-// eager draw, with only the triangles that reach setup filled. The corners
-// start as NaN, so a triangle that setup reads without its fill having
-// written it changes the image; back faces (culled here) and triangles off
-// the screen are never asked for, and no triangle is asked for twice.
-TEST(CornerVaryings, FilledOnDemandGiveTheEagerBytesAndSkipTheCulledTriangles) {
-  const int w = 203, h = 149;
-  const std::vector<AttrVertex<2>> scene = randomScene(400, 23);  // some cross the near plane or the screen edge
-  std::vector<AttrVertex<0>> shared;
-  for (const AttrVertex<2>& v : scene) shared.push_back({v.posClip, {}});
-  std::vector<std::uint32_t> indices;
-  for (std::uint32_t t = 0; t < 400; ++t) indices.insert(indices.end(), {3 * t, 3 * t + 1, 3 * t + 2});
-  std::mt19937 rng(31);
-  std::uniform_real_distribution<float> attr(0.0f, 1.0f);
-  std::vector<float> eager;
-  for (std::size_t i = 0; i < 2 * indices.size(); ++i) eager.push_back(attr(rng));
-  const std::size_t triangles = indices.size() / 3;
-  raster::RasterState state;
-  state.cull = raster::CullMode::Back;
-  state.depth = {.test = true, .func = raster::DepthFunc::Less, .write = true};
-  const raster::ValidatedIndices checked(indices, shared.size());
-  for (int threads : {1, 2}) {
-    Renderer renderer({.threads = threads, .tileSize = 32});
-    Framebuffer eagerFb(w, h), onDemandFb(w, h);
-    for (Framebuffer* fb : {&eagerFb, &onDemandFb}) renderer.clear(*fb, glm::vec4(0.0f));
-    renderer.drawWithCornerVaryings(eagerFb, state, std::span<const AttrVertex<0>>(shared), checked, eager,
-                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
-    std::vector<float> corners(eager.size(), std::numeric_limits<float>::quiet_NaN());
-    std::vector<std::uint8_t> timesAsked(triangles, 0);  // disjoint per call: no two calls share a triangle
-    std::atomic<bool> ascending = true;
-    const Renderer::TriangleFill fill = [&](std::span<const std::uint32_t> listed) {
-      for (std::size_t i = 0; i < listed.size(); ++i) {
-        if (i > 0 && listed[i] <= listed[i - 1]) ascending = false;
-        ++timesAsked[listed[i]];
-        std::copy_n(eager.begin() + 6 * std::ptrdiff_t(listed[i]), 6, corners.begin() + 6 * std::ptrdiff_t(listed[i]));
-      }
-    };
-    renderer.resetStats();
-    renderer.drawWithCornerVaryings(onDemandFb, state, std::span<const AttrVertex<0>>(shared), checked, corners, fill,
-                                    PassThroughVS<0>{}, IdColourFS<2>{}, 7);
-    EXPECT_EQ(std::memcmp(onDemandFb.colors().data(), eagerFb.colors().data(), sizeof(glm::vec4) * w * h), 0);
-    EXPECT_EQ(std::memcmp(onDemandFb.depths().data(), eagerFb.depths().data(), sizeof(float) * w * h), 0);
-    EXPECT_EQ(onDemandFb.primitiveIds(), eagerFb.primitiveIds());
-    EXPECT_TRUE(ascending);
-    std::size_t asked = 0;
-    for (std::uint8_t n : timesAsked) {
-      EXPECT_LE(n, 1);
-      asked += n;
-    }
-    // About half are back faces; some of the rest are clipped or off screen.
-    EXPECT_GT(asked, triangles / 4);
-    EXPECT_LT(asked, triangles * 3 / 4);
-    // Every triangle seen in the image was asked for.
-    for (std::uint32_t id : onDemandFb.primitiveIds()) {
-      if (id != raster::kNoPrimitive) {
-        EXPECT_EQ(timesAsked[id - 7], 1) << id;
-      }
-    }
-  }
 }
 
 // A fragment shader that colours a triangle from a per-triangle table read
