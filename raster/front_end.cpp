@@ -1,5 +1,6 @@
-// front_end.cpp — the draw's non-template front-end decisions: where the
-// vertex stage runs, and how a setup section's time is reported.
+// front_end.cpp — the draw's non-template front-end parts: where the vertex
+// stage runs, which triangles reach setup (for a draw's on-demand inputs),
+// and how a setup section's time is reported.
 // Does not: shade, clip or set up anything (front_end.h does, per draw).
 #include <algorithm>
 
@@ -48,6 +49,23 @@ Renderer::VertexPlan Renderer::planVertexStage(std::span<const IndexRange> chunk
                : batchTotal <= tolerated    ? VertexGrain::Batch
                                             : VertexGrain::All;
   return plan;
+}
+
+void Renderer::trianglesReachingSetup(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
+                                      std::size_t t1, const Viewport& viewport, CullMode cull,
+                                      std::vector<std::uint32_t>& out) {
+  out.clear();
+  for (std::size_t t = t0; t < t1; ++t) {
+    const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
+    // setupChunkTriangles: trivially accepted triangles that fail these
+    // tests are skipped before their corners are read; all others are
+    // clipped, which reads the corners.
+    if ((v.inside[i0] & v.inside[i1] & v.inside[i2]) &&
+        !snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) {
+      continue;
+    }
+    out.push_back(std::uint32_t(t));
+  }
 }
 
 void Renderer::addSetupSectionMs(double sectionMs) {

@@ -155,9 +155,10 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     const std::size_t sharedBase = plan.grain == VertexGrain::Batch ? batchRanges_[b].begin : 0;
 
     // 2. Assembly, clipping, setup and binning, per chunk of triangles (with
-    // the chunk's vertex stage first when it has its own). The section's
-    // wall time is split between msVertex and msSetup in the ratio of the
-    // two parts' summed task times.
+    // the chunk's vertex stage first when it has its own, and the
+    // on-demand inputs of the triangles that reach setup when the draw has
+    // a fill). The section's wall time is split between msVertex,
+    // msApplication and msSetup in the ratio of the parts' summed task times.
     vertexTaskMs_.assign(workers, 0.0);
     fillTaskMs_.assign(workers, 0.0);
     setupTaskMs_.assign(workers, 0.0);
@@ -190,7 +191,7 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
         const std::vector<std::uint32_t>* reaching = nullptr;
         if (fill) {
           reaching = &fillTriangles_[worker];
-          trianglesReachingSetup<kStride>(chunkVertices, indices, t0, t1, viewport, state.cull, fillTriangles_[worker]);
+          trianglesReachingSetup(chunkVertices, indices, t0, t1, viewport, state.cull, fillTriangles_[worker]);
           (*fill)(*reaching);
           rangeFillMs += taskTimer.lapMs();
         }
@@ -210,24 +211,6 @@ void Renderer::drawValidated(Framebuffer& fb, const RasterState& state, std::spa
     // 3. Rasterization and shading of the batch.
     rasterizeChunks(fb, state, fs, grid, std::span<const SetupChunk>(chunks_.data(), batchChunkCount), b == 0,
                     timer);
-  }
-}
-
-template <std::size_t kStride>
-void Renderer::trianglesReachingSetup(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
-                                      std::size_t t1, const Viewport& viewport, CullMode cull,
-                                      std::vector<std::uint32_t>& out) {
-  out.clear();
-  for (std::size_t t = t0; t < t1; ++t) {
-    const std::size_t i0 = indices[3 * t] - v.base, i1 = indices[3 * t + 1] - v.base, i2 = indices[3 * t + 2] - v.base;
-    // setupChunkTriangles: trivially accepted triangles that fail these
-    // tests are skipped before their corners are read; all others are
-    // clipped, which reads the corners.
-    if ((v.inside[i0] & v.inside[i1] & v.inside[i2]) &&
-        !snappedTriangleKept(v.snapped[i0], v.snapped[i1], v.snapped[i2], viewport, cull)) {
-      continue;
-    }
-    out.push_back(std::uint32_t(t));
   }
 }
 

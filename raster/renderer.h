@@ -263,7 +263,6 @@ class Renderer {
   };
   // The triangles of [t0, t1) that setupChunkTriangles reads the corner
   // varyings of, into `out` (cleared first): its tests, in its order.
-  template <std::size_t kStride>
   static void trianglesReachingSetup(const ChunkVertices& v, std::span<const std::uint32_t> indices, std::size_t t0,
                                      std::size_t t1, const Viewport& viewport, CullMode cull,
                                      std::vector<std::uint32_t>& out);
