@@ -204,8 +204,9 @@ class Renderer {
   void clearAtNextDraw(Framebuffer& fb, const glm::vec4& background, float depth = 1.0f);
   void applyPendingClear(Framebuffer& fb);
 
-  // The renderer's threads for application-side work (the flat paths'
-  // per-face lighting): body(begin, end) on disjoint sub-ranges.
+  // The renderer's threads for application-side work (a mesh's window depth
+  // interval for the draw order, shading/lit_draw.cpp windowDepthInterval):
+  // body(begin, end) on disjoint sub-ranges.
   template <class Body>
   void parallelFor(std::size_t count, std::size_t grain, Body&& body) {
     arena_.parallelFor(count, grain, std::forward<Body>(body));
@@ -250,8 +251,8 @@ class Renderer {
   // vertices; fills batchRanges_ (one range per batch of chunksPerBatch_).
   VertexPlan planVertexStage(std::span<const IndexRange> chunkRanges, std::size_t vertexCount);
   // A setup section's wall time, split between msVertex, msApplication (the
-  // on-demand corner fill) and msSetup in the ratio of the per-worker task
-  // times (vertexTaskMs_, fillTaskMs_, setupTaskMs_).
+  // per-triangle inputs on demand, TriangleFill) and msSetup in the ratio of
+  // the per-worker task times (vertexTaskMs_, fillTaskMs_, setupTaskMs_).
   void addSetupSectionMs(double sectionMs);
   // The vertex stage's outputs a chunk's triangles read: vertex i at index
   // i - base of each array.
